@@ -1,0 +1,25 @@
+# Benchmarking deep RL algorithms, after "Benchmarking Deep Reinforcement Learning Algorithms":
+# train -> evaluate -> aggregate -> plot -> report. The logic lives in workflow/drlbench.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+report: "report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/train.smk"
+include: "workflow/rules/evaluate.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/plot.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    input:
+        "results/report/report.html",
+    default_target: True

@@ -1,0 +1,230 @@
+# The embedded default: the thesis ("Benchmarking Deep Reinforcement Learning Algorithms") in
+# miniature. All 7 algorithm rows, one task from each of the three libraries, 3 seeds, with the
+# protocol's numbers scaled down so that `snakemake --cores 2` finishes in minutes. Every value
+# that was scaled is listed under `scaling` and printed in the report. The thesis-scale numbers
+# are in config/thesis.yaml (`snakemake --configfile config/thesis.yaml`).
+#
+# Every detail that changes results lives here (the registry below), not in code defaults.
+
+# Section 3.1: an epoch is `epoch_steps` training steps; before training (epoch 0) and after every
+# epoch the frozen greedy policy is evaluated over `eval_steps` environment steps, counting only
+# the episodes that complete within that budget. Thesis: 32768 and 16384.
+protocol:
+  epoch_steps: 2048
+  eval_steps: 2000
+  eval_envs: 8            # environments stepped side by side in evaluation; does not change the rows' meaning
+  entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy
+  entropy_seed: 0         # seed of those samples (the same samples for every state)
+  threads: 1              # torch threads per training/evaluation job
+
+# Which runs to make. A study is environments x algorithms x variants x seeds, for `epochs` epochs.
+studies:
+  general:
+    environments: [gym/hopper, pybullet/hopper, dmc/cheetah]
+    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
+    variants: [default]
+    seeds: 3              # a count n means seeds 0..n-1; a list names them
+    epochs: 5
+
+# Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
+# (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
+# `fixed_horizon`: episodes always run to the limit, so the episode-length figure is left out.
+# `thesis`: the row of Table 2.1, for the report's comparison with what is measured here.
+environments:
+  gym/hopper:
+    id: Hopper-v5
+    fixed_horizon: false
+    thesis: {id: Hopper-v3, obs_dim: 11, act_dim: 3}
+  gym/walker:
+    id: Walker2d-v5
+    fixed_horizon: false
+    thesis: {id: Walker2d-v3, obs_dim: 17, act_dim: 6}
+  gym/cheetah:
+    id: HalfCheetah-v5
+    fixed_horizon: true
+    thesis: {id: HalfCheetah-v3, obs_dim: 17, act_dim: 6}
+  gym/ant:
+    id: Ant-v5
+    fixed_horizon: false
+    thesis:
+      id: Ant-v3
+      obs_dim: 111
+      act_dim: 8
+      note: >-
+        Ant-v5 leaves the world body's 6 contact-force entries out of the observation; they are
+        always zero in Ant-v3, which is why v3 has 111 dimensions and v5 105 (Gymnasium's v5
+        changelog). The other 105 entries are the same quantities.
+  pybullet/hopper:
+    id: HopperBulletEnv-v0
+    fixed_horizon: false
+    thesis: {id: HopperBulletEnv-v0, obs_dim: 15, act_dim: 3}
+  pybullet/walker:
+    id: Walker2DBulletEnv-v0
+    fixed_horizon: false
+    thesis: {id: Walker2DBulletEnv-v0, obs_dim: 22, act_dim: 6}
+  pybullet/cheetah:
+    id: HalfCheetahBulletEnv-v0
+    fixed_horizon: false
+    thesis: {id: HalfCheetahBulletEnv-v0, obs_dim: 26, act_dim: 6}
+  pybullet/ant:
+    id: AntBulletEnv-v0
+    fixed_horizon: false
+    thesis: {id: AntBulletEnv-v0, obs_dim: 28, act_dim: 8}
+  dmc/hopper:
+    id: dm_control/hopper-hop-v0
+    wrappers: [flatten_observation]
+    fixed_horizon: true
+    thesis: {id: "Hopper; Hop", obs_dim: 15, act_dim: 4}
+  dmc/walker:
+    id: dm_control/walker-walk-v0
+    wrappers: [flatten_observation]
+    fixed_horizon: true
+    thesis: {id: "Walker; Walk", obs_dim: 24, act_dim: 6}
+  dmc/cheetah:
+    id: dm_control/cheetah-run-v0
+    wrappers: [flatten_observation]
+    fixed_horizon: true
+    thesis: {id: "Cheetah; Run", obs_dim: 17, act_dim: 6}
+  dmc/ant:
+    id: dm_control/quadruped-walk-v0
+    wrappers: [flatten_observation]
+    fixed_horizon: true
+    thesis: {id: "Quadruped; Walk", obs_dim: 78, act_dim: 12}
+
+# Table 3.1 and Section 3.2.1, mapped onto Stable-Baselines3 (see the report's mapping section).
+# `class`: a class of stable_baselines3, sb3_contrib or drlbench.algorithms.
+# `n_envs`: training environments; `normalize`: VecNormalize on observations (never rewards).
+# `hyperparameters`: keyword arguments of the class. Non-numbers are spelled as data:
+#   learning_rate: {schedule: linear, initial: x}   (x * progress_remaining, Stable Baselines' 'linear')
+#   action_noise: {type: normal, sigma: s}           (Gaussian, mean 0, per action dimension)
+#   policy_kwargs.activation_fn: relu | tanh | elu | leaky_relu
+# Everything not given here runs at the class's default; the report prints every value a model ran with.
+algorithms:
+  a2c:
+    class: stable_baselines3.A2C
+    n_envs: 1
+    normalize: false
+    hyperparameters:
+      n_steps: 32
+      learning_rate: {schedule: linear, initial: 0.001}
+      gamma: 0.99
+      vf_coef: 0.5
+      ent_coef: 0.0
+      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+  trpo:
+    class: sb3_contrib.TRPO
+    n_envs: 1
+    normalize: false
+    hyperparameters:
+      n_steps: 2048
+      target_kl: 0.01
+      learning_rate: 0.00025        # the critic's; the actor's step is set by target_kl
+      n_critic_updates: 5
+      gae_lambda: 0.98
+      gamma: 0.99
+      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+  ppo1:
+    class: stable_baselines3.PPO
+    n_envs: 1
+    normalize: false
+    hyperparameters:
+      n_steps: 2048
+      batch_size: 32                # 2048 / 64 minibatches
+      n_epochs: 10
+      learning_rate: 0.0003
+      clip_range: 0.2
+      clip_range_vf: null           # PPO1: no value-function clipping
+      gae_lambda: 0.95
+      gamma: 0.99
+      vf_coef: 0.5
+      ent_coef: 0.0
+      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+  ppo2:
+    class: stable_baselines3.PPO
+    n_envs: 8
+    normalize: false
+    hyperparameters:
+      n_steps: 256                  # x 8 environments = 2048 per update
+      batch_size: 32                # 2048 / 64 minibatches
+      n_epochs: 10
+      learning_rate: 0.0003
+      clip_range: 0.2
+      clip_range_vf: 0.2            # PPO2: value function clipped at the clip range
+      gae_lambda: 0.95
+      gamma: 0.99
+      vf_coef: 0.5
+      ent_coef: 0.0
+      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+  ddpg:
+    class: drlbench.algorithms.DDPG  # SB3's DDPG with an optimizer learning rate each
+    n_envs: 1
+    normalize: true
+    hyperparameters:
+      batch_size: 64
+      learning_rate: 0.0001         # actor
+      critic_learning_rate: 0.001
+      tau: 0.001
+      gamma: 0.99
+      buffer_size: 500000
+      action_noise: {type: normal, sigma: 0.2}
+      policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+  td3:
+    class: stable_baselines3.TD3
+    n_envs: 1
+    normalize: false
+    hyperparameters:
+      batch_size: 128
+      learning_rate: 0.001
+      tau: 0.005
+      gamma: 0.99
+      buffer_size: 500000
+      learning_starts: 8192
+      train_freq: 1024
+      gradient_steps: 1024
+      action_noise: {type: normal, sigma: 0.1}
+      policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+  sac:
+    class: stable_baselines3.SAC
+    n_envs: 1
+    normalize: false
+    hyperparameters:
+      batch_size: 256
+      learning_rate: 0.0003
+      ent_coef: auto
+      tau: 0.01
+      gamma: 0.99
+      buffer_size: 500000
+      learning_starts: 10000
+      train_freq: 1
+      gradient_steps: 1
+      policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+
+# Named overrides of an algorithm's entry (deep-merged), used by studies.
+variants:
+  default: {}
+  normalized: {normalize: true}
+  unnormalized: {normalize: false}
+  small: {hyperparameters: {policy_kwargs: {net_arch: {pi: [32, 32], qf: [32, 32]}}}}
+  big: {hyperparameters: {policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}}}}
+
+# What the embedded default scales down, per algorithm (deep-merged before the variant).
+# config/thesis.yaml turns it off. The report prints every scaled value next to the thesis's.
+scaling:
+  enabled: true
+  algorithms:
+    ddpg:
+      hyperparameters:
+        train_freq: 4             # SB3 default: 1 (one gradient step per 4 steps instead of per step)
+        policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
+    td3:
+      hyperparameters:
+        learning_starts: 512      # a quarter epoch, as 8192 is of 32768
+        train_freq: 256
+        gradient_steps: 64        # a quarter of the thesis's one gradient step per step
+        policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
+    sac:
+      hyperparameters:
+        learning_starts: 625      # 10000 / 32768 of an epoch
+        train_freq: 4
+        gradient_steps: 1         # a quarter of the thesis's one gradient step per step
+        policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}

@@ -1,0 +1,177 @@
+"""The evaluation protocol of Section 3.1, batched.
+
+A frozen policy acts greedily. Episodes are indexed 0, 1, 2, ... and episode i starts from
+`reset(seed=episode_seed(run_seed, epoch, i))`. The sequential protocol runs them in index order
+until their lengths sum past the step budget; the episodes that complete within the budget
+count, the one cut off does not (`metrics.episodes_within_budget`).
+
+Here several environments run side by side, one batched forward pass per step, and each takes
+the next episode index when its episode ends. Since an episode is a function of its seed and the
+policy alone, the counted episodes are exactly the sequential protocol's: an episode is cut as
+soon as the lengths it and its predecessors have reached already exceed the budget (then it
+cannot count), and the final selection applies the prefix rule to the finished episodes.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Protocol, Sequence
+
+import gymnasium as gym
+import numpy as np
+import pandas as pd
+
+from drlbench.metrics import episodes_within_budget
+
+log = logging.getLogger(__name__)
+
+
+def episode_seed(run_seed: int, epoch: int, episode: int) -> int:
+    """The reset seed of evaluation episode `episode` at `epoch` for run seed `run_seed`:
+    `numpy.random.SeedSequence(run_seed, spawn_key=(epoch, episode)).generate_state(1)[0]`,
+    a 32-bit integer. It does not depend on the algorithm, so every algorithm at a given seed and
+    epoch is evaluated from the same initial states."""
+    return int(np.random.SeedSequence(run_seed, spawn_key=(epoch, episode)).generate_state(1)[0])
+
+
+class GreedyPolicy(Protocol):
+    def act(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """(K, obs_dim) raw observations -> (K, act_dim) environment actions and (K,) entropies
+        of the policy's action distribution at these states (None where it has none)."""
+
+    def value(self, observations: np.ndarray) -> np.ndarray:
+        """(K, obs_dim) raw observations -> (K,) value estimates."""
+
+
+@dataclass
+class Episode:
+    index: int
+    seed: int
+    rewards: list[float] = field(default_factory=list)
+    entropies: list[float] = field(default_factory=list)
+    value_estimate: float = float("nan")
+    done: bool = False
+
+
+def run_episodes(
+    envs: Sequence[gym.Env],
+    policy: GreedyPolicy,
+    seed_of: Callable[[int], int],
+    budget: int,
+) -> list[Episode]:
+    """Run the budget's episodes over len(envs) environments; return the counted ones in order.
+
+    Works for any number of environments (one gives the sequential protocol itself).
+    """
+    episodes: list[Episode] = []  # every started episode, by index
+    steps = np.zeros(budget + len(envs) + 1, dtype=np.int64)  # steps run so far, by episode index
+    slots: list[Episode | None] = [None] * len(envs)
+    observations: list[np.ndarray | None] = [None] * len(envs)
+
+    def start(slot: int) -> bool:
+        index = len(episodes)
+        if steps[:index].sum() >= budget:  # episode `index` would end past the budget
+            return False
+        episode = Episode(index, seed_of(index))
+        observations[slot], _ = envs[slot].reset(seed=episode.seed)
+        episodes.append(episode)
+        slots[slot] = episode
+        return True
+
+    for slot in range(len(envs)):
+        start(slot)
+    while any(episode is not None for episode in slots):
+        active = [slot for slot, episode in enumerate(slots) if episode is not None]
+        new = [slot for slot in active if not slots[slot].rewards]
+        if new:  # V at each new episode's initial state, batched
+            for slot, value in zip(new, policy.value(np.stack([observations[s] for s in new]))):
+                slots[slot].value_estimate = float(value)
+        actions, entropies = policy.act(np.stack([observations[s] for s in active]))
+        for row, slot in enumerate(active):
+            episode = slots[slot]
+            observations[slot], reward, terminated, truncated, _ = envs[slot].step(actions[row])
+            episode.rewards.append(float(reward))
+            steps[episode.index] += 1
+            if entropies is not None:
+                episode.entropies.append(float(entropies[row]))
+            if terminated or truncated:
+                episode.done = True
+                slots[slot] = None
+        # Cut every episode that can no longer count: the steps it and its predecessors have
+        # run already exceed the budget. Then give free slots the next episodes, in index order.
+        reached = np.cumsum(steps[: len(episodes)])
+        for slot, episode in enumerate(slots):
+            if episode is not None and reached[episode.index] > budget:
+                slots[slot] = None
+        for slot in range(len(envs)):
+            if slots[slot] is None:
+                start(slot)
+    lengths = []
+    for episode in episodes:  # the prefix rule needs every episode up to the first unfinished
+        if not episode.done:
+            break
+        lengths.append(len(episode.rewards))
+    return episodes[: episodes_within_budget(lengths, budget)]
+
+
+def episode_rows(episodes: Sequence[Episode], gamma: float) -> pd.DataFrame:
+    """One row per episode with the five metrics of Section 3.1."""
+    from drlbench.metrics import discounted_return
+
+    return pd.DataFrame(
+        {
+            "episode": [e.index for e in episodes],
+            "episode_seed": np.array([e.seed for e in episodes], dtype="int64"),
+            "return": [float(np.sum(e.rewards)) for e in episodes],
+            "discounted_return": [discounted_return(e.rewards, gamma) for e in episodes],
+            "length": np.array([len(e.rewards) for e in episodes], dtype="int64"),
+            "value_estimate": [e.value_estimate for e in episodes],
+            "entropy": pd.array([float(np.mean(e.entropies)) if e.entropies else None for e in episodes], dtype="Float64"),
+        }
+    )
+
+
+def evaluate_snapshot(
+    envs: Sequence[gym.Env], policy: GreedyPolicy, run_seed: int, epoch: int, budget: int, gamma: float
+) -> pd.DataFrame:
+    episodes = run_episodes(envs, policy, lambda i: episode_seed(run_seed, epoch, i), budget)
+    if not episodes:
+        raise RuntimeError(
+            f"epoch {epoch}: no evaluation episode completed within protocol.eval_steps={budget}; "
+            "the budget must cover at least one full episode"
+        )
+    return episode_rows(episodes, gamma)
+
+
+def evaluate_run(spec: Mapping[str, Any], snapshots, threads: int) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Evaluate every epoch's snapshot of a run. Returns (episodes table, per-epoch timing)."""
+    import torch
+
+    from drlbench import io
+    from drlbench.policies import load_policies
+    from drlbench.registry import make_env
+
+    torch.set_num_threads(threads)
+    protocol = spec["protocol"]
+    seed = spec["run"]["seed"]
+    gamma = spec["algorithm"]["hyperparameters"].get("gamma", 0.99)
+    envs = [make_env(spec["environment"]) for _ in range(protocol["eval_envs"])]
+    frames, timing = [], []
+    for epoch, policy in load_policies(spec, snapshots):
+        wall0, cpu0 = time.perf_counter(), time.process_time()
+        rows = evaluate_snapshot(envs, policy, seed, epoch, protocol["eval_steps"], gamma)
+        wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+        rows.insert(0, "epoch", epoch)
+        rows.insert(1, "timesteps", epoch * protocol["epoch_steps"])
+        frames.append(rows)
+        timing.append({"epoch": epoch, "timesteps": epoch * protocol["epoch_steps"], "eval_wall_s": wall, "eval_cpu_s": cpu, "episodes": len(rows)})
+        log.info(
+            "epoch %d/%d | %d episodes | return %.1f | discounted return %.2f | %.1f s",
+            epoch, spec["epochs"], len(rows), rows["return"].mean(), rows["discounted_return"].mean(), wall,
+        )
+    for env in envs:
+        env.close()
+    episodes = io.with_run_columns(pd.concat(frames, ignore_index=True), spec["run"])
+    return episodes, io.with_run_columns(pd.DataFrame(timing), spec["run"])

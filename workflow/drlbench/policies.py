@@ -1,0 +1,133 @@
+"""Greedy, frozen views of Stable-Baselines3 policies, batched, with the quantities Section 3.1
+measures: the greedy action, the value estimate at a state, and the policy's entropy.
+
+- On-policy (A2C, TRPO, PPO): action = mean of the diagonal Gaussian, clipped to the action
+  bounds as SB3's `predict` does; V = the critic's V(s); entropy = the Gaussian's exact entropy.
+- DDPG: action = mu(s); V = Q(s, mu(s)); no entropy.
+- TD3: action = mu(s); V = min(Q1, Q2)(s, mu(s)); no entropy.
+- SAC: action = tanh(mean); V = min(Q1, Q2)(s, tanh(mean)); entropy of the squashed Gaussian
+  (in SB3's [-1, 1] action scale) by a Monte-Carlo estimate -mean_k log pi(a_k | s) with
+  a_k = tanh(mean + std * xi_k) for fixed samples xi_k ~ N(0, I) drawn once from a seed.
+Critics see the action in the policy's own scale, as in training.
+With observation normalization, observations go through the snapshot's frozen statistics.
+"""
+
+from __future__ import annotations
+
+import math
+import pickle
+from pathlib import Path
+from typing import Any, Iterator, Mapping
+
+import numpy as np
+import torch
+from stable_baselines3 import SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+from stable_baselines3.common.vec_env import VecNormalize
+
+from drlbench.registry import algorithm_class
+
+
+class FrozenPolicy:
+    def __init__(self, model: BaseAlgorithm, normalizer: VecNormalize | None):
+        self.model = model
+        self.policy = model.policy
+        self.policy.set_training_mode(False)
+        self.normalizer = normalizer
+
+    def _tensor(self, observations: np.ndarray) -> torch.Tensor:
+        if self.normalizer is not None:
+            observations = self.normalizer.normalize_obs(observations)
+        return torch.as_tensor(np.asarray(observations, dtype=np.float32))
+
+    def act(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        with torch.no_grad():
+            return self._act(self._tensor(observations))
+
+    def value(self, observations: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            return self._value(self._tensor(observations)).reshape(-1).numpy()
+
+
+class OnPolicyGreedy(FrozenPolicy):
+    def _act(self, obs):
+        distribution = self.policy.get_distribution(obs)
+        actions = distribution.mode().numpy()
+        space = self.model.action_space
+        return np.clip(actions, space.low, space.high), distribution.entropy().numpy()
+
+    def _value(self, obs):
+        return self.policy.predict_values(obs)
+
+
+class DeterministicActorGreedy(FrozenPolicy):
+    """DDPG and TD3."""
+
+    def _act(self, obs):
+        return self.policy.unscale_action(self.policy.actor(obs).numpy()), None
+
+    def _value(self, obs):
+        q_values = self.policy.critic(obs, self.policy.actor(obs))
+        return torch.min(torch.cat(q_values, dim=1), dim=1).values
+
+
+class SACGreedy(FrozenPolicy):
+    def __init__(self, model: BaseAlgorithm, normalizer: VecNormalize | None, samples: int, seed: int):
+        super().__init__(model, normalizer)
+        generator = torch.Generator().manual_seed(seed)
+        self.noise = torch.randn((samples, 1, model.action_space.shape[0]), generator=generator)
+
+    def _act(self, obs):
+        mean, log_std, _ = self.policy.actor.get_action_dist_params(obs)
+        actions = torch.tanh(mean).numpy()
+        return self.policy.unscale_action(actions), squashed_gaussian_entropy(mean, log_std, self.noise).numpy()
+
+    def _value(self, obs):
+        mean, _, _ = self.policy.actor.get_action_dist_params(obs)
+        q_values = self.policy.critic(obs, torch.tanh(mean))
+        return torch.min(torch.cat(q_values, dim=1), dim=1).values
+
+
+def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
+    """Monte-Carlo entropy of a = tanh(u), u ~ N(mean, diag(exp(log_std)^2)).
+
+    mean, log_std: (K, A); noise: (S, 1, A) standard normal samples. Returns (K,):
+        -1/S sum_s log pi(a_s),  log pi(a) = sum_i [log N(u_i) - log(1 - tanh(u_i)^2)],
+    with log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), exact and stable.
+    """
+    u = mean + torch.exp(log_std) * noise  # (S, K, A)
+    log_normal = -0.5 * noise**2 - log_std - 0.5 * math.log(2 * math.pi)
+    log_det = 2.0 * (math.log(2.0) - u - torch.nn.functional.softplus(-2.0 * u))
+    return -(log_normal - log_det).sum(dim=-1).mean(dim=0)
+
+
+def greedy_policy(model: BaseAlgorithm, normalizer: VecNormalize | None, protocol: Mapping[str, Any]) -> FrozenPolicy:
+    if isinstance(model, OnPolicyAlgorithm):
+        return OnPolicyGreedy(model, normalizer)
+    if isinstance(model, SAC):
+        return SACGreedy(model, normalizer, protocol["entropy_samples"], protocol["entropy_seed"])
+    if isinstance(model, TD3):  # DDPG is a TD3 in SB3
+        return DeterministicActorGreedy(model, normalizer)
+    raise TypeError(f"no greedy evaluation for {type(model).__name__}")
+
+
+def load_policies(spec: Mapping[str, Any], snapshots: str | Path) -> Iterator[tuple[int, FrozenPolicy]]:
+    """(epoch, frozen greedy policy) for epoch 0..epochs, from a run's snapshot directory."""
+    from drlbench.training import snapshot_paths
+
+    cls = algorithm_class(spec["algorithm"]["class"])
+    model = None
+    for epoch in range(spec["epochs"] + 1):
+        model_path, norm_path = snapshot_paths(Path(snapshots), epoch)
+        if not model_path.exists():
+            raise FileNotFoundError(f"snapshot of epoch {epoch} is missing: {model_path}")
+        if model is None:
+            model = cls.load(model_path, device="cpu")
+        else:
+            model.set_parameters(str(model_path), exact_match=True, device="cpu")
+        normalizer = None
+        if spec["algorithm"]["normalize"]:
+            with open(norm_path, "rb") as handle:
+                normalizer = pickle.load(handle)
+        yield epoch, greedy_policy(model, normalizer, spec["protocol"])

@@ -1,0 +1,147 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  The benchmark's configuration. Cross-references (a study naming an environment, algorithm or
+  variant) and step-count divisibility are checked by drlbench.config.check_config.
+type: object
+additionalProperties: false
+required: [protocol, studies, environments, algorithms, variants, scaling]
+$defs:
+  positive_int: {type: integer, minimum: 1}
+  name: {type: string, pattern: "^[a-z0-9][a-z0-9_]*$"}
+  algorithm:
+    type: object
+    additionalProperties: false
+    required: [class, n_envs, normalize, hyperparameters]
+    properties:
+      class: {type: string, pattern: "^(stable_baselines3|sb3_contrib|drlbench\\.algorithms)\\.[A-Za-z0-9_]+$"}
+      n_envs: {$ref: "#/$defs/positive_int"}
+      normalize: {type: boolean}
+      hyperparameters: {$ref: "#/$defs/hyperparameters"}
+  algorithm_override:
+    type: object
+    additionalProperties: false
+    properties:
+      n_envs: {$ref: "#/$defs/positive_int"}
+      normalize: {type: boolean}
+      hyperparameters: {$ref: "#/$defs/hyperparameters"}
+  hyperparameters:
+    type: object
+    propertyNames: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
+    not:
+      anyOf:
+        - {required: [policy]}
+        - {required: [env]}
+        - {required: [seed]}
+        - {required: [device]}
+    properties:
+      learning_rate:
+        oneOf:
+          - {type: number, exclusiveMinimum: 0}
+          - type: object
+            additionalProperties: false
+            required: [schedule, initial]
+            properties:
+              schedule: {enum: [linear]}
+              initial: {type: number, exclusiveMinimum: 0}
+      action_noise:
+        type: object
+        additionalProperties: false
+        required: [type, sigma]
+        properties:
+          type: {enum: [normal]}
+          sigma: {type: number, exclusiveMinimum: 0}
+      policy_kwargs:
+        type: object
+        properties:
+          activation_fn: {enum: [relu, tanh, elu, leaky_relu]}
+      n_steps: {$ref: "#/$defs/positive_int"}
+      batch_size: {$ref: "#/$defs/positive_int"}
+      n_epochs: {$ref: "#/$defs/positive_int"}
+      buffer_size: {$ref: "#/$defs/positive_int"}
+      learning_starts: {type: integer, minimum: 0}
+      train_freq: {$ref: "#/$defs/positive_int"}
+      gradient_steps: {$ref: "#/$defs/positive_int"}
+      n_critic_updates: {$ref: "#/$defs/positive_int"}
+      gamma: {type: number, exclusiveMinimum: 0, maximum: 1}
+properties:
+  protocol:
+    type: object
+    additionalProperties: false
+    required: [epoch_steps, eval_steps, eval_envs, entropy_samples, entropy_seed, threads]
+    properties:
+      epoch_steps: {$ref: "#/$defs/positive_int"}
+      eval_steps: {$ref: "#/$defs/positive_int"}
+      eval_envs: {$ref: "#/$defs/positive_int"}
+      entropy_samples: {$ref: "#/$defs/positive_int"}
+      entropy_seed: {type: integer, minimum: 0}
+      threads: {$ref: "#/$defs/positive_int"}
+  studies:
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [environments, algorithms, variants, seeds, epochs]
+      properties:
+        environments: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+        algorithms: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+        variants: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+        seeds:
+          oneOf:
+            - {$ref: "#/$defs/positive_int"}
+            - {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+        epochs: {$ref: "#/$defs/positive_int"}
+  environments:
+    type: object
+    minProperties: 1
+    propertyNames: {type: string, pattern: "^[a-z0-9_]+/[a-z0-9_]+$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [id, fixed_horizon]
+      properties:
+        id: {type: string, minLength: 1}
+        wrappers:
+          type: array
+          items:
+            oneOf:
+              - {type: string, enum: [flatten_observation, clip_action]}
+              - type: object
+                additionalProperties: false
+                required: [time_limit]
+                properties:
+                  time_limit:
+                    type: object
+                    additionalProperties: false
+                    required: [max_episode_steps]
+                    properties: {max_episode_steps: {$ref: "#/$defs/positive_int"}}
+        fixed_horizon: {type: boolean}
+        thesis:
+          type: object
+          additionalProperties: false
+          required: [id, obs_dim, act_dim]
+          properties:
+            id: {type: string}
+            obs_dim: {$ref: "#/$defs/positive_int"}
+            act_dim: {$ref: "#/$defs/positive_int"}
+            note: {type: string}
+  algorithms:
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties: {$ref: "#/$defs/algorithm"}
+  variants:
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties: {$ref: "#/$defs/algorithm_override"}
+  scaling:
+    type: object
+    additionalProperties: false
+    required: [enabled]
+    properties:
+      enabled: {type: boolean}
+      algorithms:
+        type: object
+        additionalProperties: {$ref: "#/$defs/algorithm_override"}

@@ -1,0 +1,20 @@
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the package lives in workflow/)
+
+import pandas as pd  # noqa: E402
+
+from drlbench.logs import job_log  # noqa: E402
+from drlbench.plots import metric_figure  # noqa: E402
+
+with job_log(snakemake.log[0]):  # noqa: F821
+    w = snakemake.wildcards  # noqa: F821
+    figure = metric_figure(
+        pd.read_parquet(snakemake.input.aggregate),  # noqa: F821
+        task=w.task,
+        metric=w.metric,
+        algorithms=snakemake.params.algorithms,  # noqa: F821
+        fixed_horizon=snakemake.params.fixed_horizon,  # noqa: F821
+    )
+    figure.savefig(snakemake.output[0], dpi=110, bbox_inches="tight")  # noqa: F821
