@@ -22,10 +22,20 @@ METRIC_LABELS = {
 LINE_STYLES = ["-", "--", ":", "-."]
 
 
+#: The thesis's rows keep their colors whatever else a config registers.
+THESIS_ALGORITHMS = ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")
+
+
+def algorithm_order(algorithms: Sequence[str]) -> list[str]:
+    """The thesis's rows in its order, then any other registered algorithm by name."""
+    return [a for a in THESIS_ALGORITHMS if a in algorithms] + sorted(set(algorithms) - set(THESIS_ALGORITHMS))
+
+
 def algorithm_colors(algorithms: Sequence[str]) -> dict[str, tuple[float, float, float]]:
-    """A fixed color per algorithm: its position in the registry picks it, in every figure."""
-    palette = sns.color_palette("tab10", n_colors=max(10, len(algorithms)))
-    return {algo: palette[i] for i, algo in enumerate(algorithms)}
+    """A fixed color per algorithm of the registry, the same in every figure of every study."""
+    order = list(THESIS_ALGORITHMS) + sorted(set(algorithms) - set(THESIS_ALGORITHMS))
+    palette = sns.color_palette("tab10", n_colors=10) + sns.color_palette("husl", n_colors=max(0, len(order) - 10))
+    return {algo: palette[i] for i, algo in enumerate(order)}
 
 
 def metric_figure(
@@ -55,12 +65,14 @@ def metric_figure(
             ax.fill_between(line["epoch"], line["ci_low"], line["ci_high"], color=colors[algo], alpha=0.2, linewidth=0)
         ax.set_title(library)
         ax.set_xlabel("epoch")
+        ax.xaxis.get_major_locator().set_params(integer=True)
     axes[0][0].set_ylabel(METRIC_LABELS[metric])
     handles, labels = {}, []
     for ax in axes[0]:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, handle)
-    labels = sorted(handles, key=lambda label: algorithms.index(label.split(" ")[0]))
+    order = algorithm_order(algorithms)
+    labels = sorted(handles, key=lambda label: (order.index(label.split(" ")[0]), label))
     figure.legend([handles[label] for label in labels], labels, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)
     n = int(data["n"].max())
     figure.suptitle(f"{task}: {METRIC_LABELS[metric]}, mean of {n} seeds with 95% confidence bands")

@@ -150,7 +150,9 @@ def scaling_rows(config: Mapping[str, Any]) -> pd.DataFrame:
         for algo, override in config["scaling"].get("algorithms", {}).items():
             base = config["algorithms"][algo]
             for path, value in _leaves(override):
-                rows.append({"what": f"{algo}.{'.'.join(path)}", "thesis": json.dumps(_get(base, path)), "here": json.dumps(value)})
+                thesis = _get(base, path)
+                if thesis != value:
+                    rows.append({"what": f"{algo}.{'.'.join(path)}", "thesis": _show(thesis), "here": _show(value)})
     return pd.DataFrame(rows, columns=["what", "thesis", "here"]).astype(str)
 
 
@@ -160,6 +162,10 @@ def _leaves(tree: Mapping[str, Any], prefix: tuple[str, ...] = ()):
             yield from _leaves(value, prefix + (key,))
         else:
             yield prefix + (key,), value
+
+
+def _show(value: Any) -> str:
+    return value if isinstance(value, str) else json.dumps(value)
 
 
 def _get(tree: Mapping[str, Any], path: Sequence[str]) -> Any:

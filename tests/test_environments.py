@@ -1,0 +1,63 @@
+"""The 12 environments of Table 2.1, built for real."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from drlbench.registry import environment_table, make_env, register_environments
+
+
+@pytest.fixture(scope="module")
+def table(default_config):
+    return environment_table(default_config["environments"]).set_index("environment")
+
+
+def test_all_twelve_build_with_their_dimensions(table, default_config):
+    assert len(table) == 12
+    for name, entry in default_config["environments"].items():
+        row = table.loc[name]
+        env = make_env(entry)
+        assert row["obs_dim"] == env.observation_space.shape[0]
+        assert row["act_dim"] == env.action_space.shape[0]
+        assert len(env.observation_space.shape) == 1  # DMC's Dict observations arrive flattened
+        env.close()
+        assert row["episode_limit"] == 1000
+        if name != "gym/ant":  # Ant-v5 has 105, Ant-v3 had 111: the report explains it
+            assert (row["obs_dim"], row["act_dim"]) == (entry["thesis"]["obs_dim"], entry["thesis"]["act_dim"])
+    assert table.loc["gym/ant", "obs_dim"] == 105
+    assert "contact-force" in table.loc["gym/ant", "note"]
+
+
+def _episode(env, seed, steps=60):
+    obs, _ = env.reset(seed=seed)
+    actions = np.random.default_rng(123).uniform(-1, 1, size=(steps, env.action_space.shape[0]))
+    observations, rewards = [obs], []
+    for action in actions:
+        obs, reward, terminated, truncated, _ = env.step(action.astype(env.action_space.dtype))
+        observations.append(obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    return np.array(observations), np.array(rewards)
+
+
+@pytest.mark.parametrize("name", ["gym/hopper", "pybullet/hopper", "dmc/cheetah"])
+def test_an_episode_is_a_function_of_its_seed_alone(default_config, name):
+    entry = default_config["environments"][name]
+    fresh = make_env(entry)
+    used = make_env(entry)
+    _episode(used, seed=999)  # whatever ran before...
+    _episode(used, seed=5)
+    obs_fresh, rewards_fresh = _episode(fresh, seed=77)
+    obs_used, rewards_used = _episode(used, seed=77)  # ...the same seed gives the same episode
+    np.testing.assert_array_equal(obs_fresh, obs_used)
+    np.testing.assert_array_equal(rewards_fresh, rewards_used)
+
+
+def test_pybullet_first_episode_trap_is_real():
+    """Why make_env warms up: without it, PyBullet's first episode differs from later ones."""
+    register_environments("HopperBulletEnv-v0")
+    env = gym.make("HopperBulletEnv-v0")
+    _, first = _episode(env, seed=3)
+    _, second = _episode(env, seed=3)
+    assert not np.array_equal(first, second)

@@ -1,0 +1,87 @@
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from drlbench.metrics import aggregate, discounted_return, episodes_within_budget, seed_means, t_interval
+
+
+def test_discounted_return_by_hand():
+    # 1 + 0.5*2 + 0.25*3 = 2.75
+    assert discounted_return([1.0, 2.0, 3.0], 0.5) == pytest.approx(2.75)
+    assert discounted_return([1.0] * 3, 0.99) == pytest.approx(1 + 0.99 + 0.99**2)
+    assert discounted_return([], 0.99) == 0.0
+
+
+@pytest.mark.parametrize(
+    "lengths, budget, counted",
+    [
+        ([10, 10, 10], 30, 3),  # exactly filling the budget: all complete within it
+        ([10, 10, 10], 29, 2),  # the third is cut off at step 29 and does not count
+        ([10, 10, 10], 25, 2),
+        ([40, 1, 1], 30, 0),  # the first episode alone exceeds the budget
+        ([5, 30, 1], 30, 1),  # once one is cut, none after it counts, even a short one
+        ([], 30, 0),
+    ],
+)
+def test_budget_prefix_rule(lengths, budget, counted):
+    assert episodes_within_budget(lengths, budget) == counted
+
+
+@pytest.mark.parametrize("values", [[1.0, 2.0, 4.0], [3.5, 3.5, 3.6, 10.0, -2.0], list(np.linspace(-1, 1, 25))])
+def test_t_interval_matches_scipy(values):
+    n, mean, std, low, high = t_interval(values)
+    expected_low, expected_high = stats.t.interval(0.95, len(values) - 1, loc=np.mean(values), scale=stats.sem(values))
+    assert n == len(values)
+    assert mean == pytest.approx(np.mean(values))
+    assert std == pytest.approx(np.std(values, ddof=1))
+    assert low == pytest.approx(expected_low)
+    assert high == pytest.approx(expected_high)
+
+
+def test_t_interval_by_hand():
+    # x = (1, 2, 3): mean 2, s = 1, t_{0.975, 2} = 4.302652729911275
+    _, mean, s, low, high = t_interval([1.0, 2.0, 3.0])
+    half = 4.302652729911275 / math.sqrt(3)
+    assert (mean, s) == (2.0, 1.0)
+    assert (low, high) == (pytest.approx(2 - half), pytest.approx(2 + half))
+
+
+def test_t_interval_small_samples():
+    assert t_interval([5.0])[:2] == (1, 5.0) and math.isnan(t_interval([5.0])[3])
+    assert t_interval([])[0] == 0
+    assert t_interval([1.0, np.nan, 3.0])[:2] == (2, 2.0)
+
+
+def _episodes():
+    rows = []
+    # seed 0: epoch 0 returns 1, 3 (mean 2); seed 1: returns 4 (mean 4); seed 2: 6, 6, 9 (mean 7)
+    for seed, returns in ((0, [1.0, 3.0]), (1, [4.0]), (2, [6.0, 6.0, 9.0])):
+        for episode, value in enumerate(returns):
+            rows.append(
+                {
+                    "study": "s", "library": "gym", "task": "hopper", "algo": "td3", "variant": "default",
+                    "seed": seed, "epoch": 0, "timesteps": 0, "episode": episode, "return": value,
+                    "discounted_return": value / 2, "length": 10 * (episode + 1), "value_estimate": 1.0,
+                    "entropy": None,
+                }
+            )
+    frame = pd.DataFrame(rows)
+    frame["entropy"] = frame["entropy"].astype("Float64")
+    return frame
+
+
+def test_interval_is_over_per_seed_means():
+    episodes = _episodes()
+    means = seed_means(episodes)
+    assert means["return"].tolist() == [2.0, 4.0, 7.0]
+    assert means["episodes"].tolist() == [2, 1, 3]
+    table = aggregate(episodes).set_index("metric")
+    row = table.loc["return"]
+    _, _, _, low, high = t_interval([2.0, 4.0, 7.0])
+    assert (row["n"], row["mean"]) == (3, pytest.approx(13 / 3))
+    assert (row["ci_low"], row["ci_high"]) == (pytest.approx(low), pytest.approx(high))
+    assert table.loc["length", "mean"] == pytest.approx(np.mean([15.0, 10.0, 20.0]))
+    assert "entropy" not in table.index  # TD3 has no entropy: no rows rather than NaN rows
