@@ -22,4 +22,6 @@ include: "workflow/rules/report.smk"
 rule all:
     input:
         "results/report/report.html",
+        # Every run's tables too, so that a deleted seed is rebuilt (and what depends on it).
+        [study_runs(study, "evaluation.parquet") for study in config["studies"]],
     default_target: True

@@ -24,7 +24,7 @@ studies:
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     variants: [default]
     seeds: 3              # a count n means seeds 0..n-1; a list names them
-    epochs: 5
+    epochs: 4
 
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
@@ -212,19 +212,29 @@ variants:
 scaling:
   enabled: true
   algorithms:
+    trpo:
+      hyperparameters:
+        n_steps: 512              # 4 updates per epoch instead of 16 per 32768-step epoch
+    ppo1:
+      hyperparameters:
+        n_steps: 512              # as trpo; minibatches stay of 32 samples (16 per update)
+    ppo2:
+      hyperparameters:
+        n_steps: 64               # x 8 environments = 512
     ddpg:
       hyperparameters:
-        train_freq: 4             # SB3 default: 1 (one gradient step per 4 steps instead of per step)
+        train_freq: 8             # SB3 default: 1; one gradient step per 4 environment steps
+        gradient_steps: 2
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     td3:
       hyperparameters:
         learning_starts: 512      # a quarter epoch, as 8192 is of 32768
         train_freq: 256
-        gradient_steps: 64        # a quarter of the thesis's one gradient step per step
+        gradient_steps: 64        # one gradient step per 4 environment steps
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     sac:
       hyperparameters:
         learning_starts: 625      # 10000 / 32768 of an epoch
-        train_freq: 4
-        gradient_steps: 1         # a quarter of the thesis's one gradient step per step
+        train_freq: 8
+        gradient_steps: 2         # one gradient step per 4 environment steps
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}

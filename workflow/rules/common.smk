@@ -10,8 +10,6 @@ from drlbench.planning import figures_of, tasks_of  # noqa: E402
 # Fails before any job starts, naming every bad key and its allowed values.
 check_config(config)
 
-RUN = "results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}"
-RUN_LOG = "{study}/{library}/{task}/{algo}/{variant}/{seed}.log"
 ENVS = "../../envs/benchmark.yaml"
 
 

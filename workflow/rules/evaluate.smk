@@ -1,15 +1,15 @@
 rule evaluate:
     """Every snapshot of one run, frozen and greedy, over the evaluation budget."""
     input:
-        snapshots=RUN + "/snapshots",
+        snapshots="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/snapshots",
     output:
-        episodes=RUN + "/evaluation.parquet",
-        timing=RUN + "/evaluation_time.parquet",
+        episodes="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/evaluation.parquet",
+        timing="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/evaluation_time.parquet",
     params:
         spec=spec_of,
     threads: config["protocol"]["threads"]
     log:
-        "results/logs/evaluate/" + RUN_LOG,
+        "results/logs/evaluate/{study}/{library}/{task}/{algo}/{variant}/{seed}.log",
     conda:
         ENVS
     script:
