@@ -13,7 +13,7 @@ from typing import Any, Mapping, Sequence
 
 import pandas as pd
 
-from drlbench.config import seeds_of
+from drlbench.config import METRICS, seeds_of
 from drlbench.plots import METRIC_LABELS
 
 #: Versions of Section 3.1, for comparison.
@@ -176,36 +176,44 @@ def _get(tree: Mapping[str, Any], path: Sequence[str]) -> Any:
     return tree
 
 
-def hyperparameter_table(records: Sequence[Mapping[str, Any]]) -> tuple[pd.DataFrame, list[str]]:
-    """Rows: every hyperparameter; columns: algo (variant). Values as the models ran with them.
-    Also returns a warning per (algo, variant) whose runs disagree on a value."""
-    columns: dict[str, dict[str, Any]] = {}
-    warnings = []
+def hyperparameter_table(records: Sequence[Mapping[str, Any]]) -> pd.DataFrame:
+    """Rows: every hyperparameter; columns: algo (variant); cells: the values the models ran
+    with. A value that depends on the environment (e.g. SAC's target entropy, -dim(A)) is shown
+    per environment."""
+    cells: dict[str, dict[str, dict[str, str]]] = {}  # column -> name -> environment -> value
     for record in records:
-        run = record["spec"]["run"]
+        spec = record["spec"]
+        run = spec["run"]
         column = run["algo"] if run["variant"] == "default" else f"{run['algo']} ({run['variant']})"
         values = dict(record["model"]) | {
-            "n_envs (training)": record["spec"]["algorithm"]["n_envs"],
-            "observation normalization": record["spec"]["algorithm"]["normalize"],
-            "class": record["spec"]["algorithm"]["class"],
+            "class": spec["algorithm"]["class"],
+            "n_envs (training)": spec["algorithm"]["n_envs"],
+            "observation normalization": spec["algorithm"]["normalize"],
+            "torch threads": record["threads"],
         }
-        values = {k: json.dumps(v) if not isinstance(v, str) else v for k, v in values.items()}
-        if column in columns and columns[column] != values:
-            differing = sorted(k for k in set(values) | set(columns[column]) if values.get(k) != columns[column].get(k))
-            warnings.append(f"{column}: runs differ in {', '.join(differing)} (shown: the first run's)")
-        columns.setdefault(column, values)
-    names = sorted({name for values in columns.values() for name in values})
-    table = pd.DataFrame({"hyperparameter": names} | {col: [vals.get(n, "–") for n in names] for col, vals in columns.items()})
-    return table, sorted(set(warnings))
+        environment = f"{run['library']}/{run['task']}"
+        for name, value in values.items():
+            cells.setdefault(column, {}).setdefault(name, {})[environment] = _show(value)
+
+    def cell(by_environment: Mapping[str, str] | None) -> str:
+        if not by_environment:
+            return "–"
+        distinct = set(by_environment.values())
+        if len(distinct) == 1:
+            return distinct.pop()
+        return "; ".join(f"{env}: {value}" for env, value in by_environment.items())
+
+    names = sorted({name for column in cells.values() for name in column})
+    return pd.DataFrame({"hyperparameter": names} | {col: [cell(vals.get(n)) for n in names] for col, vals in cells.items()})
 
 
 def summary_table(aggregate: pd.DataFrame, metric: str) -> pd.DataFrame:
-    """Final-epoch mean [95% CI] per algorithm (rows) and environment (columns)."""
+    """Final-epoch mean ± half-width of the 95% CI per algorithm (rows) and environment (columns)."""
     data = aggregate[aggregate["metric"] == metric]
     final = data[data["epoch"] == data.groupby(["library", "task"])["epoch"].transform("max")].copy()
     final["environment"] = final["library"] + "/" + final["task"]
     final["row"] = final["algo"] + final["variant"].map(lambda v: "" if v == "default" else f" ({v})")
-    final["cell"] = [f"{m:.1f} [{lo:.1f}, {hi:.1f}]" for m, lo, hi in zip(final["mean"], final["ci_low"], final["ci_high"])]
+    final["cell"] = [f"{m:.2f} ± {(hi - lo) / 2:.2f}" for m, lo, hi in zip(final["mean"], final["ci_low"], final["ci_high"])]
     table = final.pivot(index="row", columns="environment", values="cell")
     order = list(dict.fromkeys(final["row"]))
     return table.loc[order].reset_index().rename(columns={"row": "algorithm"})
@@ -231,7 +239,7 @@ def build_report(
 ) -> str:
     protocol = config["protocol"]
     records = [json.loads(Path(path).read_text()) for path in hyperparameters]
-    hyper, hyper_warnings = hyperparameter_table(records)
+    hyper = hyperparameter_table(records)
     body = [
         "<h1>Benchmarking Deep Reinforcement Learning Algorithms: a re-run</h1>",
         _p(f"Built {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC by the drlbench Snakemake pipeline. "
@@ -285,10 +293,10 @@ def build_report(
     body += [
         "</table>",
         "<h3>Hyperparameters: every value the models ran with</h3>",
-        _p("Read off the constructed models (Stable-Baselines3's defaults included), not off the config. "
-           "The thesis lists only the values it changed (Table 3.1); this table lists all."),
+        _p("Read off the constructed models (Stable-Baselines3's defaults included), not off the config; "
+           "values that depend on the environment are shown per environment. The thesis lists only the "
+           "values it changed (Table 3.1); this table lists all."),
     ]
-    body += [f'<p class="note">{html.escape(w)}</p>' for w in hyper_warnings]
     body.append(_table(hyper))
 
     aggregate = pd.concat([pd.read_parquet(path) for path in aggregates], ignore_index=True)
@@ -311,11 +319,12 @@ def build_report(
                        f"{protocol['epoch_steps']} steps." + (f" Thesis: Figure {thesis}." if thesis else ""))
             body.append(_figure(path, caption))
         study_aggregate = aggregate[aggregate["study"] == study]
-        for metric in ("discounted_return", "return"):
-            body += [
-                f"<h4>Final epoch: {html.escape(METRIC_LABELS[metric])}, mean [95% CI] over seeds</h4>",
-                _table(summary_table(study_aggregate, metric)),
-            ]
+        for metric in METRICS:
+            if (study_aggregate["metric"] == metric).any():
+                body += [
+                    f"<h4>Final epoch: {html.escape(METRIC_LABELS[metric])}, mean ± 95% CI half-width over seeds</h4>",
+                    _table(summary_table(study_aggregate, metric)),
+                ]
         body += [
             "<h4>Compute per run (mean over seeds)</h4>",
             _table(cost_table(timing[timing["study"] == study])),
