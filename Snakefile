@@ -1,5 +1,5 @@
 # Benchmarking deep RL algorithms, after "Benchmarking Deep Reinforcement Learning Algorithms":
-# train -> evaluate -> aggregate -> plot -> report. The logic lives in workflow/drlbench.
+# train (with the per-epoch evaluation) -> aggregate -> plot -> report. The logic lives in workflow/drlbench.
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -13,7 +13,6 @@ report: "report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/train.smk"
-include: "workflow/rules/evaluate.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/plot.smk"
 include: "workflow/rules/report.smk"

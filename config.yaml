@@ -12,7 +12,7 @@
 protocol:
   epoch_steps: 2048
   eval_steps: 2000
-  eval_envs: 8            # environments stepped side by side in evaluation; does not change the rows' meaning
+  eval_envs: 4            # environments stepped side by side in evaluation; the counted episodes do not depend on it
   entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy
   entropy_seed: 0         # seed of those samples (the same samples for every state)
   threads: 1              # torch threads per training/evaluation job
@@ -20,7 +20,7 @@ protocol:
 # Which runs to make. A study is environments x algorithms x variants x seeds, for `epochs` epochs.
 studies:
   general:
-    environments: [gym/hopper, pybullet/hopper, dmc/cheetah]
+    environments: [gym/hopper, pybullet/hopper, dmc/walker]
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     variants: [default]
     seeds: 3              # a count n means seeds 0..n-1; a list names them

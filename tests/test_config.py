@@ -69,7 +69,7 @@ def test_bad_enumerations(config):
 
 def test_epoch_not_a_multiple_of_the_rollout(config):
     config["protocol"]["epoch_steps"] = 3000
-    expect_error(config, "protocol.epoch_steps", "trpo", "2048")
+    expect_error(config, "protocol.epoch_steps", "trpo (default)'s rollout of 512 steps")
 
 
 def test_runs_and_specs(default_config):

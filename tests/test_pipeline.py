@@ -64,7 +64,7 @@ def test_report_is_built(workdir):
     timing = pd.read_parquet(workdir / "results/general/timing.parquet")
     assert timing["eval_cpu_s"].notna().all() and timing.loc[timing["epoch"] > 0, "train_cpu_s"].notna().all()
     log = (workdir / "results/logs/train/general/gym/hopper/a2c/default/0.log").read_text()
-    assert "epoch 2/2" in log and "steps/s" in log and "ETA" in log
+    assert "epoch 2/2" in log and "steps/s" in log and "evaluation return" in log and "ETA" in log
 
 
 def test_final_model_loads_with_sb3_alone(workdir):
@@ -75,16 +75,29 @@ def test_final_model_loads_with_sb3_alone(workdir):
     assert (workdir / RUN / "0/final/vecnormalize.pkl").exists()  # DDPG normalizes observations
 
 
+def test_snapshots_reproduce_the_in_training_evaluation(workdir):
+    """The snapshots on disk are the frozen policies that were evaluated: evaluating them again
+    gives the same rows (DDPG: with the snapshot's frozen normalization statistics)."""
+    import json
+
+    from drlbench.evaluation import evaluate_snapshots
+
+    for run in (RUN + "/1", "results/runs/general/dmc/cheetah/sac/default/0"):
+        spec = json.loads((workdir / run / "hyperparameters.json").read_text())["spec"]
+        again = evaluate_snapshots(spec, workdir / run / "snapshots")
+        pd.testing.assert_frame_equal(pd.read_parquet(workdir / run / "evaluation.parquet"), again)
+
+
 def test_rerun_seed_reproduces_rows_and_nothing_else(workdir):
     before = pd.read_parquet(workdir / RUN / "0/evaluation.parquet")
     training_before = pd.read_parquet(workdir / RUN / "0/training_episodes.parquet")
-    others = [p for p in (workdir / "results/runs").rglob("evaluation.parquet") if RUN + "/0/" not in str(p)]
+    others = [p for p in (workdir / "results/runs").rglob("*.parquet") if RUN + "/0/" not in str(p)]
     mtimes = {p: p.stat().st_mtime_ns for p in others}
     subprocess.run(["rm", "-r", str(workdir / RUN / "0")], check=True)
     result = snakemake(workdir, "-n", "--quiet", "rules")
     plan = result.stdout + result.stderr
     counts = dict(line.split()[:2] for line in plan.splitlines() if len(line.split()) == 2 and line.split()[1].isdigit())
-    assert counts.get("train") == "1" and counts.get("evaluate") == "1"
+    assert counts.get("train") == "1" and counts.get("aggregate") == "1"
     snakemake(workdir, "--cores", "2")
     pd.testing.assert_frame_equal(before, pd.read_parquet(workdir / RUN / "0/evaluation.parquet"))
     pd.testing.assert_frame_equal(training_before, pd.read_parquet(workdir / RUN / "0/training_episodes.parquet"))

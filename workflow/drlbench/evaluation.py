@@ -145,33 +145,47 @@ def evaluate_snapshot(
     return episode_rows(episodes, gamma)
 
 
-def evaluate_run(spec: Mapping[str, Any], snapshots, threads: int) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Evaluate every epoch's snapshot of a run. Returns (episodes table, per-epoch timing)."""
-    import torch
+class Evaluator:
+    """The protocol's evaluation for one run: its environments are built once and reused by
+    every epoch (each episode depends on its seed alone). Collects the rows and the times."""
 
-    from drlbench import io
-    from drlbench.policies import load_policies
-    from drlbench.registry import make_env
+    def __init__(self, spec: Mapping[str, Any]):
+        from drlbench.registry import make_env
 
-    torch.set_num_threads(threads)
-    protocol = spec["protocol"]
-    seed = spec["run"]["seed"]
-    gamma = spec["algorithm"]["hyperparameters"].get("gamma", 0.99)
-    envs = [make_env(spec["environment"]) for _ in range(protocol["eval_envs"])]
-    frames, timing = [], []
-    for epoch, policy in load_policies(spec, snapshots):
+        self.spec = spec
+        self.protocol = spec["protocol"]
+        self.gamma = spec["algorithm"]["hyperparameters"].get("gamma", 0.99)
+        self.envs = [make_env(spec["environment"]) for _ in range(self.protocol["eval_envs"])]
+        self.frames: list[pd.DataFrame] = []
+        self.timing: list[dict[str, Any]] = []
+
+    def __call__(self, epoch: int, policy: GreedyPolicy) -> pd.DataFrame:
         wall0, cpu0 = time.perf_counter(), time.process_time()
-        rows = evaluate_snapshot(envs, policy, seed, epoch, protocol["eval_steps"], gamma)
+        rows = evaluate_snapshot(self.envs, policy, self.spec["run"]["seed"], epoch, self.protocol["eval_steps"], self.gamma)
         wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+        timesteps = epoch * self.protocol["epoch_steps"]
         rows.insert(0, "epoch", epoch)
-        rows.insert(1, "timesteps", epoch * protocol["epoch_steps"])
-        frames.append(rows)
-        timing.append({"epoch": epoch, "timesteps": epoch * protocol["epoch_steps"], "eval_wall_s": wall, "eval_cpu_s": cpu, "episodes": len(rows)})
-        log.info(
-            "epoch %d/%d | %d episodes | return %.1f | discounted return %.2f | %.1f s",
-            epoch, spec["epochs"], len(rows), rows["return"].mean(), rows["discounted_return"].mean(), wall,
-        )
-    for env in envs:
-        env.close()
-    episodes = io.with_run_columns(pd.concat(frames, ignore_index=True), spec["run"])
-    return episodes, io.with_run_columns(pd.DataFrame(timing), spec["run"])
+        rows.insert(1, "timesteps", timesteps)
+        self.frames.append(rows)
+        self.timing.append({"epoch": epoch, "timesteps": timesteps, "eval_wall_s": wall, "eval_cpu_s": cpu, "episodes": len(rows)})
+        return rows
+
+    def episodes(self) -> pd.DataFrame:
+        from drlbench import io
+
+        return io.with_run_columns(pd.concat(self.frames, ignore_index=True), self.spec["run"])
+
+    def close(self) -> None:
+        for env in self.envs:
+            env.close()
+
+
+def evaluate_snapshots(spec: Mapping[str, Any], snapshots) -> pd.DataFrame:
+    """Evaluate a run's saved snapshots again (what training evaluated in-process)."""
+    from drlbench.policies import load_policies
+
+    evaluator = Evaluator(spec)
+    for epoch, policy in load_policies(spec, snapshots):
+        evaluator(epoch, policy)
+    evaluator.close()
+    return evaluator.episodes()

@@ -77,9 +77,3 @@ def aggregate(episodes: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
             })
     return pd.DataFrame(rows)
 
-
-def timing_table(training: pd.DataFrame, evaluation: pd.DataFrame) -> pd.DataFrame:
-    """Per (run, epoch): wall-clock and CPU seconds of training (epoch >= 1) and of evaluation
-    (epoch >= 0), side by side."""
-    keys = ["study", "library", "task", "algo", "variant", "seed", "epoch", "timesteps"]
-    return evaluation.merge(training, on=keys, how="outer", validate="one_to_one").sort_values(keys, ignore_index=True)

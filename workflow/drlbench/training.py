@@ -19,6 +19,8 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
 from drlbench import io
+from drlbench.evaluation import Evaluator
+from drlbench.policies import greedy_policy
 from drlbench.registry import algorithm_class, make_env, model_kwargs
 
 log = logging.getLogger(__name__)
@@ -96,29 +98,51 @@ def resolved_hyperparameters(model: BaseAlgorithm) -> dict[str, Any]:
 
 
 class EpochCallback(BaseCallback):
-    """Snapshots the policy at every epoch boundary and times each epoch.
+    """The protocol's epoch boundaries: snapshot the policy, evaluate it frozen and greedy,
+    time both, log progress.
 
     Boundaries are taken at the start of a rollout (after the preceding update) and at the end of
     training, so that a snapshot holds every update of the steps before it. The config check
-    makes epoch_steps a multiple of the rollout length, so boundaries fall exactly.
+    makes epoch_steps a multiple of the rollout length, so boundaries fall exactly. Evaluation
+    uses its own environments, seeds and random generators, so training proceeds exactly as it
+    would without it.
     """
 
-    def __init__(self, spec: Mapping[str, Any], snapshots: Path, progress: logging.Logger):
+    def __init__(self, spec: Mapping[str, Any], snapshots: Path, evaluator: Evaluator, progress: logging.Logger):
         super().__init__()
+        self.spec = spec
         self.epoch_steps = spec["protocol"]["epoch_steps"]
         self.epochs = spec["epochs"]
         self.snapshots = snapshots
+        self.evaluator = evaluator
         self.progress = progress
         self.epoch = 0
         self.epoch_rows: list[dict[str, Any]] = []
         self.episode_rows: list[dict[str, Any]] = []
+        self.started = time.perf_counter()
 
-    def save_snapshot(self) -> None:
+    def snapshot_and_evaluate(self, train_wall: float = float("nan"), train_cpu: float = float("nan")) -> None:
         model_path, norm_path = snapshot_paths(self.snapshots, self.epoch)
         self.model.save(model_path)
-        env = self.model.get_vec_normalize_env()
-        if env is not None:
-            env.save(norm_path)
+        normalizer = self.model.get_vec_normalize_env()
+        if normalizer is not None:
+            normalizer.save(norm_path)
+        rows = self.evaluator(self.epoch, greedy_policy(self.model, normalizer, self.spec["protocol"]))
+        self.epoch_rows.append({"epoch": self.epoch, "timesteps": self.num_timesteps, "train_wall_s": train_wall, "train_cpu_s": train_cpu})
+        returns = [row["return"] for row in self.episode_rows if row["epoch"] == self.epoch]
+        elapsed = time.perf_counter() - self.started
+        eta = elapsed / (self.epoch + 1) * (self.epochs - self.epoch)
+        self.progress.info(
+            "epoch %d/%d | %d steps | %s steps/s | evaluation return %.2f (%d episodes) | training-episode return %s | ETA %s",
+            self.epoch,
+            self.epochs,
+            self.num_timesteps,
+            f"{self.epoch_steps / train_wall:.0f}" if self.epoch else "-",
+            rows["return"].mean(),
+            len(rows),
+            f"{np.mean(returns):.2f}" if returns else "-",
+            time.strftime("%H:%M:%S", time.gmtime(eta)),
+        )
 
     def _on_training_start(self) -> None:
         self._start_clock()
@@ -148,45 +172,38 @@ class EpochCallback(BaseCallback):
         expected = self.epoch * self.epoch_steps
         if self.num_timesteps != expected:
             raise RuntimeError(f"epoch {self.epoch} ended at step {self.num_timesteps}, not {expected}")
-        self.save_snapshot()
-        self.epoch_rows.append({"epoch": self.epoch, "timesteps": self.num_timesteps, "train_wall_s": wall, "train_cpu_s": cpu})
-        returns = [row["return"] for row in self.episode_rows if row["epoch"] == self.epoch]
-        trained_wall = sum(row["train_wall_s"] for row in self.epoch_rows)
-        eta = trained_wall / self.epoch * (self.epochs - self.epoch)
-        self.progress.info(
-            "epoch %d/%d | %d steps | %.0f steps/s | training-episode return %s (exploratory, %d episodes) | ETA %s",
-            self.epoch,
-            self.epochs,
-            self.num_timesteps,
-            self.epoch_steps / wall,
-            f"{np.mean(returns):.1f}" if returns else "n/a",
-            len(returns),
-            time.strftime("%H:%M:%S", time.gmtime(eta)),
-        )
+        self.snapshot_and_evaluate(wall, cpu)
         self._start_clock()
 
 
-def train(spec: Mapping[str, Any], snapshots: Path, final: Path, hyperparameters: Path, epochs_table: Path, episodes_table: Path, threads: int) -> None:
-    """Train one run and write its snapshots, final model and tables."""
+def train(spec: Mapping[str, Any], out: Mapping[str, Path], threads: int) -> None:
+    """Run the protocol for one run: train epoch by epoch, snapshot and evaluate at every
+    boundary (epoch 0 included), and write the outputs named in `out` (snapshots, final,
+    hyperparameters, training, training_episodes, evaluation)."""
     torch.set_num_threads(threads)
     seed = spec["run"]["seed"]
     env = make_training_env(spec, seed)
     model = build_model(spec, env, seed)
     record = {"spec": spec, "threads": threads, "model": resolved_hyperparameters(model)}
+    evaluator = Evaluator(spec)
 
-    with io.atomic_directory(snapshots) as snapshot_dir:
-        callback = EpochCallback(spec, snapshot_dir, log)
+    with io.atomic_directory(out["snapshots"]) as snapshot_dir:
+        callback = EpochCallback(spec, snapshot_dir, evaluator, log)
         callback.init_callback(model)
-        callback.save_snapshot()  # epoch 0: the untrained policy
-        log.info("training %s for %d epochs of %d steps", spec["run"], spec["epochs"], callback.epoch_steps)
+        log.info("run %s: %d epochs of %d steps", spec["run"], spec["epochs"], callback.epoch_steps)
+        callback.snapshot_and_evaluate()  # epoch 0: the untrained policy
         model.learn(total_timesteps=spec["epochs"] * callback.epoch_steps, callback=callback)
-    with io.atomic_directory(final) as final_dir:
+    with io.atomic_directory(out["final"]) as final_dir:
         model.save(final_dir / "model.zip")
         if model.get_vec_normalize_env() is not None:
             model.get_vec_normalize_env().save(final_dir / "vecnormalize.pkl")
-    epochs = pd.DataFrame(callback.epoch_rows)
-    episodes = pd.DataFrame(callback.episode_rows, columns=["epoch", "timesteps", "return", "length"])
-    io.write_table(io.with_run_columns(epochs, spec["run"]), epochs_table)
-    io.write_table(io.with_run_columns(episodes, spec["run"]), episodes_table)
-    io.write_text(json.dumps(record, indent=2, sort_keys=True), hyperparameters)
+    evaluator.close()
     env.close()
+    timing = pd.DataFrame(callback.epoch_rows).merge(
+        pd.DataFrame(evaluator.timing), on=["epoch", "timesteps"], validate="one_to_one"
+    )
+    episodes = pd.DataFrame(callback.episode_rows, columns=["epoch", "timesteps", "return", "length"])
+    io.write_table(evaluator.episodes(), out["evaluation"])
+    io.write_table(io.with_run_columns(timing, spec["run"]), out["training"])
+    io.write_table(io.with_run_columns(episodes, spec["run"]), out["training_episodes"])
+    io.write_text(json.dumps(record, indent=2, sort_keys=True), out["hyperparameters"])

@@ -17,7 +17,6 @@ rule aggregate:
     input:
         episodes=lambda w: study_runs(w.study, "evaluation.parquet"),
         training=lambda w: study_runs(w.study, "training.parquet"),
-        evaluation_time=lambda w: study_runs(w.study, "evaluation_time.parquet"),
     output:
         episodes="results/{study}/episodes.parquet",
         aggregate="results/{study}/aggregate.parquet",

@@ -7,13 +7,5 @@ from drlbench.logs import job_log  # noqa: E402
 from drlbench.training import train  # noqa: E402
 
 with job_log(snakemake.log[0]):  # noqa: F821
-    out = snakemake.output  # noqa: F821
-    train(
-        snakemake.params.spec,  # noqa: F821
-        snapshots=Path(out.snapshots),
-        final=Path(out.final),
-        hyperparameters=Path(out.hyperparameters),
-        epochs_table=Path(out.epochs),
-        episodes_table=Path(out.episodes),
-        threads=snakemake.threads,  # noqa: F821
-    )
+    outputs = {name: Path(path) for name, path in snakemake.output.items()}  # noqa: F821
+    train(snakemake.params.spec, outputs, threads=snakemake.threads)  # noqa: F821
