@@ -10,9 +10,9 @@
 # epoch the frozen greedy policy is evaluated over `eval_steps` environment steps, counting only
 # the episodes that complete within that budget. Thesis: 32768 and 16384.
 protocol:
-  epoch_steps: 2048
+  epoch_steps: 1024
   eval_steps: 2000
-  eval_envs: 4            # environments stepped side by side in evaluation; the counted episodes do not depend on it
+  eval_envs: 2            # environments stepped side by side in evaluation; the counted episodes do not depend on it
   entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy
   entropy_seed: 0         # seed of those samples (the same samples for every state)
   threads: 1              # torch threads per training/evaluation job
@@ -20,11 +20,11 @@ protocol:
 # Which runs to make. A study is environments x algorithms x variants x seeds, for `epochs` epochs.
 studies:
   general:
-    environments: [gym/hopper, pybullet/hopper, dmc/walker]
+    environments: [gym/hopper, pybullet/hopper, dmc/cheetah]
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     variants: [default]
     seeds: 3              # a count n means seeds 0..n-1; a list names them
-    epochs: 4
+    epochs: 6
 
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
@@ -214,7 +214,7 @@ scaling:
   algorithms:
     trpo:
       hyperparameters:
-        n_steps: 512              # 4 updates per epoch instead of 16 per 32768-step epoch
+        n_steps: 512              # 2 updates per 1024-step epoch (thesis: 16 per 32768-step epoch)
     ppo1:
       hyperparameters:
         n_steps: 512              # as trpo; minibatches stay of 32 samples (16 per update)
@@ -223,18 +223,14 @@ scaling:
         n_steps: 64               # x 8 environments = 512
     ddpg:
       hyperparameters:
-        train_freq: 8             # SB3 default: 1; one gradient step per 4 environment steps
-        gradient_steps: 2
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     td3:
       hyperparameters:
-        learning_starts: 512      # a quarter epoch, as 8192 is of 32768
-        train_freq: 256
-        gradient_steps: 64        # one gradient step per 4 environment steps
+        learning_starts: 256      # a quarter epoch, as 8192 is of 32768
+        train_freq: 1024          # one update of 1024 gradient steps per epoch, as in the thesis
+        gradient_steps: 1024
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     sac:
       hyperparameters:
-        learning_starts: 625      # 10000 / 32768 of an epoch
-        train_freq: 8
-        gradient_steps: 2         # one gradient step per 4 environment steps
+        learning_starts: 312      # 10000 / 32768 of an epoch
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}

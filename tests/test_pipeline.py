@@ -1,10 +1,8 @@
 """The whole pipeline through Snakemake, on a tiny config: into a report, a rerun seed reproduces
 its rows exactly and rebuilds nothing else, a bad config stops before any job, lint is clean."""
 
-import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pandas as pd
 import pytest

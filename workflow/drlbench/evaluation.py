@@ -14,7 +14,6 @@ cannot count), and the final selection applies the prefix rule to the finished e
 
 from __future__ import annotations
 
-import logging
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Protocol, Sequence
@@ -24,8 +23,6 @@ import numpy as np
 import pandas as pd
 
 from drlbench.metrics import episodes_within_budget
-
-log = logging.getLogger(__name__)
 
 
 def episode_seed(run_seed: int, epoch: int, episode: int) -> int:

@@ -8,6 +8,7 @@ from typing import Any, Callable, Mapping
 
 import gymnasium as gym
 import numpy as np
+import pandas as pd
 import torch
 
 #: The classes a config may name, by their config spelling.
@@ -123,10 +124,8 @@ def _wrappers(env: gym.Env):
         env = env.env
 
 
-def environment_table(environments: Mapping[str, Mapping[str, Any]]) -> "pd.DataFrame":
+def environment_table(environments: Mapping[str, Mapping[str, Any]]) -> pd.DataFrame:
     """Table 2.1, measured: one row per registered environment, built and read off."""
-    import pandas as pd
-
     rows = []
     for name, entry in environments.items():
         env = make_env(entry)
