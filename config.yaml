@@ -24,7 +24,7 @@ studies:
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     variants: [default]
     seeds: 3              # a count n means seeds 0..n-1; a list names them
-    epochs: 6
+    epochs: 5
 
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
@@ -166,6 +166,8 @@ algorithms:
       tau: 0.001
       gamma: 0.99
       buffer_size: 500000
+      train_freq: 128               # Stable Baselines' DDPG: 50 gradient steps per 100 environment
+      gradient_steps: 64            # steps; the same ratio on a period that divides the epoch
       action_noise: {type: normal, sigma: 0.2}
       policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
   td3:

@@ -77,5 +77,6 @@ def test_runs_and_specs(default_config):
     assert len(runs) == 3 * 7 * 3
     assert runs[0].path == "general/gym/hopper/a2c/default/0"
     spec = run_spec(default_config, runs_of(default_config)[-1])
-    assert spec["algorithm"]["hyperparameters"]["learning_starts"] == 625  # scaled
+    scaled = default_config["scaling"]["algorithms"]["sac"]["hyperparameters"]["learning_starts"]
+    assert spec["algorithm"]["hyperparameters"]["learning_starts"] == scaled != 10000  # scaling wins over the registry
     assert spec["algorithm"]["hyperparameters"]["tau"] == 0.01  # from the registry

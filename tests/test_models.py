@@ -66,6 +66,7 @@ def test_ddpg_two_learning_rates(config, tmp_path):
     model = model_of(config, "ddpg")
     assert isinstance(model.get_env(), VecNormalize)  # DDPG with normalized observations
     assert (model.batch_size, model.tau, model.buffer_size) == (64, 0.001, 500000)
+    assert (model.train_freq.frequency, model.gradient_steps) == (128, 64)  # Stable Baselines' 50 per 100
     assert float(model.action_noise._sigma[0]) == 0.2
     model.learn(200)  # past learning_starts: train() has set the rates from the schedules
     assert model.actor.optimizer.param_groups[0]["lr"] == pytest.approx(1e-4)

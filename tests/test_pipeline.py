@@ -11,7 +11,7 @@ import yaml
 from conftest import ROOT
 
 TINY = {
-    "protocol": {"epoch_steps": 64, "eval_steps": 1000, "eval_envs": 4},
+    "protocol": {"epoch_steps": 128, "eval_steps": 1000, "eval_envs": 4},
     "studies": {
         "general": {
             "environments": ["gym/hopper", "dmc/cheetah"],
@@ -69,7 +69,7 @@ def test_final_model_loads_with_sb3_alone(workdir):
     from stable_baselines3 import SAC
 
     model = SAC.load(workdir / "results/runs/general/dmc/cheetah/sac/default/0/final/model.zip")
-    assert model.num_timesteps == 128
+    assert model.num_timesteps == 2 * 128
     assert (workdir / RUN / "0/final/vecnormalize.pkl").exists()  # DDPG normalizes observations
 
 

@@ -19,7 +19,7 @@ import yaml
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
 
 #: The five per-episode metrics of Section 3.1, as columns of the evaluation table.
-METRICS = ("discounted_return", "return", "value_estimate", "length", "entropy")
+METRICS = ("discounted_return", "return", "length", "value_estimate", "entropy")
 
 
 class ConfigError(ValueError):

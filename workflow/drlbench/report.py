@@ -62,7 +62,9 @@ MAPPING = [
     ("DDPG", "batch 64, tau 0.001, replay buffer 500000, Gaussian action noise sigma 0.2, normalized "
      "observations. Stable-Baselines3's DDPG has one learning rate; drlbench.algorithms.DDPG gives the actor "
      "(1e-4) and the critic (1e-3) an optimizer learning rate each. Its saved models load with "
-     "stable_baselines3.DDPG alone."),
+     "stable_baselines3.DDPG alone. Stable Baselines' DDPG (unlike SB3's, one gradient step per step) trained "
+     "50 gradient steps after every 100 environment steps (nb_train_steps, nb_rollout_steps); this is mapped to "
+     "train_freq 128 with 64 gradient steps, the same ratio on a period that divides the epoch."),
     ("TD3", "batch 128, learning rate 1e-3, tau 0.005, learning_starts 8192, train_freq 1024 with 1024 "
      "gradient steps, Gaussian action noise sigma 0.1, replay buffer 500000."),
     ("SAC", "batch 256, learning rate 3e-4, entropy coefficient 'auto', tau 0.01, learning_starts 10000, one "
