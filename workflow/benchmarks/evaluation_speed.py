@@ -83,7 +83,7 @@ def main() -> None:
     config = load_config(Path(__file__).resolve().parents[2] / "config.yaml")
     config["scaling"]["enabled"] = False
     library, task = args.env.split("/")
-    spec = run_spec(config, Run("bench", library, task, args.algo, "default", 0))
+    spec = run_spec(config, Run("general", library, task, args.algo, "default", 0))
     model = build_model(spec, make_training_env(spec, 0), 0)
     policy = greedy_policy(model, model.get_vec_normalize_env(), spec["protocol"])
     entry = spec["environment"]

@@ -77,7 +77,8 @@ CSS = """
 body{font-family:Georgia,'Times New Roman',serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
 h1,h2,h3{font-family:Helvetica,Arial,sans-serif}
 table{border-collapse:collapse;margin:0.8em 0;font-size:0.85em}
-th,td{border:1px solid #ccc;padding:3px 7px;text-align:left;vertical-align:top}
+th,td{border:1px solid #ccc;padding:3px 7px;text-align:left;vertical-align:top;max-width:24em;overflow-wrap:anywhere}
+.scroll{overflow-x:auto;max-width:100%}
 th{background:#f2f2f2}
 td.num{text-align:right;font-variant-numeric:tabular-nums}
 figure{margin:1.2em 0}
@@ -89,7 +90,7 @@ code{font-size:0.9em}
 
 
 def _table(frame: pd.DataFrame) -> str:
-    return frame.to_html(index=False, escape=True, na_rep="–", border=0)
+    return '<div class="scroll">' + frame.to_html(index=False, escape=True, na_rep="–", border=0) + "</div>"
 
 
 def _p(text: str) -> str:

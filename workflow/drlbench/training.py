@@ -4,6 +4,7 @@ boundary, epoch 0 being the untrained policy."""
 
 from __future__ import annotations
 
+import enum
 import json
 import logging
 import time
@@ -16,6 +17,7 @@ import torch
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
 
 from drlbench import io
@@ -66,7 +68,17 @@ def _plain(value: Any) -> Any:
         return [_plain(v) for v in value]
     if isinstance(value, type):
         return value.__name__
+    if isinstance(value, enum.Enum):
+        return _plain(value.value)
+    if isinstance(value, NormalActionNoise):  # its arrays' length is the action dimension
+        return f"NormalActionNoise(mean={_uniform(value._mu)}, sigma={_uniform(value._sigma)})"
     return repr(value)
+
+
+def _uniform(array: np.ndarray) -> Any:
+    """One number for an array holding one value throughout, else the list."""
+    values = np.unique(array)
+    return values[0].item() if len(values) == 1 else array.tolist()
 
 
 def resolved_hyperparameters(model: BaseAlgorithm) -> dict[str, Any]:
