@@ -5,7 +5,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 
 from drlbench.config import Run, check_config, run_spec, runs_of  # noqa: E402
-from drlbench.planning import figures_of, tasks_of  # noqa: E402
+from drlbench.planning import figures_of  # noqa: E402
 
 # Fails before any job starts, naming every bad key and its allowed values.
 check_config(config)
