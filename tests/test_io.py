@@ -34,3 +34,19 @@ def test_corrupt_table_is_named(tmp_path):
     with pytest.raises(RuntimeError, match="bad.parquet"):
         io.read_tables([good, bad])
     assert io.read_tables([good, good])["x"].tolist() == [1, 1]
+
+
+def test_outputs_get_the_usual_permissions(tmp_path):
+    """Temporary names are private; what is renamed into place follows the umask like any file."""
+    import os
+    import stat
+
+    mask = os.umask(0o022)
+    try:
+        io.write_text("x", tmp_path / "a.txt")
+        with io.atomic_directory(tmp_path / "d"):
+            pass
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o644
+    assert stat.S_IMODE((tmp_path / "d").stat().st_mode) == 0o755
