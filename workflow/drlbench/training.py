@@ -5,6 +5,7 @@ boundary, epoch 0 being the untrained policy."""
 from __future__ import annotations
 
 import enum
+import inspect
 import json
 import logging
 import time
@@ -84,8 +85,6 @@ def _uniform(array: np.ndarray) -> Any:
 def resolved_hyperparameters(model: BaseAlgorithm) -> dict[str, Any]:
     """Every constructor argument the model runs with, defaults included, plus every policy
     constructor argument and the optimizers' actual learning rates at the start."""
-    import inspect
-
     skip = {"self", "policy", "env", "verbose", "tensorboard_log", "device", "_init_setup_model", "seed", "args", "kwargs"}
     values: dict[str, Any] = {}
     for cls in type(model).__mro__:
