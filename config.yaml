@@ -11,7 +11,7 @@
 # the episodes that complete within that budget. Thesis: 32768 and 16384.
 protocol:
   epoch_steps: 1024
-  eval_steps: 2000
+  eval_steps: 1000
   eval_envs: 2            # environments stepped side by side in evaluation; the counted episodes do not depend on it
   entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy
   entropy_seed: 0         # seed of those samples (the same samples for every state)
@@ -95,7 +95,7 @@ environments:
 # `class`: a class of stable_baselines3, sb3_contrib or drlbench.algorithms.
 # `n_envs`: training environments; `normalize`: VecNormalize on observations (never rewards).
 # `hyperparameters`: keyword arguments of the class. Non-numbers are spelled as data:
-#   learning_rate: {schedule: linear, initial: x}   (x * progress_remaining, Stable Baselines' 'linear')
+#   learning_rate or clip_range: {schedule: linear, initial: x}   (x * progress_remaining, Stable Baselines' 'linear')
 #   action_noise: {type: normal, sigma: s}           (Gaussian, mean 0, per action dimension)
 #   policy_kwargs.activation_fn: relu | tanh | elu | leaky_relu
 # Everything not given here runs at the class's default; the report prints every value a model ran with.
@@ -121,6 +121,9 @@ algorithms:
       learning_rate: 0.00025        # the critic's; the actor's step is set by target_kl
       n_critic_updates: 5
       gae_lambda: 0.98
+      cg_damping: 0.01              # Stable Baselines' TRPO defaults (sb3-contrib: 0.1, 15, 0.8)
+      cg_max_steps: 10
+      line_search_shrinking_factor: 0.5
       gamma: 0.99
       policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
   ppo1:
@@ -131,8 +134,8 @@ algorithms:
       n_steps: 2048
       batch_size: 32                # 2048 / 64 minibatches
       n_epochs: 10
-      learning_rate: 0.0003
-      clip_range: 0.2
+      learning_rate: {schedule: linear, initial: 0.0003}  # PPO1 anneals step size and clip range
+      clip_range: {schedule: linear, initial: 0.2}        # linearly to 0 (its schedule='linear')
       clip_range_vf: null           # PPO1: no value-function clipping
       gae_lambda: 0.95
       gamma: 0.99

@@ -49,6 +49,7 @@ def test_a2c(config):
 def test_trpo(config):
     model = model_of(config, "trpo")
     assert (model.target_kl, model.n_critic_updates, model.gae_lambda) == (0.01, 5, 0.98)
+    assert (model.cg_damping, model.cg_max_steps, model.line_search_shrinking_factor) == (0.01, 10, 0.5)
     assert model.policy.optimizer.param_groups[0]["lr"] == pytest.approx(0.00025)
 
 
@@ -57,9 +58,11 @@ def test_ppo1_and_ppo2(config):
     for model in (ppo1, ppo2):
         assert (model.batch_size, model.n_epochs, model.gae_lambda, model.vf_coef, model.ent_coef) == (32, 10, 0.95, 0.5, 0.0)
         assert model.clip_range(1.0) == 0.2
-        assert model.learning_rate == 0.0003
+        assert model.lr_schedule(1.0) == pytest.approx(0.0003)
     assert ppo1.n_envs == 1 and ppo1.clip_range_vf is None
+    assert ppo1.clip_range(0.5) == pytest.approx(0.1) and ppo1.lr_schedule(0.5) == pytest.approx(0.00015)  # linear
     assert ppo2.n_envs == 8 and ppo2.clip_range_vf(1.0) == 0.2
+    assert ppo2.clip_range(0.5) == 0.2 and ppo2.lr_schedule(0.5) == pytest.approx(0.0003)  # constant
 
 
 def test_ddpg_two_learning_rates(config, tmp_path):

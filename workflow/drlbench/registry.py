@@ -29,6 +29,9 @@ ACTIVATIONS = {
     "leaky_relu": torch.nn.LeakyReLU,
 }
 
+#: Hyperparameters that may be given as a schedule.
+SCHEDULED = ("learning_rate", "critic_learning_rate", "clip_range")
+
 WRAPPERS: dict[str, Callable[..., gym.Wrapper]] = {
     "flatten_observation": gym.wrappers.FlattenObservation,
     "clip_action": gym.wrappers.ClipAction,
@@ -58,10 +61,10 @@ def model_kwargs(hyperparameters: Mapping[str, Any], action_dim: int) -> dict[st
     from stable_baselines3.common.utils import LinearSchedule
 
     kwargs = dict(hyperparameters)
-    for key in ("learning_rate", "critic_learning_rate"):
-        rate = kwargs.get(key)
-        if isinstance(rate, Mapping):  # schedule: linear, Stable Baselines' 'linear': initial * progress_remaining
-            kwargs[key] = LinearSchedule(start=rate["initial"], end=0.0, end_fraction=1.0)
+    for key in SCHEDULED:
+        value = kwargs.get(key)
+        if isinstance(value, Mapping):  # schedule: linear, Stable Baselines' 'linear': initial * progress_remaining
+            kwargs[key] = LinearSchedule(start=value["initial"], end=0.0, end_fraction=1.0)
     noise = kwargs.get("action_noise")
     if isinstance(noise, Mapping):
         kwargs["action_noise"] = NormalActionNoise(

@@ -53,12 +53,16 @@ MAPPING = [
      "schedule, i.e. 0.001 times the remaining fraction of training; vf_coef 0.5, ent_coef 0. One optimizer "
      "updates actor and critic, so their learning rate is the same, as in Table 3.1."),
     ("TRPO", "sb3-contrib's TRPO: n_steps 2048, target_kl 0.01 (the 'max KL' of Table 3.1), critic learning "
-     "rate 0.00025 with 5 critic updates per rollout (vf_iters), GAE lambda 0.98."),
+     "rate 0.00025 with 5 critic updates per rollout (vf_iters), GAE lambda 0.98. Where sb3-contrib's defaults "
+     "differ from Stable Baselines' TRPO, the latter's are set: conjugate-gradient damping 0.01 and 10 "
+     "iterations, line-search step shrinking by 0.5."),
     ("PPO1 / PPO2", "Stable-Baselines3 has one PPO; ppo1 and ppo2 are two configurations of it mirroring how "
      "Stable Baselines' PPO1 and PPO2 differ. Both: 2048 steps per update, 64 minibatches (batch_size 32), 10 "
      "epochs, learning rate 3e-4, clip range 0.2, GAE lambda 0.95, vf_coef 0.5, ent_coef 0. ppo1 collects on "
-     "one environment and does not clip the value function; ppo2 collects on n_envs vectorized environments "
-     "(n_steps x n_envs = 2048) and clips the value function at the clip range (clip_range_vf 0.2)."),
+     "one environment, does not clip the value function, and anneals its learning rate and clip range "
+     "linearly to zero over training (Stable Baselines' PPO1 default schedule='linear'); ppo2 collects on "
+     "n_envs vectorized environments (n_steps x n_envs = 2048), clips the value function at the clip range "
+     "(clip_range_vf 0.2; PPO2's cliprange_vf=None meant the same) and keeps both constant, as PPO2 did."),
     ("DDPG", "batch 64, tau 0.001, replay buffer 500000, Gaussian action noise sigma 0.2, normalized "
      "observations. Stable-Baselines3's DDPG has one learning rate; drlbench.algorithms.DDPG gives the actor "
      "(1e-4) and the critic (1e-3) an optimizer learning rate each. Its saved models load with "

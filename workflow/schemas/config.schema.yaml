@@ -24,6 +24,16 @@ $defs:
       n_envs: {$ref: "#/$defs/positive_int"}
       normalize: {type: boolean}
       hyperparameters: {$ref: "#/$defs/hyperparameters"}
+  schedule:
+    description: "a positive number, or {schedule: linear, initial: x} for x * progress_remaining"
+    oneOf:
+      - {type: number, exclusiveMinimum: 0}
+      - type: object
+        additionalProperties: false
+        required: [schedule, initial]
+        properties:
+          schedule: {enum: [linear]}
+          initial: {type: number, exclusiveMinimum: 0}
   hyperparameters:
     type: object
     propertyNames: {type: string, pattern: "^[a-z][a-z0-9_]*$"}
@@ -34,15 +44,9 @@ $defs:
         - {required: [seed]}
         - {required: [device]}
     properties:
-      learning_rate:
-        oneOf:
-          - {type: number, exclusiveMinimum: 0}
-          - type: object
-            additionalProperties: false
-            required: [schedule, initial]
-            properties:
-              schedule: {enum: [linear]}
-              initial: {type: number, exclusiveMinimum: 0}
+      learning_rate: {$ref: "#/$defs/schedule"}
+      critic_learning_rate: {$ref: "#/$defs/schedule"}
+      clip_range: {$ref: "#/$defs/schedule"}
       action_noise:
         type: object
         additionalProperties: false
