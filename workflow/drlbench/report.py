@@ -223,7 +223,9 @@ def summary_table(aggregate: pd.DataFrame, metric: str) -> pd.DataFrame:
     final["cell"] = [f"{m:.2f} ± {(hi - lo) / 2:.2f}" for m, lo, hi in zip(final["mean"], final["ci_low"], final["ci_high"])]
     table = final.pivot(index="row", columns="environment", values="cell")
     order = list(dict.fromkeys(final["row"]))
-    return table.loc[order].reset_index().rename(columns={"row": "algorithm"})
+    table = table.loc[order].reset_index().rename(columns={"row": "algorithm"})
+    table.columns.name = None  # else to_html prints the pivot's column name as an empty column
+    return table
 
 
 def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
