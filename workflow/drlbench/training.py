@@ -44,7 +44,7 @@ def make_training_env(spec: Mapping[str, Any], seed: int) -> VecEnv:
     )
     if algorithm["normalize"]:
         # Observations only: rewards stay raw (no reward scaling, Section 3.2.1).
-        env = VecNormalize(env, norm_obs=True, norm_reward=False, gamma=algorithm["hyperparameters"].get("gamma", 0.99))
+        env = VecNormalize(env, norm_obs=True, norm_reward=False)
     return env
 
 
