@@ -1,5 +1,6 @@
 # Benchmarking deep RL algorithms, after "Benchmarking Deep Reinforcement Learning Algorithms":
-# train (with the per-epoch evaluation) -> aggregate -> plot -> report. The logic lives in workflow/drlbench.
+# train (with the evaluation at every epoch boundary) -> aggregate per study -> plot -> report.
+# The logic lives in workflow/drlbench.
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -12,7 +13,13 @@ report: "report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/train.smk"
+
+
+if not PARTIAL:
+
+    include: "workflow/rules/train.smk"
+
+
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/plot.smk"
 include: "workflow/rules/report.smk"
@@ -20,7 +27,7 @@ include: "workflow/rules/report.smk"
 
 rule all:
     input:
-        "results/report/report.html",
-        # Every run's tables too, so that a deleted seed is rebuilt (and what depends on it).
-        [study_runs(study, "evaluation.parquet") for study in config["studies"]],
+        f"{OUT}/report/report.html",
+        # Every output of every run too, so that a deleted one is rebuilt (and what depends on it).
+        [] if PARTIAL else every_run_output(),
     default_target: True

@@ -6,25 +6,73 @@
 #
 # Every detail that changes results lives here (the registry below), not in code defaults.
 
-# Section 3.1: an epoch is `epoch_steps` training steps; before training (epoch 0) and after every
-# epoch the frozen greedy policy is evaluated over `eval_steps` environment steps, counting only
-# the episodes that complete within that budget. Thesis: 32768 and 16384.
+# Section 3.1: an epoch is `epoch_steps` training steps (a study may set its own); before training
+# and after every epoch the frozen greedy policy is evaluated over `eval_steps` environment steps,
+# counting only the episodes that complete within that budget. Thesis: 32768 and 16384.
 protocol:
   epoch_steps: 1024
   eval_steps: 1000
   eval_envs: 2            # environments stepped side by side in evaluation; the counted episodes do not depend on it
   entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy
   entropy_seed: 0         # seed of those samples (the same samples for every state)
-  threads: 1              # torch threads per training/evaluation job
+  threads: 1              # torch threads per training job; more than one changes the rows of big networks
+  snapshots: all          # evaluation points that keep a policy snapshot: all, final, or {every: k}
 
-# Which runs to make. A study is environments x algorithms x variants x seeds, for `epochs` epochs.
+# Which runs to make, as three studies (Chapter 4) in miniature. A study is environments x
+# algorithms x variants x seeds for `epochs` epochs; `variants_for` names other variants per
+# environment and algorithm. A run that several studies need is trained once (drlbench.runs).
 studies:
   general:
+    title: General benchmark (Section 4.1)
     environments: [gym/hopper, pybullet/hopper, dmc/cheetah]
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     variants: [default]
-    seeds: 3              # a count n means seeds 0..n-1; a list names them
+    # Input normalization per task as the captions of Figures 4.1-4.19 name it; not listed: unnormalized.
+    variants_for:
+      gym/hopper: &on_policy_normalized {a2c: [normalized], trpo: [normalized], ppo1: [normalized], ppo2: [normalized]}
+      gym/walker: *on_policy_normalized
+      gym/cheetah: *on_policy_normalized
+      gym/ant: {a2c: [normalized]}
+      pybullet/hopper: {a2c: [normalized], ppo2: [normalized]}
+      pybullet/walker: {trpo: [normalized], ppo1: [normalized], ppo2: [normalized]}
+      pybullet/cheetah: {a2c: [normalized], trpo: [normalized], ppo1: [normalized]}
+      dmc/hopper: *on_policy_normalized
+      dmc/walker: *on_policy_normalized
+      dmc/cheetah: *on_policy_normalized
+      dmc/ant: *on_policy_normalized
+    seeds: 2              # a count n means seeds 0..n-1; a list names them
     epochs: 5
+    figures: {one_per_metric: true}   # Figures 4.1-4.19: one per task and metric
+  normalization:
+    title: Input normalization (Section 4.2)
+    note: >-
+      The thesis trains this study for "350 epochs (5734400 training steps)". Elsewhere an epoch is
+      32768 steps ("100 epochs, which corresponds to 3276800 total training steps"), but
+      5734400 = 350 x 16384 (= 175 x 32768). Both stated numbers are kept: 350 evaluations over
+      5734400 steps, i.e. epochs of 16384 steps in this study. Evaluation points are keyed by
+      training steps, so this study's runs at 16384-step epochs and the general study's at
+      32768-step epochs share their evaluations.
+    environments: [gym/hopper, dmc/cheetah]
+    algorithms: [a2c, trpo, ppo1, ppo2]
+    variants: [normalized, unnormalized]
+    epoch_steps: 512      # half the general study's epoch, as 16384 is of 32768
+    epochs: 18            # 9216 steps, 1.8 times the general study's (thesis: 1.75)
+    seeds: 2
+    figures:              # Figures 4.20-4.31: per task, A2C; TRPO; PPO1 and PPO2
+      groups: {a2c: [a2c], trpo: [trpo], ppo: [ppo1, ppo2]}
+      metrics: [discounted_return, return]
+      one_per_metric: false
+  network:
+    title: Network size (Section 4.3)
+    environments: [gym/hopper]
+    algorithms: [ddpg, td3, sac]
+    variants: [small, big]
+    seeds: 2
+    epochs: 5
+    figures:              # Figures 4.32-4.34: per task, the three with small and big networks
+      groups: {off_policy: [ddpg, td3, sac]}
+      metrics: [discounted_return, return]
+      one_per_metric: false
 
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
@@ -64,7 +112,7 @@ environments:
     thesis: {id: Walker2DBulletEnv-v0, obs_dim: 22, act_dim: 6}
   pybullet/cheetah:
     id: HalfCheetahBulletEnv-v0
-    fixed_horizon: false
+    fixed_horizon: true   # HalfCheetahBulletEnv._isDone returns False: every episode runs to the limit
     thesis: {id: HalfCheetahBulletEnv-v0, obs_dim: 26, act_dim: 6}
   pybullet/ant:
     id: AntBulletEnv-v0
@@ -204,16 +252,17 @@ algorithms:
       gradient_steps: 1
       policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
 
-# Named overrides of an algorithm's entry (deep-merged), used by studies.
+# Named overrides of an algorithm's entry (deep-merged), used by studies. A variant that leaves
+# an algorithm as it is (unnormalized a2c, big sac) names the same run as its default.
 variants:
   default: {}
-  normalized: {normalize: true}
+  normalized: {normalize: true}     # VecNormalize on observations, clip 10 (Section 4.2)
   unnormalized: {normalize: false}
-  small: {hyperparameters: {policy_kwargs: {net_arch: {pi: [32, 32], qf: [32, 32]}}}}
-  big: {hyperparameters: {policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}}}}
+  small: {hyperparameters: {policy_kwargs: {net_arch: {pi: [32, 32], qf: [32, 32]}}}}     # SmallNet (Section 4.3)
+  big: {hyperparameters: {policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}}}}   # BigNet, the general study's
 
-# What the embedded default scales down, per algorithm (deep-merged before the variant).
-# config/thesis.yaml turns it off. The report prints every scaled value next to the thesis's.
+# What the embedded default scales down, per algorithm (deep-merged before the variant) and per
+# variant (after it). config/thesis.yaml turns it off. The report prints every scaled value next to the thesis's.
 scaling:
   enabled: true
   algorithms:
@@ -238,4 +287,8 @@ scaling:
     sac:
       hyperparameters:
         learning_starts: 312      # 10000 / 32768 of an epoch
+        policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
+  variants:
+    big:                          # the miniature's general study runs (64, 64): BigNet stays its run
+      hyperparameters:
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}

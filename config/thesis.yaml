@@ -1,18 +1,29 @@
 # The thesis's scale: `snakemake --configfile config/thesis.yaml` (on a cluster). Merged over
-# config.yaml: the registry there already holds Table 3.1; this restores the protocol's numbers
-# (Section 3.1: epochs of 32768 steps, 16384 evaluation steps, 100 epochs, 25 seeds) and turns
-# the miniature's scaling off. 7 algorithms x 12 environments x 25 seeds = 2100 training runs.
+# config.yaml, whose registry already holds Table 3.1 and whose general study already holds the
+# captions' normalization choices. This restores the protocol's numbers (Section 3.1: epochs of
+# 32768 steps, 16384 evaluation steps, 25 seeds), runs the three studies of Chapter 4 at full
+# size, and turns the miniature's scaling off. `snakemake --cores 1 plan --configfile
+# config/thesis.yaml` prints the runs, steps, core-hours and disk this takes.
 protocol:
   epoch_steps: 32768
   eval_steps: 16384
   eval_envs: 16
+  snapshots: {every: 10}   # every 10th evaluation point and the last; all of them would take ~1 TB
 studies:
-  general:
-    environments: [gym/hopper, gym/walker, gym/cheetah, gym/ant,
-                   pybullet/hopper, pybullet/walker, pybullet/cheetah, pybullet/ant,
-                   dmc/hopper, dmc/walker, dmc/cheetah, dmc/ant]
-    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
-    variants: [default]
+  general:                 # Section 4.1, Figures 4.1-4.19
+    environments: &all_twelve
+      [gym/hopper, gym/walker, gym/cheetah, gym/ant,
+       pybullet/hopper, pybullet/walker, pybullet/cheetah, pybullet/ant,
+       dmc/hopper, dmc/walker, dmc/cheetah, dmc/ant]
+    seeds: 25
+    epochs: 100
+  normalization:           # Section 4.2, Figures 4.20-4.31 (see its note in config.yaml)
+    environments: *all_twelve
+    seeds: 25
+    epoch_steps: 16384
+    epochs: 350
+  network:                 # Section 4.3, Figures 4.32-4.34
+    environments: [gym/hopper, gym/cheetah, gym/ant]
     seeds: 25
     epochs: 100
 scaling:

@@ -1,48 +1,32 @@
-"""The configuration: validation, and its expansion into runs.
+"""The configuration: loading, validation, and resolving an algorithm entry.
 
-A run is one training job: (study, library, task, algo, variant, seed). Its resolved
-configuration is the algorithm's registry entry, deep-merged with the scaling overrides (when
-enabled) and then the variant's overrides. Nothing in the config is ever evaluated as Python:
-classes, schedules, noise and activations are looked up in fixed tables (drlbench.registry).
+An algorithm's resolved entry is its registry entry deep-merged with the scaling overrides (when
+enabled), then the variant's overrides, then the scaling overrides of that variant. Nothing in
+the config is ever evaluated as Python: classes, schedules, noise and activations are looked up
+in fixed tables (drlbench.registry).
 """
 
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
 import jsonschema
 import yaml
 
+from drlbench.registry import ALGORITHM_CLASSES, hyperparameter, is_on_policy
+
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
 
 #: The five per-episode metrics of Section 3.1, as columns of the evaluation table.
 METRICS = ("discounted_return", "return", "length", "value_estimate", "entropy")
+#: The columns that name a label (a study's view of a run), first in every study table.
+LABELS = ("study", "library", "task", "algo", "variant", "seed")
 
 
 class ConfigError(ValueError):
     """A configuration problem, with the offending key in the message."""
-
-
-@dataclass(frozen=True)
-class Run:
-    study: str
-    library: str
-    task: str
-    algo: str
-    variant: str
-    seed: int
-
-    @property
-    def environment(self) -> str:
-        return f"{self.library}/{self.task}"
-
-    @property
-    def path(self) -> str:
-        """Directory of the run under results/runs/, one level per wildcard."""
-        return f"{self.study}/{self.library}/{self.task}/{self.algo}/{self.variant}/{self.seed}"
 
 
 def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
@@ -95,103 +79,98 @@ def seeds_of(study: Mapping[str, Any]) -> list[int]:
     return list(range(seeds)) if isinstance(seeds, int) else list(seeds)
 
 
+def epoch_steps_of(config: Mapping[str, Any], study: Mapping[str, Any]) -> int:
+    """A study's epoch length: its own `epoch_steps`, else the protocol's."""
+    return study.get("epoch_steps", config["protocol"]["epoch_steps"])
+
+
+def variants_of(study: Mapping[str, Any], environment: str, algo: str) -> list[str]:
+    """The variants a study runs for one environment and algorithm: `variants_for` where it
+    names them, else the study's `variants`."""
+    return study.get("variants_for", {}).get(environment, {}).get(algo, study["variants"])
+
+
 def resolve_algorithm(config: Mapping[str, Any], algo: str, variant: str) -> dict[str, Any]:
     """The algorithm's registry entry with scaling (if enabled) and the variant merged in."""
     entry = config["algorithms"][algo]
     scaling = config["scaling"]
     if scaling["enabled"]:
         entry = deep_merge(entry, scaling.get("algorithms", {}).get(algo, {}))
-    return deep_merge(entry, config["variants"][variant])
+    entry = deep_merge(entry, config["variants"][variant])
+    if scaling["enabled"]:
+        entry = deep_merge(entry, scaling.get("variants", {}).get(variant, {}))
+    return entry
 
 
-def rollout_steps(algorithm: Mapping[str, Any]) -> int | None:
+def rollout_steps(algorithm: Mapping[str, Any]) -> int:
     """Environment steps between two updates, which an epoch must be a multiple of."""
-    hyper = algorithm["hyperparameters"]
-    from drlbench.registry import is_on_policy  # imports stable_baselines3 lazily
-
-    if is_on_policy(algorithm["class"]):
-        return hyper.get("n_steps", 2048) * algorithm["n_envs"]
-    return hyper.get("train_freq", 1) * algorithm["n_envs"]
+    name = "n_steps" if is_on_policy(algorithm["class"]) else "train_freq"
+    return hyperparameter(algorithm, name) * algorithm["n_envs"]
 
 
-def _semantic_errors(config: Mapping[str, Any]) -> list[str]:
-    from drlbench.registry import ALGORITHM_CLASSES
-
+def _names_errors(config: Mapping[str, Any]) -> list[str]:
     errors = []
-    protocol = config["protocol"]
     for name, algorithm in config["algorithms"].items():
         if algorithm["class"] not in ALGORITHM_CLASSES:
             errors.append(_unknown(f"algorithms.{name}.class", algorithm["class"], ALGORITHM_CLASSES))
-    for algo in config["scaling"].get("algorithms", {}):
-        if algo not in config["algorithms"]:
-            errors.append(_unknown(f"scaling.algorithms.{algo}", algo, config["algorithms"]))
+    for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
+        for name in config["scaling"].get(field, {}):
+            if name not in registry:
+                errors.append(_unknown(f"scaling.{field}.{name}", name, registry))
     libraries = {name.split("/")[0] for name in config["environments"]}
     for study_name, study in config["studies"].items():
+        prefix = f"studies.{study_name}"
         for index, env in enumerate(study["environments"]):
-            key = f"studies.{study_name}.environments[{index}]"
             if env not in config["environments"]:
-                library = env.split("/")[0]
-                if library not in libraries:
-                    errors.append(_unknown(key, env, [f"{lib}/..." for lib in libraries]) + " (unknown library)")
+                if env.split("/")[0] not in libraries:
+                    errors.append(_unknown(f"{prefix}.environments[{index}]", env, [f"{lib}/..." for lib in libraries]) + " (unknown library)")
                 else:
-                    errors.append(_unknown(key, env, config["environments"]))
+                    errors.append(_unknown(f"{prefix}.environments[{index}]", env, config["environments"]))
         for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
             for index, name in enumerate(study[field]):
                 if name not in registry:
-                    errors.append(_unknown(f"studies.{study_name}.{field}[{index}]", name, registry))
-    if errors:
-        return errors
+                    errors.append(_unknown(f"{prefix}.{field}[{index}]", name, registry))
+        for env, by_algo in study.get("variants_for", {}).items():
+            if env not in config["environments"]:  # registered but not studied: unused
+                errors.append(_unknown(f"{prefix}.variants_for.{env}", env, config["environments"]))
+            for algo, variants in by_algo.items():
+                if algo not in config["algorithms"]:  # registered but not studied: unused
+                    errors.append(_unknown(f"{prefix}.variants_for.{env}.{algo}", algo, config["algorithms"]))
+                for index, variant in enumerate(variants):
+                    if variant not in config["variants"]:
+                        errors.append(_unknown(f"{prefix}.variants_for.{env}.{algo}[{index}]", variant, config["variants"]))
+        for group, algos in study.get("figures", {}).get("groups", {}).items():
+            for index, algo in enumerate(algos):
+                if algo not in config["algorithms"]:  # registered but not studied: left out of the figure
+                    errors.append(_unknown(f"{prefix}.figures.groups.{group}[{index}]", algo, config["algorithms"]))
+    return errors
+
+
+def _divisibility_errors(config: Mapping[str, Any]) -> list[str]:
+    errors = []
     for study_name, study in config["studies"].items():
-        for algo in study["algorithms"]:
-            for variant in study["variants"]:
-                algorithm = resolve_algorithm(config, algo, variant)
-                steps = rollout_steps(algorithm)
-                if protocol["epoch_steps"] % steps:
-                    errors.append(
-                        f"config key 'protocol.epoch_steps': {protocol['epoch_steps']} is not a multiple of "
-                        f"{algo} ({variant})'s rollout of {steps} steps (n_steps or train_freq times n_envs), "
-                        "so epochs would not end on an update boundary"
-                    )
+        epoch_steps = epoch_steps_of(config, study)
+        key = f"studies.{study_name}.epoch_steps" if "epoch_steps" in study else "protocol.epoch_steps"
+        checked = set()
+        for env in study["environments"]:
+            for algo in study["algorithms"]:
+                for variant in variants_of(study, env, algo):
+                    if (algo, variant) in checked:
+                        continue
+                    checked.add((algo, variant))
+                    steps = rollout_steps(resolve_algorithm(config, algo, variant))
+                    if epoch_steps % steps:
+                        errors.append(
+                            f"config key '{key}': {epoch_steps} (study {study_name}) is not a multiple of "
+                            f"{algo} ({variant})'s rollout of {steps} steps (n_steps or train_freq times n_envs), "
+                            "so epochs would not end on an update boundary"
+                        )
     return errors
 
 
 def check_config(config: Mapping[str, Any]) -> None:
-    """Raise ConfigError naming every bad key (schema first, then cross-references)."""
-    errors = _schema_errors(config)
-    if not errors:
-        errors = _semantic_errors(config)
+    """Raise ConfigError naming every bad key (schema first, then cross-references, then step
+    counts)."""
+    errors = _schema_errors(config) or _names_errors(config) or _divisibility_errors(config)
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
-
-
-def runs_of(config: Mapping[str, Any], study_name: str | None = None) -> list[Run]:
-    """Every run of one study (or of all studies), in config order."""
-    runs = []
-    for name, study in config["studies"].items():
-        if study_name is not None and name != study_name:
-            continue
-        for env in study["environments"]:
-            library, task = env.split("/")
-            for algo in study["algorithms"]:
-                for variant in study["variants"]:
-                    for seed in seeds_of(study):
-                        runs.append(Run(name, library, task, algo, variant, seed))
-    return runs
-
-
-def run_spec(config: Mapping[str, Any], run: Run) -> dict[str, Any]:
-    """Everything a run needs, as plain data: written next to its outputs."""
-    return {
-        "run": {
-            "study": run.study,
-            "library": run.library,
-            "task": run.task,
-            "algo": run.algo,
-            "variant": run.variant,
-            "seed": run.seed,
-        },
-        "epochs": config["studies"][run.study]["epochs"],
-        "protocol": dict(config["protocol"]),
-        "environment": dict(config["environments"][run.environment]),
-        "algorithm": resolve_algorithm(config, run.algo, run.variant),
-    }

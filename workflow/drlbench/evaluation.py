@@ -1,7 +1,7 @@
 """The evaluation protocol of Section 3.1, batched.
 
-A frozen policy acts greedily. Episodes are indexed 0, 1, 2, ... and episode i starts from
-`reset(seed=episode_seed(run_seed, epoch, i))`. The sequential protocol runs them in index order
+A frozen policy acts greedily. Episodes are indexed 0, 1, 2, ... and episode i of the evaluation
+after t training steps starts from `reset(seed=episode_seed(run_seed, t, i))`. The sequential protocol runs them in index order
 until their lengths sum past the step budget; the episodes that complete within the budget
 count, the one cut off does not (`metrics.episodes_within_budget`).
 
@@ -22,15 +22,18 @@ import gymnasium as gym
 import numpy as np
 import pandas as pd
 
-from drlbench.metrics import episodes_within_budget
+from drlbench.envs import make_env
+from drlbench.metrics import discounted_return, episodes_within_budget
+from drlbench.registry import hyperparameter
 
 
-def episode_seed(run_seed: int, epoch: int, episode: int) -> int:
-    """The reset seed of evaluation episode `episode` at `epoch` for run seed `run_seed`:
-    `numpy.random.SeedSequence(run_seed, spawn_key=(epoch, episode)).generate_state(1)[0]`,
-    a 32-bit integer. It does not depend on the algorithm, so every algorithm at a given seed and
-    epoch is evaluated from the same initial states."""
-    return int(np.random.SeedSequence(run_seed, spawn_key=(epoch, episode)).generate_state(1)[0])
+def episode_seed(run_seed: int, timesteps: int, episode: int) -> int:
+    """The reset seed of evaluation episode `episode` after `timesteps` training steps, for run
+    seed `run_seed`: `numpy.random.SeedSequence(run_seed, spawn_key=(timesteps, episode))
+    .generate_state(1)[0]`, a 32-bit integer. It depends on neither the algorithm nor the
+    study's epoch length, so every algorithm at a given seed and step count is evaluated from the
+    same initial states, and a study with longer epochs reads the same evaluation."""
+    return int(np.random.SeedSequence(run_seed, spawn_key=(timesteps, episode)).generate_state(1)[0])
 
 
 class GreedyPolicy(Protocol):
@@ -113,10 +116,12 @@ def run_episodes(
     return episodes[: episodes_within_budget(lengths, budget)]
 
 
+#: The columns of an evaluation table after `run` and `timesteps`: one row per counted episode.
+EPISODE_COLUMNS = ["episode", "episode_seed", "return", "discounted_return", "length", "value_estimate", "entropy"]
+
+
 def episode_rows(episodes: Sequence[Episode], gamma: float) -> pd.DataFrame:
     """One row per episode with the five metrics of Section 3.1."""
-    from drlbench.metrics import discounted_return
-
     return pd.DataFrame(
         {
             "episode": [e.index for e in episodes],
@@ -131,58 +136,39 @@ def episode_rows(episodes: Sequence[Episode], gamma: float) -> pd.DataFrame:
 
 
 def evaluate_snapshot(
-    envs: Sequence[gym.Env], policy: GreedyPolicy, run_seed: int, epoch: int, budget: int, gamma: float
+    envs: Sequence[gym.Env], policy: GreedyPolicy, run_seed: int, timesteps: int, budget: int, gamma: float
 ) -> pd.DataFrame:
-    episodes = run_episodes(envs, policy, lambda i: episode_seed(run_seed, epoch, i), budget)
+    episodes = run_episodes(envs, policy, lambda i: episode_seed(run_seed, timesteps, i), budget)
     if not episodes:
         raise RuntimeError(
-            f"epoch {epoch}: no evaluation episode completed within protocol.eval_steps={budget}; "
+            f"evaluation after {timesteps} steps: no episode completed within protocol.eval_steps={budget}; "
             "the budget must cover at least one full episode"
         )
     return episode_rows(episodes, gamma)
 
 
 class Evaluator:
-    """The protocol's evaluation for one run: its environments are built once and reused by
-    every epoch (each episode depends on its seed alone). Collects the rows and the times."""
+    """The protocol's evaluation for one run: its environments are built once and reused at
+    every evaluation point (each episode depends on its seed alone). Collects the rows, keyed by
+    the training steps before the evaluation, and the times."""
 
-    def __init__(self, spec: Mapping[str, Any]):
-        from drlbench.registry import make_env
-
-        self.spec = spec
-        self.protocol = spec["protocol"]
-        self.gamma = spec["algorithm"]["hyperparameters"].get("gamma", 0.99)
-        self.envs = [make_env(spec["environment"]) for _ in range(self.protocol["eval_envs"])]
+    def __init__(self, identity: Mapping[str, Any], eval_envs: int):
+        self.identity = identity
+        self.budget = identity["evaluation"]["eval_steps"]
+        self.gamma = hyperparameter(identity["algorithm"], "gamma")
+        self.envs = [make_env(identity["environment"]) for _ in range(eval_envs)]
         self.frames: list[pd.DataFrame] = []
         self.timing: list[dict[str, Any]] = []
 
-    def __call__(self, epoch: int, policy: GreedyPolicy) -> pd.DataFrame:
+    def __call__(self, timesteps: int, policy: GreedyPolicy) -> pd.DataFrame:
         wall0, cpu0 = time.perf_counter(), time.process_time()
-        rows = evaluate_snapshot(self.envs, policy, self.spec["run"]["seed"], epoch, self.protocol["eval_steps"], self.gamma)
+        rows = evaluate_snapshot(self.envs, policy, self.identity["seed"], timesteps, self.budget, self.gamma)
         wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
-        timesteps = epoch * self.protocol["epoch_steps"]
-        rows.insert(0, "epoch", epoch)
-        rows.insert(1, "timesteps", timesteps)
+        rows.insert(0, "timesteps", np.int64(timesteps))
         self.frames.append(rows)
-        self.timing.append({"epoch": epoch, "timesteps": timesteps, "eval_wall_s": wall, "eval_cpu_s": cpu, "episodes": len(rows)})
+        self.timing.append({"timesteps": timesteps, "eval_wall_s": wall, "eval_cpu_s": cpu, "episodes": len(rows)})
         return rows
-
-    def episodes(self) -> pd.DataFrame:
-        from drlbench import io
-
-        return io.with_run_columns(pd.concat(self.frames, ignore_index=True), self.spec["run"])
 
     def close(self) -> None:
         for env in self.envs:
             env.close()
-
-
-def evaluate_snapshots(spec: Mapping[str, Any], snapshots) -> pd.DataFrame:
-    """Evaluate a run's saved snapshots again (what training evaluated in-process)."""
-    from drlbench.policies import load_policies
-
-    evaluator = Evaluator(spec)
-    for epoch, policy in load_policies(spec, snapshots):
-        evaluator(epoch, policy)
-    evaluator.close()
-    return evaluator.episodes()

@@ -12,9 +12,6 @@ from typing import Any, Iterator, Mapping
 
 import pandas as pd
 
-RUN_COLUMNS = ("study", "library", "task", "algo", "variant", "seed")
-
-
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
@@ -64,20 +61,19 @@ def write_text(text: str, path: str | Path) -> None:
         tmp.write_text(text)
 
 
-def with_run_columns(frame: pd.DataFrame, run: Mapping[str, Any]) -> pd.DataFrame:
-    """Prefix a table with the run's identifying columns."""
+def with_run_columns(frame: pd.DataFrame, spec: Mapping[str, Any]) -> pd.DataFrame:
+    """Prefix a run's table with its key (the study indexes map labels onto it)."""
     frame = frame.copy()
-    for position, column in enumerate(RUN_COLUMNS):
-        frame.insert(position, column, pd.Series([run[column]] * len(frame), dtype="int64" if column == "seed" else "string"))
+    frame.insert(0, "run", pd.Series([spec["key"]] * len(frame), dtype="string"))
     return frame
 
 
-def read_tables(paths: list[str | Path]) -> pd.DataFrame:
+def read_tables(paths: list[str | Path], columns: list[str] | None = None) -> pd.DataFrame:
     """Concatenate tables, failing with the file's name if one cannot be read."""
     frames = []
     for path in paths:
         try:
-            frames.append(pd.read_parquet(path))
+            frames.append(pd.read_parquet(path, columns=columns))
         except Exception as error:  # pyarrow raises several types for corrupt files
             raise RuntimeError(f"cannot read table {path}: {error}") from error
     return pd.concat(frames, ignore_index=True)

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from drlbench.config import METRICS
+from drlbench.config import LABELS, METRICS
 
 
 def discounted_return(rewards: Sequence[float], gamma: float) -> float:
@@ -46,7 +46,7 @@ def t_interval(values: Sequence[float], confidence: float = 0.95) -> tuple[int, 
     return n, mean, s, mean - half, mean + half
 
 
-GROUP = ["study", "library", "task", "algo", "variant", "epoch"]
+GROUP = [*(column for column in LABELS if column != "seed"), "epoch"]
 
 
 def seed_means(episodes: pd.DataFrame) -> pd.DataFrame:
@@ -75,5 +75,5 @@ def aggregate(episodes: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
                 "timesteps": int(group["timesteps"].iloc[0]),
                 "metric": metric, "n": n, "mean": mean, "std": std, "ci_low": low, "ci_high": high,
             })
-    return pd.DataFrame(rows)
+    return pd.DataFrame(rows, columns=[*GROUP, "timesteps", "metric", "n", "mean", "std", "ci_low", "ci_high"])
 

@@ -1,39 +1,168 @@
-"""What a study produces, derived from the config alone (so the DAG is known before any job)."""
+"""Planning: what the studies produce (figures, known from the config before any job) and what
+they cost (runs, training and evaluation steps, core-hours, disk), from the table of measured
+throughput that workflow/benchmarks/throughput.py writes."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Mapping
 
-from drlbench.config import METRICS
+import pandas as pd
+
+from drlbench import runs
+from drlbench.config import METRICS, seeds_of
+from drlbench.policies import has_entropy
+from drlbench.studies import Plan, labels_of, study_steps
+
+#: Measured throughput and sizes, per environment, algorithm and network (benchmarks/throughput.py).
+THROUGHPUT = Path(__file__).resolve().parent.parent / "resources" / "throughput.csv"
+#: Assumed for the tables' disk estimate: episodes per evaluation and bytes per Parquet row.
+EPISODES_PER_EVALUATION = 64
+BYTES_PER_ROW = 40
+
+
+def net_of(algorithm: Mapping[str, Any]) -> str:
+    """The policy's hidden layers, e.g. '400x300' (the actor's; critics have the same here)."""
+    arch = algorithm["hyperparameters"].get("policy_kwargs", {}).get("net_arch", {})
+    layers = arch.get("pi", []) if isinstance(arch, Mapping) else arch
+    return "x".join(map(str, layers)) or "default"
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One figure of a study: a panel per library for each of `metrics`, a line per algorithm of
+    `algorithms` and variant."""
+
+    study: str
+    task: str
+    name: str
+    group: str
+    metrics: tuple[str, ...]
+    algorithms: tuple[str, ...]
+
+    @property
+    def path(self) -> str:
+        return f"{self.study}/figures/{self.task}/{self.name}.png"
 
 
 def tasks_of(config: Mapping[str, Any], study: str) -> list[str]:
     """The study's tasks, in config order (a task is shared by its libraries' environments)."""
-    tasks: list[str] = []
-    for env in config["studies"][study]["environments"]:
-        task = env.split("/")[1]
-        if task not in tasks:
-            tasks.append(task)
-    return tasks
+    return list(dict.fromkeys(env.split("/")[1] for env in config["studies"][study]["environments"]))
 
 
-def has_entropy(class_name: str) -> bool:
-    """DDPG and TD3 have deterministic policies: no entropy."""
-    return class_name.rpartition(".")[2] not in ("DDPG", "TD3")
-
-
-def metrics_of(config: Mapping[str, Any], study: str, task: str) -> list[str]:
+def metrics_of(config: Mapping[str, Any], study: str, task: str, algorithms: tuple[str, ...], metrics: tuple[str, ...]) -> list[str]:
     """The metrics figured for a task: episode length is left out where every library's horizon
-    is fixed, entropy where no algorithm of the study has one."""
+    is fixed (Section 3.1), entropy where no algorithm of the figure has one."""
+    envs = [env for env in config["studies"][study]["environments"] if env.split("/")[1] == task]
+    kept = list(metrics)
+    if "length" in kept and all(config["environments"][env]["fixed_horizon"] for env in envs):
+        kept.remove("length")
+    if "entropy" in kept and not any(has_entropy(config["algorithms"][algo]["class"]) for algo in algorithms):
+        kept.remove("entropy")
+    return kept
+
+
+def figures_of(config: Mapping[str, Any], study: str) -> list[Figure]:
     spec = config["studies"][study]
-    envs = [env for env in spec["environments"] if env.split("/")[1] == task]
-    metrics = list(METRICS)
-    if all(config["environments"][env]["fixed_horizon"] for env in envs):
-        metrics.remove("length")
-    if not any(has_entropy(config["algorithms"][algo]["class"]) for algo in spec["algorithms"]):
-        metrics.remove("entropy")
-    return metrics
+    figures = spec.get("figures", {})
+    groups = figures.get("groups", {"all": spec["algorithms"]})
+    groups = {name: [a for a in algos if a in spec["algorithms"]] for name, algos in groups.items()}
+    groups = {name: algos for name, algos in groups.items() if algos}  # algorithms the study does not run are left out
+    wanted = tuple(figures.get("metrics", METRICS))
+    result = []
+    for task in tasks_of(config, study):
+        for group, algorithms in groups.items():
+            metrics = metrics_of(config, study, task, tuple(algorithms), wanted)
+            if figures.get("one_per_metric", True):
+                for metric in metrics:
+                    name = metric if len(groups) == 1 else f"{group}_{metric}"
+                    result.append(Figure(study, task, name, group, (metric,), tuple(algorithms)))
+            elif metrics:
+                result.append(Figure(study, task, group, group, tuple(metrics), tuple(algorithms)))
+    return result
 
 
-def figures_of(config: Mapping[str, Any], study: str) -> list[tuple[str, str]]:
-    return [(task, metric) for task in tasks_of(config, study) for metric in metrics_of(config, study, task)]
+def read_throughput(path: Path = THROUGHPUT) -> pd.DataFrame:
+    return pd.read_csv(path).set_index(["environment", "algo", "net"])
+
+
+def cost_table(config: Mapping[str, Any], plan: Plan, throughput: pd.DataFrame) -> pd.DataFrame:
+    """One row per distinct run: its first label's environment and algorithm, network, training
+    and evaluation steps, estimated core-hours, and disk (snapshots kept, final model)."""
+    first: dict[str, Any] = {}
+    for label, key in plan.labels.items():
+        first.setdefault(key, label)
+    keep = config["protocol"]["snapshots"]
+    rows = []
+    for key, spec in plan.specs.items():
+        label = first[key]
+        schedule = runs.Schedule(tuple(map(tuple, spec["schedule"]["evaluate"])))
+        points = schedule.points()
+        net = net_of(spec["identity"]["algorithm"])
+        train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]
+        measured = (label.environment, label.algo, net) in throughput.index
+        row = throughput.loc[(label.environment, label.algo, net)] if measured else None
+        rows.append({
+            "run": key, "environment": label.environment, "algo": label.algo, "net": net, "measured": measured,
+            "train_steps": train_steps, "eval_steps": eval_steps,
+            "core_hours": (train_steps / row["train_steps_per_s"] + eval_steps / row["eval_steps_per_s"]) / 3600 if measured else float("nan"),
+            "snapshot_bytes": len(runs.kept_snapshots(points, keep)) * row["snapshot_bytes"] if measured else float("nan"),
+            "final_bytes": row["final_bytes"] if measured else float("nan"),
+            "table_bytes": len(points) * EPISODES_PER_EVALUATION * BYTES_PER_ROW,
+        })
+    return pd.DataFrame(rows)
+
+
+def _gb(value: float) -> str:
+    return f"{value / 1e9:,.1f} GB"
+
+
+def plan_text(config: Mapping[str, Any], plan: Plan, throughput: pd.DataFrame) -> str:
+    """The planner's printout: runs per study, sharing, steps, core-hours per algorithm, disk."""
+    costs = cost_table(config, plan, throughput)
+    studies = []
+    unshared_train = unshared_eval = 0
+    for name, study in config["studies"].items():
+        epoch_steps, total = study_steps(config, name)
+        labels = labels_of(config, name)
+        unshared_train += len(labels) * total
+        unshared_eval += len(labels) * (study["epochs"] + 1) * config["protocol"]["eval_steps"]
+        studies.append({
+            "study": name, "runs asked for": len(labels), "distinct runs read": len(plan.keys_of(name)),
+            "seeds": len(seeds_of(study)), "epochs": study["epochs"], "epoch steps": epoch_steps, "steps per run": total,
+        })
+    train, evaluate = int(costs["train_steps"].sum()), int(costs["eval_steps"].sum())
+    lines = [
+        "# Plan",
+        "",
+        pd.DataFrame(studies).to_markdown(index=False),
+        "",
+        f"Distinct runs (training jobs): {len(plan.specs)} for {len(plan.labels)} runs asked for.",
+        f"Training steps: {train:,} with sharing, {unshared_train:,} without ({unshared_train / train:.2f}x).",
+        f"Evaluation steps (budget x evaluation points): {evaluate:,} with sharing, {unshared_eval:,} without.",
+        "",
+    ]
+    by_algo = costs.groupby(["algo", "net"], sort=False).agg(
+        runs=("run", "size"), train_steps=("train_steps", "sum"), eval_steps=("eval_steps", "sum"),
+        core_hours=("core_hours", "sum"), unmeasured=("measured", lambda m: int((~m).sum())),
+        disk=("snapshot_bytes", "sum"), final=("final_bytes", "sum"),
+    ).reset_index()
+    by_algo["disk"] = [_gb(s + f) for s, f in zip(by_algo["disk"], by_algo["final"])]
+    by_algo["core_hours"] = by_algo["core_hours"].round(0).astype("int64")
+    by_algo = by_algo.drop(columns="final").rename(columns={"core_hours": "core-hours (1 thread)", "disk": "snapshots + final models"})
+    lines += [
+        "## Cost per algorithm and network",
+        "",
+        by_algo.to_markdown(index=False),
+        "",
+        f"Core-hours in total: {costs['core_hours'].sum():,.0f} (training {costs['train_steps'].sum():,} steps and "
+        f"evaluation at the measured steps per second of each algorithm, network and environment; "
+        f"{int((~costs['measured']).sum())} runs have no measurement and are not counted).",
+        f"Disk: snapshots {_gb(costs['snapshot_bytes'].sum())} (protocol.snapshots: {config['protocol']['snapshots']}), "
+        f"final models {_gb(costs['final_bytes'].sum())}, tables about {_gb(costs['table_bytes'].sum())} "
+        f"(assuming {EPISODES_PER_EVALUATION} episodes per evaluation).",
+        f"Throughput table: {THROUGHPUT.relative_to(THROUGHPUT.parents[2])}, re-measured by "
+        "`python workflow/benchmarks/throughput.py` (one torch thread).",
+    ]
+    return "\n".join(lines) + "\n"

@@ -9,28 +9,43 @@ measures: the greedy action, the value estimate at a state, and the policy's ent
   (in SB3's [-1, 1] action scale) by a Monte-Carlo estimate -mean_k log pi(a_k | s) with
   a_k = tanh(mean + std * xi_k) for fixed samples xi_k ~ N(0, I) drawn once from a seed.
 Critics see the action in the policy's own scale, as in training.
-With observation normalization, observations go through the snapshot's frozen statistics.
+With observation normalization, observations go through the snapshot's frozen statistics
+(ObservationNormalizer, VecNormalize's own transform).
 """
 
 from __future__ import annotations
 
 import math
-import pickle
-from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any, Mapping
 
 import numpy as np
 import torch
 from stable_baselines3 import SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
-from stable_baselines3.common.vec_env import VecNormalize
 
-from drlbench.registry import algorithm_class
+
+class ObservationNormalizer:
+    """VecNormalize's observation transform with frozen statistics:
+    clip((obs - mean) / sqrt(var + epsilon), -clip_obs, clip_obs), as float32."""
+
+    def __init__(self, mean: np.ndarray, var: np.ndarray, clip_obs: float, epsilon: float):
+        self.mean, self.var, self.clip_obs, self.epsilon = mean, var, clip_obs, epsilon
+
+    @classmethod
+    def from_state(cls, state: Mapping[str, Any] | None) -> "ObservationNormalizer | None":
+        """From a snapshot's statistics (None: the run does not normalize)."""
+        if state is None:
+            return None
+        return cls(np.asarray(state["mean"]), np.asarray(state["var"]), state["clip_obs"], state["epsilon"])
+
+    def normalize_obs(self, observations: np.ndarray) -> np.ndarray:
+        normalized = (observations - self.mean) / np.sqrt(self.var + self.epsilon)
+        return np.clip(normalized, -self.clip_obs, self.clip_obs).astype(np.float32)
 
 
 class FrozenPolicy:
-    def __init__(self, model: BaseAlgorithm, normalizer: VecNormalize | None):
+    def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None):
         self.model = model
         self.policy = model.policy
         self.policy.set_training_mode(False)
@@ -73,7 +88,7 @@ class DeterministicActorGreedy(FrozenPolicy):
 
 
 class SACGreedy(FrozenPolicy):
-    def __init__(self, model: BaseAlgorithm, normalizer: VecNormalize | None, samples: int, seed: int):
+    def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None, samples: int, seed: int):
         super().__init__(model, normalizer)
         generator = torch.Generator().manual_seed(seed)
         self.noise = torch.randn((samples, 1, model.action_space.shape[0]), generator=generator)
@@ -102,32 +117,22 @@ def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: 
     return -(log_normal - log_det).sum(dim=-1).mean(dim=0)
 
 
-def greedy_policy(model: BaseAlgorithm, normalizer: VecNormalize | None, protocol: Mapping[str, Any]) -> FrozenPolicy:
+def has_entropy(class_name: str) -> bool:
+    """DDPG and TD3 have deterministic policies: no entropy."""
+    return class_name.rpartition(".")[2] not in ("DDPG", "TD3")
+
+
+def has_sampled_entropy(class_name: str) -> bool:
+    """Whether evaluation estimates the policy's entropy by sampling (SAC's squashed Gaussian)."""
+    return class_name.rpartition(".")[2] == "SAC"
+
+
+def greedy_policy(model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]) -> FrozenPolicy:
+    """evaluation: the run identity's evaluation numbers (entropy_samples and entropy_seed for SAC)."""
     if isinstance(model, OnPolicyAlgorithm):
         return OnPolicyGreedy(model, normalizer)
     if isinstance(model, SAC):
-        return SACGreedy(model, normalizer, protocol["entropy_samples"], protocol["entropy_seed"])
+        return SACGreedy(model, normalizer, evaluation["entropy_samples"], evaluation["entropy_seed"])
     if isinstance(model, TD3):  # DDPG is a TD3 in SB3
         return DeterministicActorGreedy(model, normalizer)
     raise TypeError(f"no greedy evaluation for {type(model).__name__}")
-
-
-def load_policies(spec: Mapping[str, Any], snapshots: str | Path) -> Iterator[tuple[int, FrozenPolicy]]:
-    """(epoch, frozen greedy policy) for epoch 0..epochs, from a run's snapshot directory."""
-    from drlbench.training import snapshot_paths
-
-    cls = algorithm_class(spec["algorithm"]["class"])
-    model = None
-    for epoch in range(spec["epochs"] + 1):
-        model_path, norm_path = snapshot_paths(Path(snapshots), epoch)
-        if not model_path.exists():
-            raise FileNotFoundError(f"snapshot of epoch {epoch} is missing: {model_path}")
-        if model is None:
-            model = cls.load(model_path, device="cpu")
-        else:
-            model.set_parameters(str(model_path), exact_match=True, device="cpu")
-        normalizer = None
-        if spec["algorithm"]["normalize"]:
-            with open(norm_path, "rb") as handle:
-                normalizer = pickle.load(handle)
-        yield epoch, greedy_policy(model, normalizer, spec["protocol"])

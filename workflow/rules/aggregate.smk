@@ -13,16 +13,21 @@ rule environments:
 
 
 rule aggregate:
-    """A study's episodes, and the 95% Student-t interval of the per-seed means of each metric."""
+    """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries, and
+    the 95% Student-t interval of the per-seed means of each metric."""
     input:
-        episodes=lambda w: study_runs(w.study, "evaluation.parquet"),
-        training=lambda w: study_runs(w.study, "training.parquet"),
+        evaluation=lambda w: study_files(w.study, "evaluation"),
+        training=lambda w: study_files(w.study, "training"),
     output:
-        episodes="results/{study}/episodes.parquet",
-        aggregate="results/{study}/aggregate.parquet",
-        timing="results/{study}/timing.parquet",
+        index=f"{OUT}/{{study}}/index.parquet",
+        episodes=f"{OUT}/{{study}}/episodes.parquet",
+        aggregate=f"{OUT}/{{study}}/aggregate.parquet",
+        timing=f"{OUT}/{{study}}/timing.parquet",
+    params:
+        index=lambda w: PLAN.index(w.study).to_dict("records"),
+        steps=lambda w: study_steps(config, w.study),
     log:
-        "results/logs/aggregate/{study}.log",
+        f"{OUT}/logs/aggregate/{{study}}.log",
     conda:
         ENVS
     script:

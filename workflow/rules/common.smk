@@ -1,47 +1,68 @@
+import os
 import re
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 
-from drlbench.config import Run, check_config, run_spec, runs_of  # noqa: E402
+from drlbench import runs  # noqa: E402
+from drlbench.config import check_config  # noqa: E402
 from drlbench.planning import figures_of  # noqa: E402
+from drlbench.studies import plan_of, study_steps  # noqa: E402
 
 # Fails before any job starts, naming every bad key and its allowed values.
 check_config(config)
 
 ENVS = "../../envs/benchmark.yaml"
+# Every label of every study mapped onto the run that computes it; every run with its schedule.
+PLAN = plan_of(config)
+# `--config partial=true`: aggregates, figures and report of the finished runs only, under
+# results/partial/; the train rule is not even defined, so nothing can be trained.
+PARTIAL = bool(config.get("partial", False))
+OUT = "results/partial" if PARTIAL else "results"
 
-
-def _one_of(values):
-    return "|".join(re.escape(str(value)) for value in sorted(set(values), key=str))
-
-
-_runs = runs_of(config)
 
 wildcard_constraints:
-    study=_one_of(config["studies"]),
-    library=_one_of(run.library for run in _runs),
-    task=_one_of(run.task for run in _runs),
-    algo=_one_of(run.algo for run in _runs),
-    variant=_one_of(run.variant for run in _runs),
-    seed=_one_of(run.seed for run in _runs),
-
-
-def run_of(wildcards):
-    return Run(
-        wildcards.study, wildcards.library, wildcards.task, wildcards.algo, wildcards.variant, int(wildcards.seed)
-    )
+    run=runs.KEY_PATTERN,
+    study="|".join(re.escape(study) for study in config["studies"]),
 
 
 def spec_of(wildcards):
-    return run_spec(config, run_of(wildcards))
+    if wildcards.run not in PLAN.specs:
+        raise ValueError(f"results/runs/{wildcards.run} is not a run of this configuration")
+    return PLAN.specs[wildcards.run]
 
 
-def study_runs(study, name):
-    """The files `name` of every run of a study."""
-    return [f"results/runs/{run.path}/{name}" for run in runs_of(config, study)]
+def train_outputs():
+    paths = runs.run_outputs("{run}")
+    return {name: directory(path) if name in ("snapshots", "final") else path for name, path in paths.items()}
+
+
+def finished(key):
+    """A run is finished once its manifest exists: training writes it last, atomically."""
+    return os.path.exists(runs.run_outputs(key)["manifest"])
+
+
+def study_keys(study):
+    keys = PLAN.keys_of(study)
+    return [key for key in keys if finished(key)] if PARTIAL else keys
+
+
+def study_files(study, name):
+    return [runs.run_outputs(key)[name] for key in study_keys(study)]
+
+
+def every_run_output():
+    """Every output of every run, so that deleting any one of them rebuilds that run."""
+    return [path for key in PLAN.specs for path in runs.run_outputs(key).values()]
 
 
 def study_figures(study):
-    return [f"results/{study}/figures/{task}/{metric}.png" for task, metric in figures_of(config, study)]
+    return figures_of(config, study)
+
+
+def figure_of(wildcards):
+    for figure in study_figures(wildcards.study):
+        if (figure.task, figure.name) == (wildcards.task, wildcards.figure):
+            return figure.__dict__
+    raise ValueError(f"no figure {wildcards.task}/{wildcards.figure} in study {wildcards.study}")

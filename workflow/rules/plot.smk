@@ -1,20 +1,23 @@
 rule plot:
-    """One metric of one task: a panel per library, a line per algorithm with its 95% band."""
+    """One figure of a study: a panel per library for each of its metrics, a line per algorithm
+    and variant with its 95% band."""
     input:
-        aggregate="results/{study}/aggregate.parquet",
+        aggregate=f"{OUT}/{{study}}/aggregate.parquet",
+        index=f"{OUT}/{{study}}/index.parquet",
     output:
         report(
-            "results/{study}/figures/{task}/{metric}.png",
+            f"{OUT}/{{study}}/figures/{{task}}/{{figure}}.png",
             caption="../../report/captions/figure.rst",
             category="{study}",
             subcategory="{task}",
-            labels={"task": "{task}", "metric": "{metric}"},
+            labels={"task": "{task}", "figure": "{figure}"},
         ),
     params:
+        figure=figure_of,
         algorithms=list(config["algorithms"]),
-        fixed_horizon=lambda w: {name: entry["fixed_horizon"] for name, entry in config["environments"].items()},
+        fixed_horizon={name: entry["fixed_horizon"] for name, entry in config["environments"].items()},
     log:
-        "results/logs/plot/{study}/{task}/{metric}.log",
+        f"{OUT}/logs/plot/{{study}}/{{task}}/{{figure}}.log",
     conda:
         ENVS
     script:

@@ -1,19 +1,15 @@
 rule train:
-    """One run under the protocol of Section 3.1: the algorithm trained for the study's epochs; at
-    every epoch boundary (epoch 0 included) a snapshot, evaluated frozen and greedy over the
-    evaluation budget in the same job."""
+    """One run under the protocol of Section 3.1: trained to its schedule's total steps; at every
+    evaluation point (0 included) the frozen greedy policy evaluated over the evaluation budget
+    in the same job, and a snapshot kept where protocol.snapshots says. The job sees only the run's
+    identity and schedule, never the labels of the studies that read it."""
     output:
-        snapshots=directory("results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/snapshots"),
-        final=directory("results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/final"),
-        evaluation="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/evaluation.parquet",
-        training="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/training.parquet",
-        training_episodes="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/training_episodes.parquet",
-        hyperparameters="results/runs/{study}/{library}/{task}/{algo}/{variant}/{seed}/hyperparameters.json",
+        **train_outputs(),
     params:
         spec=spec_of,
     threads: config["protocol"]["threads"]
     log:
-        "results/logs/train/{study}/{library}/{task}/{algo}/{variant}/{seed}.log",
+        f"{runs.LOGS_DIR}/{{run}}.log",
     conda:
         ENVS
     script:

@@ -7,6 +7,7 @@ additionalProperties: false
 required: [protocol, studies, environments, algorithms, variants, scaling]
 $defs:
   positive_int: {type: integer, minimum: 1}
+  metric: {enum: [discounted_return, return, length, value_estimate, entropy]}
   name: {type: string, pattern: "^[a-z0-9][a-z0-9_]*$"}
   algorithm:
     type: object
@@ -68,10 +69,13 @@ $defs:
       n_critic_updates: {$ref: "#/$defs/positive_int"}
       gamma: {type: number, exclusiveMinimum: 0, maximum: 1}
 properties:
+  partial:
+    description: "build aggregates, figures and report from the finished runs only, under results/partial/, training nothing"
+    type: boolean
   protocol:
     type: object
     additionalProperties: false
-    required: [epoch_steps, eval_steps, eval_envs, entropy_samples, entropy_seed, threads]
+    required: [epoch_steps, eval_steps, eval_envs, entropy_samples, entropy_seed, threads, snapshots]
     properties:
       epoch_steps: {$ref: "#/$defs/positive_int"}
       eval_steps: {$ref: "#/$defs/positive_int"}
@@ -79,6 +83,14 @@ properties:
       entropy_samples: {$ref: "#/$defs/positive_int"}
       entropy_seed: {type: integer, minimum: 0}
       threads: {$ref: "#/$defs/positive_int"}
+      snapshots:
+        description: "which evaluation points keep a snapshot: all, final, or {every: k}"
+        oneOf:
+          - {enum: [all, final]}
+          - type: object
+            additionalProperties: false
+            required: [every]
+            properties: {every: {$ref: "#/$defs/positive_int"}}
   studies:
     type: object
     minProperties: 1
@@ -88,9 +100,29 @@ properties:
       additionalProperties: false
       required: [environments, algorithms, variants, seeds, epochs]
       properties:
+        title: {type: string}
+        note: {type: string}
         environments: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         algorithms: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         variants: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+        variants_for:
+          description: "per environment and algorithm, the variants to run instead of `variants`"
+          type: object
+          additionalProperties:
+            type: object
+            additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+        epoch_steps: {$ref: "#/$defs/positive_int"}
+        figures:
+          type: object
+          additionalProperties: false
+          properties:
+            metrics: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/metric"}}
+            groups:
+              type: object
+              minProperties: 1
+              propertyNames: {$ref: "#/$defs/name"}
+              additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+            one_per_metric: {type: boolean}
         seeds:
           oneOf:
             - {$ref: "#/$defs/positive_int"}
@@ -147,5 +179,8 @@ properties:
     properties:
       enabled: {type: boolean}
       algorithms:
+        type: object
+        additionalProperties: {$ref: "#/$defs/algorithm_override"}
+      variants:
         type: object
         additionalProperties: {$ref: "#/$defs/algorithm_override"}

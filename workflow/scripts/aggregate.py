@@ -5,11 +5,11 @@ sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the pac
 
 from drlbench import io  # noqa: E402
 from drlbench.logs import job_log  # noqa: E402
-from drlbench.metrics import aggregate  # noqa: E402
+from drlbench.studies import aggregate_study  # noqa: E402
 
 with job_log(snakemake.log[0]):  # noqa: F821
-    inputs, outputs = snakemake.input, snakemake.output  # noqa: F821
-    episodes = io.read_tables(inputs.episodes)
-    io.write_table(episodes, outputs.episodes)
-    io.write_table(aggregate(episodes), outputs.aggregate)
-    io.write_table(io.read_tables(inputs.training), outputs.timing)
+    inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
+    epoch_steps, total = params.steps
+    tables = aggregate_study(params.index, list(inputs.evaluation), list(inputs.training), epoch_steps, total // epoch_steps)
+    for name, table in tables.items():
+        io.write_table(table, outputs[name])

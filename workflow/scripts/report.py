@@ -8,13 +8,15 @@ from drlbench.logs import job_log  # noqa: E402
 from drlbench.report import build_report  # noqa: E402
 
 with job_log(snakemake.log[0]):  # noqa: F821
-    inputs = snakemake.input  # noqa: F821
+    inputs, params = snakemake.input, snakemake.params  # noqa: F821
     html = build_report(
-        snakemake.params.config,  # noqa: F821
+        params.config,
         environments=inputs.environments,
+        indexes=list(inputs.index),
         aggregates=list(inputs.aggregate),
         timings=list(inputs.timing),
-        figures=list(inputs.figures),
-        hyperparameters=list(inputs.hyperparameters),
+        figures=params.figures,
+        manifests=list(inputs.manifests),
+        partial=params.partial,
     )
     io.write_text(html, snakemake.output[0])  # noqa: F821

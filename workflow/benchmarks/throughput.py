@@ -1,0 +1,152 @@
+"""Measure what the planner needs, per algorithm, network size and environment: training steps
+per second, evaluation steps per second, and the bytes of a snapshot and of a final model. One
+torch thread, thesis hyperparameters (scaling off). Writes the table the planner reads.
+
+    python workflow/benchmarks/throughput.py [--environments gym/hopper ...] [--algorithms sac ...]
+        [--out workflow/resources/throughput.csv]
+
+Off-policy algorithms are timed after their learning starts (learning_starts is lowered to one
+batch so that the measurement takes seconds, not hours; the replay buffer is then small, which
+does not change the cost of a gradient step). On-policy algorithms are timed over whole updates.
+Evaluation is timed over 4096 steps of the untrained policy on 16 environments side by side,
+counting every simulated step (cut episodes included). Rows are merged into the existing table,
+so one environment or algorithm can be measured again alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import datetime
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "workflow"))
+
+import pandas as pd  # noqa: E402
+import torch  # noqa: E402
+
+from drlbench import runs  # noqa: E402
+from drlbench.config import load_config  # noqa: E402
+from drlbench.evaluation import Evaluator  # noqa: E402
+from drlbench.models import build_model, make_training_env  # noqa: E402
+from drlbench.planning import THROUGHPUT, net_of  # noqa: E402
+from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
+from drlbench.registry import hyperparameter, is_on_policy  # noqa: E402
+from drlbench.studies import Label, identity_of  # noqa: E402
+
+#: (algorithm, variant) pairs measured: the thesis's rows and the network study's SmallNet.
+MEASURED = [(a, "default") for a in ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")] + [(a, "small") for a in ("ddpg", "td3", "sac")]
+EVAL_STEPS = 4096
+
+
+class CountingEnv:
+    """Counts the simulator steps an evaluation really takes (cut episodes included)."""
+
+    def __init__(self, env):
+        self.env, self.steps = env, 0
+
+    def reset(self, **kwargs):
+        return self.env.reset(**kwargs)
+
+    def step(self, action):
+        self.steps += 1
+        return self.env.step(action)
+
+    def close(self):
+        self.env.close()
+
+
+def train_rate(identity) -> tuple[float, object]:
+    algorithm = identity["algorithm"]
+    env = make_training_env(identity)
+    if is_on_policy(algorithm["class"]):
+        model = build_model(identity, env)
+        steps = max(2 * hyperparameter(algorithm, "n_steps") * algorithm["n_envs"], 2048)
+        start = time.perf_counter()
+        model.learn(steps)
+    else:
+        identity = copy.deepcopy(identity)
+        hyper = identity["algorithm"]["hyperparameters"]
+        hyper["learning_starts"] = hyperparameter(algorithm, "batch_size")
+        model = build_model(identity, env)
+        period = hyperparameter(algorithm, "train_freq")
+        model.learn(period * max(1, -(-hyper["learning_starts"] // period)) + period)  # past the start, one update
+        steps = max(1024, 2 * period)
+        start = time.perf_counter()
+        model.learn(steps, reset_num_timesteps=False)
+    seconds = time.perf_counter() - start
+    env.close()
+    return steps / seconds, model
+
+
+def eval_rate(identity, model) -> float:
+    evaluator = Evaluator(identity | {"evaluation": identity["evaluation"] | {"eval_steps": EVAL_STEPS}}, eval_envs=16)
+    evaluator.envs = [CountingEnv(env) for env in evaluator.envs]
+    state = runs.snapshot_state(model)
+    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
+    start = time.perf_counter()
+    evaluator(0, policy)
+    seconds = time.perf_counter() - start
+    steps = sum(env.steps for env in evaluator.envs)
+    evaluator.close()
+    return steps / seconds
+
+
+def sizes(model, directory: Path) -> tuple[int, int]:
+    snapshot = runs.save_snapshot(runs.snapshot_state(model), directory / "snapshot.pt")
+    model.save(directory / "model.zip")
+    return snapshot, (directory / "model.zip").stat().st_size
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--environments", nargs="*")
+    parser.add_argument("--algorithms", nargs="*")
+    parser.add_argument("--out", type=Path, default=THROUGHPUT)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
+    environments = args.environments or list(config["environments"])
+    table = pd.read_csv(args.out) if args.out.exists() else pd.DataFrame()
+    for environment in environments:
+        library, task = environment.split("/")
+        for algo, variant in MEASURED:
+            if args.algorithms and algo not in args.algorithms:
+                continue
+            identity = identity_of(config, Label("general", library, task, algo, variant, 0))
+            train, model = train_rate(identity)
+            evaluate = eval_rate(identity, model)
+            with tempfile.TemporaryDirectory() as directory:
+                snapshot, final = sizes(model, Path(directory))
+            row = {
+                "environment": environment, "algo": algo, "net": net_of(identity["algorithm"]),
+                "train_steps_per_s": round(train, 1), "eval_steps_per_s": round(evaluate, 1),
+                "snapshot_bytes": snapshot, "final_bytes": final,
+                "cpu": cpu_name(), "date": datetime.date.today().isoformat(),
+            }
+            print(row, flush=True)
+            if len(table):
+                same = (table["environment"] == environment) & (table["algo"] == algo) & (table["net"] == row["net"])
+                table = table[~same]
+            table = pd.concat([table, pd.DataFrame([row])], ignore_index=True)
+            args.out.parent.mkdir(parents=True, exist_ok=True)
+            table.sort_values(["environment", "algo", "net"]).to_csv(args.out, index=False)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,93 @@
+"""Stable-Baselines3 models built from a run's identity, and every value they run with."""
+
+from __future__ import annotations
+
+import enum
+import inspect
+from typing import Any, Mapping
+
+import numpy as np
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
+
+from drlbench.envs import make_env
+from drlbench.registry import algorithm_class, model_kwargs
+
+
+def make_training_env(identity: Mapping[str, Any]) -> VecEnv:
+    algorithm = identity["algorithm"]
+    env = make_vec_env(
+        lambda: make_env(identity["environment"]),
+        n_envs=algorithm["n_envs"],
+        seed=identity["seed"],
+        vec_env_cls=DummyVecEnv,
+    )
+    if algorithm["normalize"]:
+        # Observations only, clipped to 10 as in the thesis (Section 4.2): rewards stay raw.
+        env = VecNormalize(env, norm_obs=True, norm_reward=False, clip_obs=10.0)
+    return env
+
+
+def build_model(identity: Mapping[str, Any], env: VecEnv) -> BaseAlgorithm:
+    algorithm = identity["algorithm"]
+    cls = algorithm_class(algorithm["class"])
+    kwargs = model_kwargs(algorithm["hyperparameters"], env.action_space.shape[0])
+    return cls("MlpPolicy", env, seed=identity["seed"], device="cpu", verbose=0, **kwargs)
+
+
+def _plain(value: Any) -> Any:
+    """A JSON-friendly spelling of a hyperparameter value."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, (np.integer, np.floating)):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, type):
+        return value.__name__
+    if isinstance(value, enum.Enum):
+        return _plain(value.value)
+    if isinstance(value, NormalActionNoise):  # its arrays' length is the action dimension
+        return f"NormalActionNoise(mean={_uniform(value._mu)}, sigma={_uniform(value._sigma)})"
+    return repr(value)
+
+
+def _uniform(array: np.ndarray) -> Any:
+    """One number for an array holding one value throughout, else the list."""
+    values = np.unique(array)
+    return values[0].item() if len(values) == 1 else array.tolist()
+
+
+def resolved_hyperparameters(model: BaseAlgorithm) -> dict[str, Any]:
+    """Every constructor argument the model runs with, defaults included, plus every policy
+    constructor argument and the optimizers' actual learning rates at the start."""
+    skip = {"self", "policy", "env", "verbose", "tensorboard_log", "device", "_init_setup_model", "seed", "args", "kwargs"}
+    values: dict[str, Any] = {}
+    for cls in type(model).__mro__:
+        if "__init__" not in vars(cls) or not issubclass(cls, BaseAlgorithm):
+            continue
+        for name in inspect.signature(cls.__init__).parameters:
+            if name in skip or name in values or not hasattr(model, name):
+                continue
+            values[name] = getattr(model, name)
+    values["policy_class"] = type(model.policy)
+    policy = model.policy._get_constructor_parameters()
+    for name in ("observation_space", "action_space", "lr_schedule"):
+        policy.pop(name, None)
+    values.update({f"policy.{k}": v for k, v in policy.items()})
+    for name in ("actor", "critic", "policy"):
+        optimizer = getattr(getattr(model, name, None), "optimizer", None)
+        if optimizer is not None and f"{name}.optimizer" not in values:
+            values[f"{name}.optimizer"] = type(optimizer).__name__
+            values[f"{name}.optimizer_learning_rate_at_start"] = optimizer.param_groups[0]["lr"]
+            values[f"{name}.optimizer_kwargs"] = {k: v for k, v in optimizer.defaults.items() if k != "lr"}
+    normalizer = model.get_vec_normalize_env()
+    if normalizer is not None:
+        values["observation_normalization"] = {"clip_obs": normalizer.clip_obs, "epsilon": normalizer.epsilon}
+    return {k: _plain(v) for k, v in sorted(values.items())}

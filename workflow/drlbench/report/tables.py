@@ -1,0 +1,187 @@
+"""The report's tables and captions, from the pipeline's tables and the config (no HTML here)."""
+
+from __future__ import annotations
+
+import json
+import platform
+from importlib import metadata
+from typing import Any, Mapping, Sequence
+
+import pandas as pd
+
+from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
+from drlbench.plots import METRIC_LABELS
+from drlbench.registry import hyperparameter, is_on_policy
+from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
+
+
+def versions() -> pd.DataFrame:
+    thesis = {"python": THESIS_VERSIONS["python"], "pybullet": THESIS_VERSIONS["pybullet"],
+              "dm-control": THESIS_VERSIONS["dm-control"], "stable-baselines3": "(Stable Baselines 2.10.0)"}
+    rows = [{"package": "python", "version": platform.python_version()}]
+    for package in PACKAGES:
+        try:
+            rows.append({"package": package, "version": metadata.version(package)})
+        except metadata.PackageNotFoundError:
+            rows.append({"package": package, "version": "not installed"})
+    rows += [{"package": p, "version": "(not used)"} for p in ("stable-baselines", "tensorflow-gpu", "gym")]
+    for row in rows:
+        row["thesis"] = thesis.get(row["package"], THESIS_VERSIONS.get(row["package"], ""))
+    return pd.DataFrame(rows)
+
+
+def show(value: Any) -> str:
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def _leaves(tree: Mapping[str, Any], prefix: tuple[str, ...] = ()):
+    for key, value in tree.items():
+        if isinstance(value, Mapping) and key != "net_arch":
+            yield from _leaves(value, prefix + (key,))
+        else:
+            yield prefix + (key,), value
+
+
+def _get(tree: Mapping[str, Any], path: Sequence[str]) -> Any:
+    for key in path:
+        if not isinstance(tree, Mapping) or key not in tree:
+            return "(class default)"
+        tree = tree[key]
+    return tree
+
+
+def scaling_rows(config: Mapping[str, Any]) -> pd.DataFrame:
+    """Every value that differs from the thesis's: protocol, study sizes, scaled hyperparameters."""
+    rows = []
+    if config["protocol"]["eval_steps"] != THESIS_PROTOCOL["eval_steps"]:
+        rows.append({"what": "protocol.eval_steps", "thesis": THESIS_PROTOCOL["eval_steps"], "here": config["protocol"]["eval_steps"]})
+    for name, study in config["studies"].items():
+        thesis = THESIS_STUDIES.get(name)
+        if thesis is None:
+            continue
+        here = {"epochs": study["epochs"], "epoch_steps": epoch_steps_of(config, study), "seeds": len(seeds_of(study))}
+        rows += [{"what": f"studies.{name}.{key}", "thesis": thesis[key], "here": here[key]} for key in here if here[key] != thesis[key]]
+    if config["scaling"]["enabled"]:
+        for field, base_of in (("algorithms", lambda n: config["algorithms"][n]), ("variants", lambda n: deep_merge({}, config["variants"][n]))):
+            for name, override in config["scaling"].get(field, {}).items():
+                for path, value in _leaves(override):
+                    thesis = _get(base_of(name), path)
+                    if thesis != value:
+                        rows.append({"what": f"{name}.{'.'.join(path)}", "thesis": show(thesis), "here": show(value)})
+    return pd.DataFrame(rows, columns=["what", "thesis", "here"]).astype(str)
+
+
+def updates(algorithm: Mapping[str, Any], total_steps: int) -> str:
+    """How much learning a run of `total_steps` gets: on-policy updates, or off-policy gradient steps."""
+    if is_on_policy(algorithm["class"]):
+        return f"{total_steps // (hyperparameter(algorithm, 'n_steps') * algorithm['n_envs'])} updates"
+    learning = max(0, total_steps - hyperparameter(algorithm, "learning_starts"))
+    return f"{learning // hyperparameter(algorithm, 'train_freq') * hyperparameter(algorithm, 'gradient_steps'):,} gradient steps"
+
+
+def updates_table(config: Mapping[str, Any]) -> pd.DataFrame:
+    """Per study and algorithm: the learning one run gets here and at the thesis's scale."""
+    thesis_config = deep_merge(config, {"scaling": {"enabled": False}})
+    rows = []
+    for name, study in config["studies"].items():
+        here_steps = study["epochs"] * epoch_steps_of(config, study)
+        thesis = THESIS_STUDIES.get(name)
+        for algo in study["algorithms"]:
+            variant = study["variants"][0]
+            row = {"study": name, "algorithm": algo, "here": updates(resolve_algorithm(config, algo, variant), here_steps)}
+            if thesis:
+                row["thesis"] = updates(resolve_algorithm(thesis_config, algo, variant), thesis["epochs"] * thesis["epoch_steps"])
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def label_of(algo: str, variant: str) -> str:
+    return algo if variant == "default" else f"{algo} ({variant})"
+
+
+def hyperparameter_table(manifests: Mapping[str, Mapping[str, Any]], indexes: pd.DataFrame) -> pd.DataFrame:
+    """Rows: every hyperparameter; columns: algo (variant); cells: the values the models ran
+    with. A value that depends on the environment (e.g. SAC's target entropy, -dim(A)) is shown
+    per environment. manifests: run key -> manifest; indexes: the studies' indexes."""
+    cells: dict[str, dict[str, dict[str, str]]] = {}  # column -> name -> environment -> value
+    pairs = indexes[indexes["run"].isin(set(manifests))][["library", "task", "algo", "variant", "run"]].drop_duplicates()
+    for row in pairs.itertuples(index=False):
+        manifest = manifests[row.run]
+        identity = manifest["identity"]
+        values = dict(manifest["model"]) | {
+            "class": identity["algorithm"]["class"],
+            "n_envs (training)": identity["algorithm"]["n_envs"],
+            "observation normalization": identity["algorithm"]["normalize"],
+            "torch threads": identity["threads"],
+        }
+        column = cells.setdefault(label_of(row.algo, row.variant), {})
+        for name, value in values.items():
+            column.setdefault(name, {})[f"{row.library}/{row.task}"] = show(value)
+
+    def cell(by_environment: Mapping[str, str] | None) -> str:
+        if not by_environment:
+            return "–"
+        distinct = set(by_environment.values())
+        if len(distinct) == 1:
+            return distinct.pop()
+        return "; ".join(f"{env}: {value}" for env, value in by_environment.items())
+
+    names = sorted({name for column in cells.values() for name in column})
+    return pd.DataFrame({"hyperparameter": names} | {col: [cell(vals.get(n)) for n in names] for col, vals in cells.items()})
+
+
+def summary_table(aggregate: pd.DataFrame, metric: str) -> pd.DataFrame:
+    """Final-epoch mean ± half-width of the 95% CI (n seeds) per algorithm and variant (rows) and
+    environment (columns)."""
+    data = aggregate[aggregate["metric"] == metric]
+    final = data[data["epoch"] == data.groupby(["library", "task"])["epoch"].transform("max")].copy()
+    final["environment"] = final["library"] + "/" + final["task"]
+    final["row"] = [label_of(a, v) for a, v in zip(final["algo"], final["variant"])]
+    final["cell"] = [f"{m:.2f} ± {(hi - lo) / 2:.2f} (n={n}, epoch {e})" for m, lo, hi, n, e in
+                     zip(final["mean"], final["ci_low"], final["ci_high"], final["n"], final["epoch"])]
+    table = final.pivot(index="row", columns="environment", values="cell")
+    table = table.loc[list(dict.fromkeys(final["row"]))].reset_index().rename(columns={"row": "algorithm"})
+    table.columns.name = None  # else to_html prints the pivot's column name as an empty column
+    return table
+
+
+def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
+    columns = ["train_cpu_s", "eval_cpu_s", "train_wall_s", "eval_wall_s"]
+    grouped = timing.groupby(["library", "task", "algo", "variant"], sort=False)
+    table = grouped[columns].sum().reset_index()
+    seeds = grouped["seed"].nunique().to_numpy()
+    for column in columns:
+        table[column] = (table[column] / seeds).round(1)
+    table.columns = ["library", "task", "algo", "variant", "train CPU s / run", "eval CPU s / run", "train wall s / run", "eval wall s / run"]
+    return table
+
+
+def completeness_table(index: pd.DataFrame) -> pd.DataFrame:
+    """Per environment, algorithm and variant: the seeds finished out of those asked for."""
+    grouped = index.groupby(["library", "task", "algo", "variant"], sort=False)
+    table = grouped.agg(finished=("finished", "sum"), asked=("seed", "size")).reset_index()
+    table["missing"] = table["asked"] - table["finished"]
+    return table
+
+
+def variants_text(index: pd.DataFrame, algorithms: Sequence[str]) -> str:
+    """Which variant ran for which algorithm on which library, for a caption."""
+    parts = []
+    shown = index[index["algo"].isin(algorithms)]
+    for (library, variant), group in shown.groupby(["library", "variant"], sort=False):
+        parts.append(f"{variant} for {', '.join(dict.fromkeys(group['algo']))} on {library}")
+    return "; ".join(parts)
+
+
+def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mapping[str, Any], epoch_steps: int, thesis: str | None) -> str:
+    """What ran (algorithms, variants, seeds, epochs) and how many runs have finished."""
+    shown = index[(index["task"] == figure["task"]) & index["algo"].isin(figure["algorithms"])]
+    metrics = " and ".join(METRIC_LABELS[m] for m in figure["metrics"])
+    finished, asked = int(shown["finished"].sum()), len(shown)
+    caption = (
+        f"{metrics} on {figure['task']} ({', '.join(dict.fromkeys(shown['library']))}): mean over seeds with its 95% "
+        f"Student-t band after each of {study['epochs']} epochs of {epoch_steps} steps. Algorithms: "
+        f"{', '.join(figure['algorithms'])}; variants: {variants_text(shown, figure['algorithms'])}; "
+        f"seeds {', '.join(map(str, seeds_of(study)))}. Finished: {finished} of {asked} runs."
+    )
+    return caption + (f" Thesis: Figure {thesis}." if thesis else "")

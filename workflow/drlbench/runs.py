@@ -1,0 +1,192 @@
+"""What a run is: its identity, key, paths, manifest and snapshots.
+
+A run is identified by what it computes, never by the study that asked for it. Its identity is
+the resolved configuration that changes its rows:
+
+- the environment's Gymnasium id and wrappers (not its name or its Table 2.1 row);
+- the resolved algorithm (class, n_envs, normalize, every hyperparameter given);
+- the evaluation numbers that change rows: the step budget, and for SAC the entropy estimate's
+  samples and seed (eval_envs does not: the batched evaluation is exact);
+- the torch threads (more than one changes the floating-point sums of the bigger networks:
+  SAC (400, 300) on Hopper differed after 600 steps with 2 threads; PPO (32, 32) did not);
+- the seed;
+- the total training steps, only where a schedule over training progress makes every update
+  depend on them (A2C's and PPO1's 'linear'). Elsewhere a shorter run is a prefix of a longer
+  one and is read from it.
+
+The run key `<environment id>/<Class>-<digest>/<seed>` names its directory under results/runs/;
+the digest is the SHA-256 of the identity's canonical JSON. Which evaluation points a run has and
+how long it trains (its schedule) follow from the studies that need it; they are Snakemake
+params of the train job, so a longer request trains the run again.
+
+Snapshots hold only what re-evaluation needs: the policy's weights (actor and critics; no target
+networks, no optimizer state) and the observation-normalization statistics.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterator, Mapping, Sequence
+
+import pandas as pd
+import torch
+
+from drlbench import io
+from drlbench.evaluation import Evaluator
+from drlbench.models import build_model, make_training_env
+from drlbench.policies import ObservationNormalizer, greedy_policy
+
+RUNS_DIR = "results/runs"
+LOGS_DIR = "results/logs/train"
+#: The files of a run, by output name. `snapshots` and `final` are directories.
+OUTPUTS = {
+    "evaluation": "evaluation.parquet",
+    "training": "training.parquet",
+    "training_episodes": "training_episodes.parquet",
+    "snapshots": "snapshots",
+    "final": "final",
+    "manifest": "manifest.json",
+}
+#: Regular expression of a run key, for the train rule's wildcard.
+KEY_PATTERN = r"[A-Za-z0-9_.\-]+/[A-Za-z0-9_]+-[0-9a-f]{10}/[0-9]+"
+
+
+def canonical_json(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"))
+
+
+def digest(identity: Mapping[str, Any]) -> str:
+    """10 hex digits of the SHA-256 of the identity without its seed (seeds share a directory)."""
+    without_seed = {k: v for k, v in identity.items() if k != "seed"}
+    return hashlib.sha256(canonical_json(without_seed).encode()).hexdigest()[:10]
+
+
+def run_key(identity: Mapping[str, Any]) -> str:
+    env = re.sub(r"[^A-Za-z0-9_.\-]", "-", identity["environment"]["id"])
+    cls = identity["algorithm"]["class"].rpartition(".")[2]
+    return f"{env}/{cls}-{digest(identity)}/{identity['seed']}"
+
+
+def run_dir(key: str) -> str:
+    return f"{RUNS_DIR}/{key}"
+
+
+def run_outputs(key: str) -> dict[str, str]:
+    return {name: f"{run_dir(key)}/{file}" for name, file in OUTPUTS.items()}
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """When a run is evaluated and how long it trains.
+
+    evaluate: ((every, until), ...): evaluate at every multiple of `every` steps up to `until`
+    (0 included). Minimal: no pair's points are a subset of another's. total_steps: the largest
+    `until`."""
+
+    evaluate: tuple[tuple[int, int], ...]
+
+    @classmethod
+    def of(cls, requests: Sequence[tuple[int, int]]) -> "Schedule":
+        unique = sorted(set(requests))
+        kept = [
+            (every, until) for every, until in unique
+            if not any((e, u) != (every, until) and every % e == 0 and until <= u for e, u in unique)
+        ]
+        return cls(tuple(kept))
+
+    @property
+    def total_steps(self) -> int:
+        return max(until for _, until in self.evaluate)
+
+    def points(self) -> list[int]:
+        """Every evaluation point, in steps, ascending (0 first)."""
+        return sorted({t for every, until in self.evaluate for t in range(0, until + 1, every)})
+
+    def as_data(self) -> dict[str, Any]:
+        return {"total_steps": self.total_steps, "evaluate": [list(pair) for pair in self.evaluate]}
+
+
+def run_spec(key: str, identity: Mapping[str, Any], schedule: Schedule) -> dict[str, Any]:
+    """Everything a train job needs, as plain data: its Snakemake params."""
+    return {"key": key, "identity": dict(identity), "schedule": schedule.as_data()}
+
+
+def kept_snapshots(points: Sequence[int], keep: Any) -> list[int]:
+    """The evaluation points that keep a snapshot: `all`, `final`, or {every: k} (every k-th point,
+    counted from the untrained policy, and the final one)."""
+    if keep == "all":
+        return list(points)
+    if keep == "final":
+        return [points[-1]]
+    every = keep["every"]
+    return sorted(set(points[::every]) | {points[-1]})
+
+
+def snapshot_path(directory: Path, timesteps: int) -> Path:
+    return Path(directory) / f"{timesteps:010d}.pt"
+
+
+def snapshot_state(model: Any) -> dict[str, Any]:
+    """What re-evaluation needs from a model: the policy's weights without target networks, and
+    the observation-normalization statistics (frozen copies)."""
+    weights = {k: v.detach().clone() for k, v in model.policy.state_dict().items() if "_target." not in k}
+    normalizer = model.get_vec_normalize_env()
+    statistics = None
+    if normalizer is not None:
+        statistics = {
+            "mean": torch.as_tensor(normalizer.obs_rms.mean.copy()),
+            "var": torch.as_tensor(normalizer.obs_rms.var.copy()),
+            "count": float(normalizer.obs_rms.count),
+            "clip_obs": float(normalizer.clip_obs),
+            "epsilon": float(normalizer.epsilon),
+        }
+    return {"policy": weights, "observation_normalization": statistics}
+
+
+def save_snapshot(state: Mapping[str, Any], path: Path) -> int:
+    """Write a snapshot atomically; return its size in bytes."""
+    with io.atomic_path(path) as tmp:
+        torch.save(dict(state), tmp)
+    return Path(path).stat().st_size
+
+
+def load_snapshot(path: Path) -> dict[str, Any]:
+    return torch.load(path, weights_only=True)
+
+
+def write_manifest(manifest: Mapping[str, Any], path: Path) -> None:
+    io.write_text(json.dumps(manifest, indent=2, sort_keys=True), path)
+
+
+def read_manifest(path: str | Path) -> dict[str, Any]:
+    return json.loads(Path(path).read_text())
+
+
+def load_policies(identity: Mapping[str, Any], snapshots: str | Path) -> Iterator[tuple[int, Any]]:
+    """(timesteps, frozen greedy policy) for every snapshot of a run, in order."""
+    files = sorted(Path(snapshots).glob("*.pt"))
+    if not files:
+        raise FileNotFoundError(f"no snapshots in {snapshots}")
+    env = make_training_env(identity)
+    model = build_model(identity, env)  # the architecture; its weights are replaced below
+    for path in files:
+        state = load_snapshot(path)
+        missing, unexpected = model.policy.load_state_dict(state["policy"], strict=False)
+        if unexpected or any("_target." not in name for name in missing):
+            raise ValueError(f"snapshot {path} does not fit the run's policy: missing {missing}, unexpected {unexpected}")
+        normalizer = ObservationNormalizer.from_state(state["observation_normalization"])
+        yield int(path.stem), greedy_policy(model, normalizer, identity["evaluation"])
+    env.close()
+
+
+def reevaluate(identity: Mapping[str, Any], snapshots: str | Path):
+    """Evaluate a run's saved snapshots again: the rows training wrote for those points."""
+    evaluator = Evaluator(identity, eval_envs=1)
+    for timesteps, policy in load_policies(identity, snapshots):
+        evaluator(timesteps, policy)
+    evaluator.close()
+    return pd.concat(evaluator.frames, ignore_index=True)
