@@ -2,8 +2,7 @@
 
 import pytest
 
-from drlbench.config import ConfigError, check_config, load_config, run_spec, runs_of
-from conftest import ROOT
+from drlbench.config import ConfigError, check_config, resolve_algorithm
 
 
 def expect_error(config, *fragments):
@@ -13,9 +12,9 @@ def expect_error(config, *fragments):
         assert fragment in str(raised.value)
 
 
-def test_shipped_configs_are_valid(default_config):
+def test_shipped_configs_are_valid(default_config, thesis_config):
     check_config(default_config)
-    check_config(load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml"))
+    check_config(thesis_config)
 
 
 def test_unknown_algorithm(config):
@@ -33,6 +32,20 @@ def test_unknown_variant(config):
     expect_error(config, "studies.general.variants[0]", "'huge'", "'normalized'")
 
 
+def test_bad_per_environment_variants(config):
+    config["studies"]["general"]["variants_for"]["gym/hoper"] = {"a2c": ["normalized"]}
+    config["studies"]["general"]["variants_for"]["gym/hopper"] = {"a3c": ["normalized"], "trpo": ["normalised"]}
+    expect_error(config, "studies.general.variants_for.gym/hoper", "studies.general.variants_for.gym/hopper.a3c",
+                 "studies.general.variants_for.gym/hopper.trpo[0]", "'normalised'", "'normalized'")
+
+
+def test_bad_figure_spec(config):
+    config["studies"]["normalization"]["figures"]["groups"]["ppo"] = ["ppo3"]
+    expect_error(config, "studies.normalization.figures.groups.ppo[0]", "'ppo3'", "'ppo1'")
+    config["studies"]["network"]["figures"]["metrics"] = ["reward"]
+    expect_error(config, "studies.network.figures.metrics[0]", "'reward' is not allowed", "'discounted_return'")
+
+
 @pytest.mark.parametrize("key, value", [("epoch_steps", 0), ("eval_steps", -5), ("eval_envs", 0)])
 def test_non_positive_step_counts(config, key, value):
     config["protocol"][key] = value
@@ -42,6 +55,13 @@ def test_non_positive_step_counts(config, key, value):
 def test_non_positive_epochs_and_seeds(config):
     config["studies"]["general"]["epochs"] = 0
     expect_error(config, "studies.general.epochs")
+
+
+def test_bad_snapshot_retention(config):
+    config["protocol"]["snapshots"] = "some"
+    expect_error(config, "protocol.snapshots")
+    config["protocol"]["snapshots"] = {"every": 0}
+    expect_error(config, "protocol.snapshots")
 
 
 def test_missing_key(config):
@@ -69,14 +89,18 @@ def test_bad_enumerations(config):
 
 def test_epoch_not_a_multiple_of_the_rollout(config):
     config["protocol"]["epoch_steps"] = 3000
-    expect_error(config, "protocol.epoch_steps", "trpo (default)'s rollout of 512 steps")
+    expect_error(config, "protocol.epoch_steps", "trpo (normalized)'s rollout of 512 steps")
+    config["protocol"]["epoch_steps"] = 1024
+    config["studies"]["normalization"]["epoch_steps"] = 256  # ppo2's 64 x 8 = 512 does not divide it
+    expect_error(config, "studies.normalization.epoch_steps", "256 (study normalization)", "ppo2 (normalized)'s rollout of 512")
 
 
-def test_runs_and_specs(default_config):
-    runs = runs_of(default_config)
-    assert len(runs) == 3 * 7 * 3
-    assert runs[0].path == "general/gym/hopper/a2c/default/0"
-    spec = run_spec(default_config, runs_of(default_config)[-1])
-    scaled = default_config["scaling"]["algorithms"]["sac"]["hyperparameters"]["learning_starts"]
-    assert spec["algorithm"]["hyperparameters"]["learning_starts"] == scaled != 10000  # scaling wins over the registry
-    assert spec["algorithm"]["hyperparameters"]["tau"] == 0.01  # from the registry
+def test_scaling_and_variants_merge_in_order(config):
+    sac = resolve_algorithm(config, "sac", "default")
+    assert sac["hyperparameters"]["learning_starts"] == config["scaling"]["algorithms"]["sac"]["hyperparameters"]["learning_starts"] != 10000
+    assert sac["hyperparameters"]["tau"] == 0.01  # from the registry
+    big = resolve_algorithm(config, "sac", "big")
+    assert big == sac  # the miniature's BigNet is its general study's (64, 64): one run
+    assert resolve_algorithm(config, "sac", "small")["hyperparameters"]["policy_kwargs"]["net_arch"] == {"pi": [32, 32], "qf": [32, 32]}
+    config["scaling"]["enabled"] = False
+    assert resolve_algorithm(config, "sac", "big")["hyperparameters"]["policy_kwargs"]["net_arch"] == {"pi": [400, 300], "qf": [400, 300]}

@@ -4,7 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from drlbench.registry import environment_table, make_env, register_environments
+from drlbench.envs import environment_table, make_env, random_episode_lengths, register_environments
 
 
 @pytest.fixture(scope="module")
@@ -61,3 +61,16 @@ def test_pybullet_first_episode_trap_is_real():
     _, first = _episode(env, seed=3)
     _, second = _episode(env, seed=3)
     assert not np.array_equal(first, second)
+
+
+def test_fixed_horizon_flags_match_the_environments(default_config):
+    """A fixed-horizon environment never ends an episode early, not even under random actions
+    (PyBullet's HalfCheetah: its _isDone is always False); Hopper and Walker fall at once."""
+    for name, entry in default_config["environments"].items():
+        env = make_env(entry)
+        lengths = random_episode_lengths(env, episodes=2)
+        env.close()
+        if entry["fixed_horizon"]:
+            assert lengths == [1000, 1000], name
+        elif name.split("/")[1] in ("hopper", "walker"):
+            assert max(lengths) < 1000, name

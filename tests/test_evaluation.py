@@ -87,7 +87,7 @@ def test_rows_hold_the_five_metrics():
 
 
 def test_episode_seeds_are_a_documented_function():
-    expected = int(np.random.SeedSequence(3, spawn_key=(5, 11)).generate_state(1)[0])
+    expected = int(np.random.SeedSequence(3, spawn_key=(5, 11)).generate_state(1)[0])  # seed 3, after 5 steps, episode 11
     assert episode_seed(3, 5, 11) == expected
     seeds = {episode_seed(s, e, i) for s in range(3) for e in range(3) for i in range(20)}
     assert len(seeds) == 180  # distinct across seeds, epochs and episodes
@@ -95,4 +95,4 @@ def test_episode_seeds_are_a_documented_function():
 
 def test_budget_shorter_than_any_episode_is_an_error():
     with pytest.raises(RuntimeError, match="eval_steps=2"):
-        evaluate_snapshot([ToyEnv()], ToyPolicy(), run_seed=0, epoch=0, budget=2, gamma=0.99)
+        evaluate_snapshot([ToyEnv()], ToyPolicy(), run_seed=0, timesteps=0, budget=2, gamma=0.99)

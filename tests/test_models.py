@@ -5,14 +5,14 @@ import torch
 from stable_baselines3 import DDPG as SB3DDPG
 from stable_baselines3.common.vec_env import VecNormalize
 
-from drlbench.config import Run, run_spec
-from drlbench.training import build_model, make_training_env, resolved_hyperparameters
+from drlbench.models import build_model, make_training_env, resolved_hyperparameters
+from conftest import identity
 
 
 def model_of(config, algo, variant="default"):
     config["scaling"]["enabled"] = False  # the thesis's own values
-    spec = run_spec(config, Run("general", "gym", "hopper", algo, variant, 0))
-    return build_model(spec, make_training_env(spec, seed=0), seed=0)
+    run = identity(config, "gym/hopper", algo, variant)
+    return build_model(run, make_training_env(run))
 
 
 def relu_only(module):
@@ -107,3 +107,10 @@ def test_recorded_hyperparameters_include_defaults(config):
     ddpg = resolved_hyperparameters(model_of(config, "ddpg"))
     assert ddpg["critic.optimizer_learning_rate_at_start"] == pytest.approx(1e-3)
     assert ddpg["actor.optimizer_learning_rate_at_start"] == pytest.approx(1e-4)
+
+
+def test_normalization_clips_at_ten(config):
+    model = model_of(config, "trpo", "normalized")
+    assert isinstance(model.get_env(), VecNormalize) and model.get_env().clip_obs == 10.0  # Section 4.2
+    assert not model.get_env().norm_reward
+    assert resolved_hyperparameters(model)["observation_normalization"]["clip_obs"] == 10.0

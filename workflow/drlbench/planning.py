@@ -1,6 +1,7 @@
 """Planning: what the studies produce (figures, known from the config before any job) and what
 they cost (runs, training and evaluation steps, core-hours, disk), from the table of measured
-throughput that workflow/benchmarks/throughput.py writes."""
+throughput that workflow/benchmarks/throughput.py writes. pandas is imported only for costs:
+Snakemake imports this module to plan its figures."""
 
 from __future__ import annotations
 
@@ -8,11 +9,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
 
-import pandas as pd
-
 from drlbench import runs
 from drlbench.config import METRICS, seeds_of
-from drlbench.policies import has_entropy
+from drlbench.registry import has_entropy
 from drlbench.studies import Plan, labels_of, study_steps
 
 #: Measured throughput and sizes, per environment, algorithm and network (benchmarks/throughput.py).
@@ -83,16 +82,20 @@ def figures_of(config: Mapping[str, Any], study: str) -> list[Figure]:
     return result
 
 
-def read_throughput(path: Path = THROUGHPUT) -> pd.DataFrame:
+def read_throughput(path: Path = THROUGHPUT):
+    import pandas as pd
+
     return pd.read_csv(path).set_index(["environment", "algo", "net"])
 
 
-def cost_table(config: Mapping[str, Any], plan: Plan, throughput: pd.DataFrame) -> pd.DataFrame:
+def cost_table(config: Mapping[str, Any], plan: Plan, throughput):
     """One row per distinct run: its first label's environment and algorithm, network, training
     and evaluation steps, estimated core-hours, and disk (snapshots kept, final model)."""
     first: dict[str, Any] = {}
     for label, key in plan.labels.items():
         first.setdefault(key, label)
+    import pandas as pd
+
     keep = config["protocol"]["snapshots"]
     rows = []
     for key, spec in plan.specs.items():
@@ -118,8 +121,10 @@ def _gb(value: float) -> str:
     return f"{value / 1e9:,.1f} GB"
 
 
-def plan_text(config: Mapping[str, Any], plan: Plan, throughput: pd.DataFrame) -> str:
+def plan_text(config: Mapping[str, Any], plan: Plan, throughput) -> str:
     """The planner's printout: runs per study, sharing, steps, core-hours per algorithm, disk."""
+    import pandas as pd
+
     costs = cost_table(config, plan, throughput)
     studies = []
     unshared_train = unshared_eval = 0

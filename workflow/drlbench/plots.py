@@ -69,6 +69,7 @@ def study_figure(
     colors = algorithm_colors(algorithms)
     variants = list(dict.fromkeys(wanted["variant"]))
     labels = line_labels(wanted)
+    by_variant = any(label != algo for (algo, _), label in labels.items())  # else one style for all
     sns.set_theme(style="whitegrid", context="notebook")
     fig, axes = plt.subplots(len(metrics), len(libraries), figsize=(4.6 * len(libraries), 3.4 * len(metrics) + 0.6), squeeze=False, sharex=True)
     for row, metric in enumerate(metrics):
@@ -82,7 +83,7 @@ def study_figure(
                 ax.text(0.5, 0.5, "no finished runs yet", ha="center", va="center", transform=ax.transAxes)
             for (algo, variant), line in panel.groupby(["algo", "variant"], sort=False):
                 line = line.sort_values("epoch")
-                style = LINE_STYLES[variants.index(variant) % len(LINE_STYLES)]
+                style = LINE_STYLES[variants.index(variant) % len(LINE_STYLES)] if by_variant else "-"
                 ax.plot(line["epoch"], line["mean"], style, color=colors[algo], label=labels[(algo, variant)], linewidth=1.8)
                 ax.fill_between(line["epoch"], line["ci_low"], line["ci_high"], color=colors[algo], alpha=0.2, linewidth=0)
             ax.xaxis.get_major_locator().set_params(integer=True)

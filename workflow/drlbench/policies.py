@@ -117,16 +117,6 @@ def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: 
     return -(log_normal - log_det).sum(dim=-1).mean(dim=0)
 
 
-def has_entropy(class_name: str) -> bool:
-    """DDPG and TD3 have deterministic policies: no entropy."""
-    return class_name.rpartition(".")[2] not in ("DDPG", "TD3")
-
-
-def has_sampled_entropy(class_name: str) -> bool:
-    """Whether evaluation estimates the policy's entropy by sampling (SAC's squashed Gaussian)."""
-    return class_name.rpartition(".")[2] == "SAC"
-
-
 def greedy_policy(model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]) -> FrozenPolicy:
     """evaluation: the run identity's evaluation numbers (entropy_samples and entropy_seed for SAC)."""
     if isinstance(model, OnPolicyAlgorithm):

@@ -1,5 +1,8 @@
 """Fixed tables that turn config data into objects: algorithm classes, schedules, noise and
-activations. Config values are looked up here, never evaluated."""
+activations. Config values are looked up here, never evaluated.
+
+Snakemake imports this module to plan; numpy, torch and the algorithm libraries are imported
+only where an object is built, so that planning thousands of runs stays fast."""
 
 from __future__ import annotations
 
@@ -7,9 +10,6 @@ import functools
 import importlib
 import inspect
 from typing import Any, Mapping
-
-import numpy as np
-import torch
 
 #: The classes a config may name, by their config spelling.
 ALGORITHM_CLASSES = (
@@ -22,12 +22,10 @@ ALGORITHM_CLASSES = (
     "drlbench.algorithms.DDPG",
 )
 
-ACTIVATIONS = {
-    "relu": torch.nn.ReLU,
-    "tanh": torch.nn.Tanh,
-    "elu": torch.nn.ELU,
-    "leaky_relu": torch.nn.LeakyReLU,
-}
+#: On-policy classes (their rollout is n_steps x n_envs; off-policy: train_freq x n_envs).
+ON_POLICY = ("stable_baselines3.A2C", "stable_baselines3.PPO", "sb3_contrib.TRPO")
+#: Activation names, as torch.nn classes.
+ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}
 
 #: Hyperparameters that may be given as a schedule.
 SCHEDULED = ("learning_rate", "critic_learning_rate", "clip_range")
@@ -42,9 +40,17 @@ def algorithm_class(name: str) -> type:
 
 
 def is_on_policy(class_name: str) -> bool:
-    from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+    return class_name in ON_POLICY
 
-    return issubclass(algorithm_class(class_name), OnPolicyAlgorithm)
+
+def has_entropy(class_name: str) -> bool:
+    """DDPG and TD3 have deterministic policies: no entropy."""
+    return class_name.rpartition(".")[2] not in ("DDPG", "TD3")
+
+
+def has_sampled_entropy(class_name: str) -> bool:
+    """Whether evaluation estimates the policy's entropy by sampling (SAC's squashed Gaussian)."""
+    return class_name.rpartition(".")[2] == "SAC"
 
 
 def hyperparameter(algorithm: Mapping[str, Any], name: str) -> Any:
@@ -69,6 +75,8 @@ def depends_on_total_steps(algorithm: Mapping[str, Any]) -> bool:
 
 def model_kwargs(hyperparameters: Mapping[str, Any], action_dim: int) -> dict[str, Any]:
     """Constructor keyword arguments from config data (schedules, noise, activations)."""
+    import numpy as np
+    import torch
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.utils import LinearSchedule
 
@@ -85,6 +93,6 @@ def model_kwargs(hyperparameters: Mapping[str, Any], action_dim: int) -> dict[st
     if "policy_kwargs" in kwargs:
         policy_kwargs = dict(kwargs["policy_kwargs"])
         if "activation_fn" in policy_kwargs:
-            policy_kwargs["activation_fn"] = ACTIVATIONS[policy_kwargs["activation_fn"]]
+            policy_kwargs["activation_fn"] = getattr(torch.nn, ACTIVATIONS[policy_kwargs["activation_fn"]])
         kwargs["policy_kwargs"] = policy_kwargs
     return kwargs

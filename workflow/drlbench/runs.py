@@ -32,13 +32,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterator, Mapping, Sequence
 
-import pandas as pd
-import torch
-
-from drlbench import io
-from drlbench.evaluation import Evaluator
-from drlbench.models import build_model, make_training_env
-from drlbench.policies import ObservationNormalizer, greedy_policy
+# Snakemake imports this module to plan; what trains, saves and loads models (torch, the
+# algorithm libraries) is imported inside the functions that need it, so that planning stays fast.
 
 RUNS_DIR = "results/runs"
 LOGS_DIR = "results/logs/train"
@@ -133,6 +128,8 @@ def snapshot_path(directory: Path, timesteps: int) -> Path:
 def snapshot_state(model: Any) -> dict[str, Any]:
     """What re-evaluation needs from a model: the policy's weights without target networks, and
     the observation-normalization statistics (frozen copies)."""
+    import torch
+
     weights = {k: v.detach().clone() for k, v in model.policy.state_dict().items() if "_target." not in k}
     normalizer = model.get_vec_normalize_env()
     statistics = None
@@ -149,16 +146,24 @@ def snapshot_state(model: Any) -> dict[str, Any]:
 
 def save_snapshot(state: Mapping[str, Any], path: Path) -> int:
     """Write a snapshot atomically; return its size in bytes."""
+    import torch
+
+    from drlbench import io
+
     with io.atomic_path(path) as tmp:
         torch.save(dict(state), tmp)
     return Path(path).stat().st_size
 
 
 def load_snapshot(path: Path) -> dict[str, Any]:
+    import torch
+
     return torch.load(path, weights_only=True)
 
 
 def write_manifest(manifest: Mapping[str, Any], path: Path) -> None:
+    from drlbench import io
+
     io.write_text(json.dumps(manifest, indent=2, sort_keys=True), path)
 
 
@@ -168,6 +173,9 @@ def read_manifest(path: str | Path) -> dict[str, Any]:
 
 def load_policies(identity: Mapping[str, Any], snapshots: str | Path) -> Iterator[tuple[int, Any]]:
     """(timesteps, frozen greedy policy) for every snapshot of a run, in order."""
+    from drlbench.models import build_model, make_training_env
+    from drlbench.policies import ObservationNormalizer, greedy_policy
+
     files = sorted(Path(snapshots).glob("*.pt"))
     if not files:
         raise FileNotFoundError(f"no snapshots in {snapshots}")
@@ -185,6 +193,10 @@ def load_policies(identity: Mapping[str, Any], snapshots: str | Path) -> Iterato
 
 def reevaluate(identity: Mapping[str, Any], snapshots: str | Path):
     """Evaluate a run's saved snapshots again: the rows training wrote for those points."""
+    import pandas as pd
+
+    from drlbench.evaluation import Evaluator
+
     evaluator = Evaluator(identity, eval_envs=1)
     for timesteps, policy in load_policies(identity, snapshots):
         evaluator(timesteps, policy)

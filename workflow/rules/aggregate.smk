@@ -24,7 +24,7 @@ rule aggregate:
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         timing=f"{OUT}/{{study}}/timing.parquet",
     params:
-        index=lambda w: PLAN.index(w.study).to_dict("records"),
+        index=lambda w: PLAN.index(w.study),
         steps=lambda w: study_steps(config, w.study),
     log:
         f"{OUT}/logs/aggregate/{{study}}.log",

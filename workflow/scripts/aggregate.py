@@ -5,7 +5,7 @@ sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the pac
 
 from drlbench import io  # noqa: E402
 from drlbench.logs import job_log  # noqa: E402
-from drlbench.studies import aggregate_study  # noqa: E402
+from drlbench.aggregation import aggregate_study  # noqa: E402
 
 with job_log(snakemake.log[0]):  # noqa: F821
     inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
