@@ -26,3 +26,4 @@ dependencies:
       - scipy==1.17.1
       - matplotlib==3.11.2
       - seaborn==0.13.2
+      - pygments==2.21.0

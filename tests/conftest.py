@@ -29,3 +29,25 @@ def identity(config, environment, algo, variant="default", seed=0, study="genera
     """The identity of one label of `study` (which need not list it)."""
     library, task = environment.split("/")
     return identity_of(config, Label(study, library, task, algo, variant, seed))
+
+
+def independent_key(config, label, total_steps):
+    """A run's identity spelled from the config by hand (not through drlbench.runs): what it
+    trains on, with which resolved algorithm entry, and its length where a 'linear' schedule
+    makes it matter."""
+    from drlbench.config import resolve_algorithm
+
+    algorithm = resolve_algorithm(config, label.algo, label.variant)
+    linear = any(isinstance(algorithm["hyperparameters"].get(k), dict) for k in ("learning_rate", "clip_range"))
+    return (label.environment, repr(sorted(algorithm.items())), label.seed, total_steps if linear else None)
+
+
+def distinct_runs(config):
+    """The set of independent keys of every label of every study."""
+    from drlbench.studies import labels_of
+
+    keys = set()
+    for name, study in config["studies"].items():
+        steps = study["epochs"] * study.get("epoch_steps", config["protocol"]["epoch_steps"])
+        keys |= {independent_key(config, label, steps) for label in labels_of(config, name)}
+    return keys

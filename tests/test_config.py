@@ -64,6 +64,11 @@ def test_bad_snapshot_retention(config):
     expect_error(config, "protocol.snapshots")
 
 
+def test_partial_flag_spelled_as_snakemake_reads_it(config):
+    config["partial"] = "true"  # what `--config partial=true` gives: Snakemake parses only True/False
+    expect_error(config, "config key 'partial'", "partial=True")
+
+
 def test_missing_key(config):
     del config["protocol"]["eval_steps"]
     expect_error(config, "config key 'protocol'", "'eval_steps' is a required property")

@@ -26,3 +26,6 @@ def test_pip_and_conda_pins_agree():
     assert pins(pip_section) == pip
     assert "torch" in pip and pip["torch"][1] == "2.13.0"
     assert "python=3.11" in conda["dependencies"]
+    # `snakemake --report` needs pygments, which Snakemake does not install: the user's
+    # environment (requirements.txt alone, without the test requirements) must pin it.
+    assert "pygments" in pip

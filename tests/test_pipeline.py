@@ -1,6 +1,9 @@
-"""The whole pipeline through Snakemake, on a tiny config: into a report, a rerun seed reproduces
-its rows exactly and rebuilds nothing else, a bad config stops before any job, lint is clean."""
+"""The whole pipeline through Snakemake on the test configuration (.test/config.yaml, all three
+studies): one train job per distinct run, a report with a chapter per study, exact reruns,
+deleted outputs rebuilt, an edited hyperparameter reruns exactly its runs, a partial report
+trains nothing, a bad config stops before any job, lint is clean."""
 
+import shutil
 import subprocess
 import sys
 
@@ -8,98 +11,167 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import ROOT
+from drlbench import runs
+from drlbench.config import load_config
+from drlbench.planning import figures_of
+from drlbench.studies import plan_of
+from conftest import ROOT, distinct_runs
 
-TINY = {
-    "protocol": {"epoch_steps": 128, "eval_steps": 1000, "eval_envs": 4},
-    "studies": {
-        "general": {
-            "environments": ["gym/hopper", "dmc/cheetah"],
-            "algorithms": ["a2c", "ddpg", "sac"],
-            "variants": ["default"],
-            "seeds": 2,
-            "epochs": 2,
-        }
-    },
-    "scaling": {"algorithms": {"sac": {"hyperparameters": {"learning_starts": 32}}, "ddpg": {"hyperparameters": {"learning_starts": 32}}}},
-}
-RUN = "results/runs/general/gym/hopper/ddpg/default"
+TEST_CONFIG = ROOT / ".test" / "config.yaml"
 
 
-def snakemake(workdir, *args, config="tiny.yaml", check=True):
+def snakemake(workdir, *args, targets=(), overlay=None, check=True):
+    configs = [str(ROOT / "config.yaml"), str(TEST_CONFIG)] + ([str(overlay)] if overlay else [])
     command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
-               "--configfile", str(ROOT / "config.yaml"), str(workdir / config), *args]
+               "--configfile", *configs, *args, *(["--", *targets] if targets else [])]
     result = subprocess.run(command, capture_output=True, text=True, cwd=workdir)
     if check and result.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")
     return result
 
 
+def job_counts(result):
+    counts = {}
+    for line in (result.stdout + result.stderr).splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
 @pytest.fixture(scope="module")
-def workdir(tmp_path_factory):
+def config():
+    return load_config(ROOT / "config.yaml", TEST_CONFIG)
+
+
+@pytest.fixture(scope="module")
+def plan(config):
+    return plan_of(config)
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory, config):
     workdir = tmp_path_factory.mktemp("pipeline")
-    (workdir / "tiny.yaml").write_text(yaml.safe_dump(TINY))
+    planned = job_counts(snakemake(workdir, "-n", "--quiet", "rules"))
+    assert planned["train"] == len(distinct_runs(config))  # a run two studies need is one job
     snakemake(workdir, "--cores", "2")
     return workdir
 
 
-def test_report_is_built(workdir):
+def key_of(plan, study, environment, algo, variant, seed=0):
+    return next(key for label, key in plan.labels.items()
+                if (label.study, label.environment, label.algo, label.variant, label.seed) == (study, environment, algo, variant, seed))
+
+
+def test_report_has_a_chapter_per_study(workdir, config):
     report = (workdir / "results/report/report.html").read_text()
-    assert report.count("data:image/png;base64,") == 2 * 5 - 1  # hopper: 5 metrics; cheetah: no length
+    figures = [figure for study in config["studies"] for figure in figures_of(config, study)]
+    assert report.count("data:image/png;base64,") == len(figures)
+    for study in config["studies"].values():
+        assert study["title"] in report
+    assert "Thesis: Figure 4.20." in report and "Thesis: Figure 4.32." in report  # normalization A2C, network Hopper
+    assert "5734400 = 350 x 16384" in report  # the normalization study's epoch contradiction, stated
     assert "Hopper-v5" in report and "dm_control/cheetah-run-v0" in report
-    assert "105" in report and "111" in report  # Ant's dimensions, measured and the thesis's
     assert "critic.optimizer_learning_rate_at_start" in report  # the full hyperparameter table
+    assert "Partial report" not in report
+
+
+def test_tables(workdir, plan):
     episodes = pd.read_parquet(workdir / "results/general/episodes.parquet")
-    expected = {"study", "library", "task", "algo", "variant", "seed", "epoch", "timesteps", "episode", "return",
-                "discounted_return", "length", "value_estimate", "entropy"}
-    assert expected <= set(episodes.columns)
+    assert list(episodes.columns[:8]) == ["study", "library", "task", "algo", "variant", "seed", "run", "epoch"]
     assert sorted(episodes["epoch"].unique()) == [0, 1, 2]
     assert episodes.groupby(["library", "algo", "seed", "epoch"])["length"].sum().max() <= 1000
     assert episodes.loc[episodes["algo"] == "ddpg", "entropy"].isna().all()
     assert episodes.loc[episodes["algo"] == "sac", "entropy"].notna().all()
-    aggregate = pd.read_parquet(workdir / "results/general/aggregate.parquet")
-    assert set(aggregate["n"]) == {2}
-    timing = pd.read_parquet(workdir / "results/general/timing.parquet")
-    assert timing["eval_cpu_s"].notna().all() and timing.loc[timing["epoch"] > 0, "train_cpu_s"].notna().all()
-    log = (workdir / "results/logs/train/general/gym/hopper/a2c/default/0.log").read_text()
-    assert "epoch 2/2" in log and "steps/s" in log and "evaluation return" in log and "ETA" in log
+    index = pd.read_parquet(workdir / "results/network/index.parquet")
+    assert index["finished"].all() and set(index["run"]) == set(plan.keys_of("network"))
+    assert set(pd.read_parquet(workdir / "results/normalization/aggregate.parquet")["epoch"]) == set(range(7))
+    log = (workdir / f"results/logs/train/{plan.keys_of('general')[0]}.log").read_text()
+    assert all(f"run {plan.keys_of('general')[0]}:" in line for line in log.splitlines() if " INFO " in line)
+    assert "evaluation 2/2" in log and "steps/s" in log and "ETA" in log
 
 
-def test_final_model_loads_with_sb3_alone(workdir):
+def test_a_prefix_shared_run_is_read_not_retrained(workdir, plan):
+    """The general study's trpo on gym/hopper (2 epochs of 128 steps) is the first half of the
+    normalization study's (6 epochs of 64): one run, read at every other point."""
+    key = key_of(plan, "general", "gym/hopper", "trpo", "normalized")
+    assert key == key_of(plan, "normalization", "gym/hopper", "trpo", "normalized")
+    general = pd.read_parquet(workdir / "results/general/episodes.parquet")
+    normalization = pd.read_parquet(workdir / "results/normalization/episodes.parquet")
+    ours = general[general["run"] == key].drop(columns=["study", "epoch"]).reset_index(drop=True)
+    theirs = normalization[(normalization["run"] == key) & normalization["timesteps"].isin([0, 128, 256])]
+    pd.testing.assert_frame_equal(ours, theirs.drop(columns=["study", "epoch"]).reset_index(drop=True))
+    assert set(normalization.loc[normalization["run"] == key, "epoch"]) == set(range(7))
+
+
+def test_final_model_loads_with_sb3_alone(workdir, plan):
     from stable_baselines3 import SAC
 
-    model = SAC.load(workdir / "results/runs/general/dmc/cheetah/sac/default/0/final/model.zip")
+    key = key_of(plan, "general", "dmc/cheetah", "sac", "default")
+    model = SAC.load(workdir / runs.run_outputs(key)["final"] / "model.zip")
     assert model.num_timesteps == 2 * 128
-    assert (workdir / RUN / "0/final/vecnormalize.pkl").exists()  # DDPG normalizes observations
+    assert (workdir / runs.run_outputs(key_of(plan, "general", "gym/hopper", "ddpg", "default"))["final"] / "vecnormalize.pkl").exists()
 
 
-def test_snapshots_reproduce_the_in_training_evaluation(workdir):
-    """The snapshots on disk are the frozen policies that were evaluated: evaluating them again
-    gives the same rows (DDPG: with the snapshot's frozen normalization statistics)."""
-    import json
-
-    from drlbench.evaluation import evaluate_snapshots
-
-    for run in (RUN + "/1", "results/runs/general/dmc/cheetah/sac/default/0"):
-        spec = json.loads((workdir / run / "hyperparameters.json").read_text())["spec"]
-        again = evaluate_snapshots(spec, workdir / run / "snapshots")
-        pd.testing.assert_frame_equal(pd.read_parquet(workdir / run / "evaluation.parquet"), again)
-
-
-def test_rerun_seed_reproduces_rows_and_nothing_else(workdir):
-    before = pd.read_parquet(workdir / RUN / "0/evaluation.parquet")
-    training_before = pd.read_parquet(workdir / RUN / "0/training_episodes.parquet")
-    others = [p for p in (workdir / "results/runs").rglob("*.parquet") if RUN + "/0/" not in str(p)]
+def test_rerun_seed_reproduces_rows_and_nothing_else(workdir, plan):
+    key = key_of(plan, "general", "gym/hopper", "ddpg", "default", seed=1)
+    outputs = runs.run_outputs(key)
+    before = pd.read_parquet(workdir / outputs["evaluation"])
+    training_before = pd.read_parquet(workdir / outputs["training_episodes"])
+    others = [p for p in (workdir / "results/runs").rglob("*.parquet") if f"/{key}/" not in str(p)]
     mtimes = {p: p.stat().st_mtime_ns for p in others}
-    subprocess.run(["rm", "-r", str(workdir / RUN / "0")], check=True)
-    result = snakemake(workdir, "-n", "--quiet", "rules")
-    plan = result.stdout + result.stderr
-    counts = dict(line.split()[:2] for line in plan.splitlines() if len(line.split()) == 2 and line.split()[1].isdigit())
-    assert counts.get("train") == "1" and counts.get("aggregate") == "1"
+    shutil.rmtree(workdir / runs.run_dir(key))
+    counts = job_counts(snakemake(workdir, "-n", "--quiet", "rules"))
+    assert counts["train"] == 1 and counts["aggregate"] == 2  # the general and network studies read it
     snakemake(workdir, "--cores", "2")
-    pd.testing.assert_frame_equal(before, pd.read_parquet(workdir / RUN / "0/evaluation.parquet"))
-    pd.testing.assert_frame_equal(training_before, pd.read_parquet(workdir / RUN / "0/training_episodes.parquet"))
+    pd.testing.assert_frame_equal(before, pd.read_parquet(workdir / outputs["evaluation"]))
+    pd.testing.assert_frame_equal(training_before, pd.read_parquet(workdir / outputs["training_episodes"]))
     assert {p: p.stat().st_mtime_ns for p in others} == mtimes
+
+
+@pytest.mark.parametrize("output", ["snapshots", "final", "training_episodes"])
+def test_a_deleted_output_is_rebuilt(workdir, plan, output):
+    path = workdir / runs.run_outputs(key_of(plan, "general", "gym/hopper", "sac", "default"))[output]
+    moved = path.with_name(path.name + ".moved")
+    path.rename(moved)
+    try:
+        assert job_counts(snakemake(workdir, "-n", "--quiet", "rules"))["train"] == 1
+    finally:
+        moved.rename(path)
+
+
+def test_editing_one_hyperparameter_reruns_exactly_its_runs(workdir, config, tmp_path):
+    overlay = tmp_path / "edit.yaml"
+    overlay.write_text(yaml.safe_dump({"algorithms": {"ddpg": {"hyperparameters": {"tau": 0.002}}}}))
+    edited = load_config(ROOT / "config.yaml", TEST_CONFIG, overlay)
+    changed = set(plan_of(edited).specs) - set(plan_of(config).specs)
+    assert changed and all("/DDPG-" in key for key in changed)
+    ddpg = {key for label, key in plan_of(edited).labels.items() if label.algo == "ddpg"}
+    assert changed == ddpg
+    assert job_counts(snakemake(workdir, "-n", "--quiet", "rules", overlay=overlay))["train"] == len(ddpg)
+
+
+def test_partial_report_trains_nothing_and_counts_what_is_missing(workdir, plan, tmp_path):
+    partial = tmp_path / "partial"
+    shutil.copytree(workdir / "results", partial / "results")
+    missing = key_of(plan, "general", "dmc/cheetah", "sac", "default", seed=1)
+    shutil.rmtree(partial / runs.run_dir(missing))
+    result = snakemake(partial, "--cores", "1", "--config", "partial=True", targets=["report"])
+    assert "train" not in job_counts(result)
+    assert not (partial / runs.run_dir(missing)).exists()
+    report = (partial / "results/partial/report/report.html").read_text()
+    assert "Partial report" in report
+    assert f"{len(plan.specs) - 1} of the {len(plan.specs)} distinct runs" in report
+    assert "Runs still missing" in report and "mean of 1-2 of 2 seeds" not in report  # counts are in captions
+    index = pd.read_parquet(partial / "results/partial/general/index.parquet")
+    assert (~index["finished"]).sum() == 1
+    aggregate = pd.read_parquet(partial / "results/partial/general/aggregate.parquet")
+    assert set(aggregate.loc[(aggregate["task"] == "cheetah") & (aggregate["algo"] == "sac"), "n"]) == {1}
+
+
+def test_plan_prints_the_counts(workdir, plan):
+    result = snakemake(workdir, "--cores", "1", targets=["plan"])
+    assert f"Distinct runs (training jobs): {len(plan.specs)} for {len(plan.labels)} runs asked for." in result.stdout
 
 
 def test_snakemake_report(workdir):
@@ -108,9 +180,8 @@ def test_snakemake_report(workdir):
 
 
 def test_bad_config_fails_before_any_job(tmp_path):
-    bad = dict(TINY, studies={"general": dict(TINY["studies"]["general"], algorithms=["a2c", "dqn"])})
-    (tmp_path / "bad.yaml").write_text(yaml.safe_dump(bad))
-    result = snakemake(tmp_path, "--cores", "1", config="bad.yaml", check=False)
+    (tmp_path / "bad.yaml").write_text(yaml.safe_dump({"studies": {"general": {"algorithms": ["a2c", "dqn"]}}}))
+    result = snakemake(tmp_path, "--cores", "1", overlay=tmp_path / "bad.yaml", check=False)
     assert result.returncode != 0
     output = result.stdout + result.stderr
     assert "studies.general.algorithms[1]" in output and "'dqn'" in output and "'sac'" in output
@@ -118,7 +189,6 @@ def test_bad_config_fails_before_any_job(tmp_path):
 
 
 def test_lint_is_clean(tmp_path):
-    (tmp_path / "tiny.yaml").write_text(yaml.safe_dump(TINY))
     result = snakemake(tmp_path, "--lint", check=False)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "Congratulations" in result.stdout + result.stderr

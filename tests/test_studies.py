@@ -10,6 +10,7 @@ from drlbench import runs
 from drlbench.aggregation import study_rows, study_timing
 from drlbench.config import resolve_algorithm
 from drlbench.studies import labels_of, plan_of
+from conftest import distinct_runs
 
 # The captions of Figures 4.1-4.19 ("Input normalization was used for ..."); every other
 # on-policy (environment, algorithm) ran unnormalized, DDPG always normalized, TD3 and SAC never.
@@ -43,20 +44,8 @@ def test_general_study_normalizes_as_the_captions_say(thesis_config):
         assert normalized == expected, label
 
 
-def independent_key(config, label, total_steps):
-    """A run's identity spelled from the config by hand: what it trains on, with which algorithm
-    entry, and its length where a 'linear' schedule depends on it."""
-    algorithm = resolve_algorithm(config, label.algo, label.variant)
-    linear = any(isinstance(algorithm["hyperparameters"].get(k), dict) for k in ("learning_rate", "clip_range"))
-    return (label.environment, repr(sorted(algorithm.items())), label.seed, total_steps if linear else None)
-
-
 def test_thesis_job_counts_follow_from_the_config(thesis_config, thesis_plan):
-    keys = set()
-    for name, study in thesis_config["studies"].items():
-        steps = study["epochs"] * study.get("epoch_steps", thesis_config["protocol"]["epoch_steps"])
-        keys |= {independent_key(thesis_config, label, steps) for label in labels_of(thesis_config, name)}
-    assert len(thesis_plan.specs) == len(keys)
+    assert len(thesis_plan.specs) == len(distinct_runs(thesis_config))
     sizes = {name: len(s["environments"]) * len(s["algorithms"]) * len(s["variants"]) * s["seeds"] for name, s in thesis_config["studies"].items()}
     assert len(thesis_plan.labels) == sum(sizes.values())  # one variant per (environment, algorithm) in the general study
 

@@ -19,11 +19,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
-from drlbench.config import Run, load_config, run_spec  # noqa: E402
+from drlbench import runs  # noqa: E402
+from drlbench.config import load_config  # noqa: E402
+from drlbench.envs import make_env  # noqa: E402
 from drlbench.evaluation import episode_seed, run_episodes  # noqa: E402
-from drlbench.policies import greedy_policy  # noqa: E402
-from drlbench.registry import make_env  # noqa: E402
-from drlbench.training import build_model, make_training_env  # noqa: E402
+from drlbench.models import build_model, make_training_env  # noqa: E402
+from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
+from drlbench.studies import Label, identity_of  # noqa: E402
 
 
 class CountingEnv:
@@ -83,10 +85,11 @@ def main() -> None:
     config = load_config(Path(__file__).resolve().parents[2] / "config.yaml")
     config["scaling"]["enabled"] = False
     library, task = args.env.split("/")
-    spec = run_spec(config, Run("general", library, task, args.algo, "default", 0))
-    model = build_model(spec, make_training_env(spec, 0), 0)
-    policy = greedy_policy(model, model.get_vec_normalize_env(), spec["protocol"])
-    entry = spec["environment"]
+    identity = identity_of(config, Label("general", library, task, args.algo, "default", 0))
+    model = build_model(identity, make_training_env(identity))
+    state = runs.snapshot_state(model)
+    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
+    entry = identity["environment"]
     rows = [
         ("bare simulator, random actions", *bare_simulator(entry, args.steps)),
         ("sequential SB3 predict loop", *sequential_predict(entry, model, args.steps)),

@@ -66,6 +66,8 @@ def _schema_errors(config: Mapping[str, Any]) -> list[str]:
         message = error.message
         if error.validator == "enum":
             message = f"{error.instance!r} is not allowed; allowed values: {error.validator_value}"
+        if error.validator == "type" and error.validator_value == "boolean" and isinstance(error.instance, str):
+            message += f" (Snakemake's --config reads only True and False as booleans: {key}=True)"
         messages.append(f"config key '{key}': {message}")
     return messages
 

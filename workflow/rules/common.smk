@@ -16,7 +16,7 @@ check_config(config)
 ENVS = "../../envs/benchmark.yaml"
 # Every label of every study mapped onto the run that computes it; every run with its schedule.
 PLAN = plan_of(config)
-# `--config partial=true`: aggregates, figures and report of the finished runs only, under
+# `--config partial=True`: aggregates, figures and report of the finished runs only, under
 # results/partial/; the train rule is not even defined, so nothing can be trained.
 PARTIAL = bool(config.get("partial", False))
 OUT = "results/partial" if PARTIAL else "results"
