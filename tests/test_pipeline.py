@@ -159,10 +159,11 @@ def test_partial_report_trains_nothing_and_counts_what_is_missing(workdir, plan,
     result = snakemake(partial, "--cores", "1", "--config", "partial=True", targets=["report"])
     assert "train" not in job_counts(result)
     assert not (partial / runs.run_dir(missing)).exists()
-    report = (partial / "results/partial/report/report.html").read_text()
+    report = " ".join((partial / "results/partial/report/report.html").read_text().split())
     assert "Partial report" in report
     assert f"{len(plan.specs) - 1} of the {len(plan.specs)} distinct runs" in report
-    assert "Runs still missing" in report and "mean of 1-2 of 2 seeds" not in report  # counts are in captions
+    assert "Runs still missing" in report
+    assert "Finished: 7 of 8 runs." in report  # the captions of the general study's cheetah figures: 4 algorithms x 2 seeds
     index = pd.read_parquet(partial / "results/partial/general/index.parquet")
     assert (~index["finished"]).sum() == 1
     aggregate = pd.read_parquet(partial / "results/partial/general/aggregate.parquet")

@@ -1,5 +1,7 @@
 """How long `snakemake -n` takes on a configuration (default: the thesis's three studies), with
-no results on disk and with a share of the runs finished. Prints the median of a few repeats.
+no results on disk and with a share of the runs finished, beside a bare Snakefile with the same
+number of train jobs and outputs (Snakemake's own cost per job). Prints the median of a few
+repeats and the ratio to the bare Snakefile.
 
     python workflow/benchmarks/dry_run.py [--configfile config.yaml config/thesis.yaml] [--finished 0.5] [--repeats 3]
 
@@ -25,9 +27,33 @@ from drlbench.config import load_config  # noqa: E402
 from drlbench.studies import plan_of  # noqa: E402
 
 
-def dry_run(workdir: Path, configfiles: list[Path]) -> tuple[float, str]:
-    command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
-               "-n", "--quiet", "rules", "--configfile", *map(str, configfiles)]
+BARE = """
+KEYS = {keys!r}
+rule all:
+    input: "report.txt", [path.format(run=key) for key in KEYS for path in {outputs!r}.values()]
+rule aggregate:
+    input: expand({evaluation!r}, run=KEYS)
+    output: "report.txt"
+    shell: "touch {{output}}"
+rule train:
+    output: **{outputs!r}
+    log: "logs/{{run}}.log"
+    shell: "touch {{output}}"
+"""
+
+
+def bare_snakefile(directory: Path, keys: list[str]) -> Path:
+    """A Snakefile with the pipeline's train jobs and outputs and nothing else."""
+    outputs = runs.run_outputs("{run}")
+    path = directory / "Snakefile"
+    path.write_text(BARE.format(keys=keys, outputs=outputs, evaluation=outputs["evaluation"]))
+    return path
+
+
+def dry_run(workdir: Path, configfiles: list[Path], snakefile: Path = ROOT / "Snakefile") -> tuple[float, str]:
+    command = [sys.executable, "-m", "snakemake", "-s", str(snakefile), "--directory", str(workdir), "-n", "--quiet", "rules"]
+    if configfiles:
+        command += ["--configfile", *map(str, configfiles)]
     start = time.perf_counter()
     result = subprocess.run(command, capture_output=True, text=True)
     seconds = time.perf_counter() - start
@@ -57,16 +83,23 @@ def main() -> None:
     plan = plan_of(load_config(*args.configfile))
     keys = list(plan.specs)
     print(f"{len(keys)} distinct runs in {', '.join(p.name for p in args.configfile)}")
-    print(f"{'results on disk':32s} {'train jobs':>10s} {'median s':>9s} {'all s':>20s}")
+    print(f"{'snakefile':10s} {'results on disk':20s} {'train jobs':>10s} {'median s':>9s} {'x bare':>7s} {'all s':>16s}")
     with tempfile.TemporaryDirectory() as directory:
-        workdir = Path(directory)
+        workdir, bare = Path(directory) / "pipeline", Path(directory) / "bare"
+        bare.mkdir()
+        snakefile = bare_snakefile(bare, keys)
         for label, finished in (("none", []), (f"{args.finished:.0%} of the runs", keys[: int(len(keys) * args.finished)])):
             fake_finished(workdir, finished)
-            times, train = [], ""
-            for _ in range(args.repeats):
-                seconds, train = dry_run(workdir, args.configfile)
-                times.append(seconds)
-            print(f"{label:32s} {train:>10s} {statistics.median(times):9.1f} {' '.join(f'{t:.1f}' for t in times):>20s}")
+            fake_finished(bare, finished)
+            medians = {}
+            for name, where, configs, file in (("bare", bare, [], snakefile), ("pipeline", workdir, args.configfile, ROOT / "Snakefile")):
+                times, train = [], ""
+                for _ in range(args.repeats):
+                    seconds, train = dry_run(where, configs, file)
+                    times.append(seconds)
+                medians[name] = statistics.median(times)
+                print(f"{name:10s} {label:20s} {train:>10s} {medians[name]:9.1f} {medians[name] / medians['bare']:7.2f} "
+                      f"{' '.join(f'{t:.1f}' for t in times):>16s}", flush=True)
 
 
 if __name__ == "__main__":

@@ -41,6 +41,9 @@ class CountingEnv:
         self.steps += 1
         return self.env.step(action)
 
+    def close(self):
+        self.env.close()
+
 
 def bare_simulator(entry, steps):
     env = make_env(entry)

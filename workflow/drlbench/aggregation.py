@@ -7,7 +7,7 @@ from typing import Any
 
 import pandas as pd
 
-from drlbench import io
+from drlbench import io, runs
 from drlbench.config import LABELS
 from drlbench.evaluation import EPISODE_COLUMNS
 from drlbench.metrics import aggregate
@@ -42,13 +42,13 @@ def study_timing(index: pd.DataFrame, timing: pd.DataFrame, epoch_steps: int, ep
     return labelled[columns].sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
 
 
-def aggregate_study(
-    index_records: list[dict[str, Any]], evaluation: list[str], training: list[str], epoch_steps: int, epochs: int
-) -> dict[str, pd.DataFrame]:
-    """A study's tables from its runs' files (all of them, or the finished ones): its index with
-    a `finished` flag per label, its episodes, their aggregate, and the timing per epoch."""
+def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], epoch_steps: int, epochs: int) -> dict[str, pd.DataFrame]:
+    """A study's tables from its runs' evaluation files (all of them, or the finished ones) and
+    the timing tables their jobs wrote beside them: its index with a `finished` flag per label,
+    its episodes, their aggregate, and the timing per epoch."""
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     rows = io.read_tables(evaluation) if evaluation else pd.DataFrame(columns=["run", "timesteps", *EPISODE_COLUMNS])
+    training = [runs.run_outputs(key)["training"] for key in dict.fromkeys(rows["run"])]
     timing = io.read_tables(training) if training else pd.DataFrame(
         columns=["run", "timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
     )

@@ -66,6 +66,11 @@ def run_key(identity: Mapping[str, Any]) -> str:
     return f"{env}/{cls}-{digest(identity)}/{identity['seed']}"
 
 
+def configuration_of(key: str) -> str:
+    """The key without its seed: the runs that differ only in the seed share it."""
+    return key.rpartition("/")[0]
+
+
 def run_dir(key: str) -> str:
     return f"{RUNS_DIR}/{key}"
 

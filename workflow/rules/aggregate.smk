@@ -16,8 +16,8 @@ rule aggregate:
     """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries, and
     the 95% Student-t interval of the per-seed means of each metric."""
     input:
+        # One file per run: its other tables (training.parquet) come from the same job.
         evaluation=lambda w: study_files(w.study, "evaluation"),
-        training=lambda w: study_files(w.study, "training"),
     output:
         index=f"{OUT}/{{study}}/index.parquet",
         episodes=f"{OUT}/{{study}}/episodes.parquet",

@@ -52,6 +52,14 @@ def study_files(study, name):
     return [runs.run_outputs(key)[name] for key in study_keys(study)]
 
 
+def first_seed_manifests():
+    first = {}
+    for study in config["studies"]:
+        for key in study_keys(study):
+            first.setdefault(runs.configuration_of(key), runs.run_outputs(key)["manifest"])
+    return list(first.values())
+
+
 def every_run_output():
     """Every output of every run, so that deleting any one of them rebuilds that run."""
     return [path for key in PLAN.specs for path in runs.run_outputs(key).values()]

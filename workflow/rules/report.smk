@@ -7,7 +7,8 @@ rule report:
         aggregate=[f"{OUT}/{study}/aggregate.parquet" for study in config["studies"]],
         timing=[f"{OUT}/{study}/timing.parquet" for study in config["studies"]],
         figures=[f"{OUT}/{figure.path}" for study in config["studies"] for figure in study_figures(study)],
-        manifests=lambda w: list(dict.fromkeys(path for study in config["studies"] for path in study_files(study, "manifest"))),
+        # The hyperparameter table needs one run per configuration (seeds differ only in the seed).
+        manifests=lambda w: first_seed_manifests(),
     output:
         report(
             f"{OUT}/report/report.html",
