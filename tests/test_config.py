@@ -69,6 +69,16 @@ def test_partial_flag_spelled_as_snakemake_reads_it(config):
     expect_error(config, "config key 'partial'", "partial=True")
 
 
+def test_selecting_studies(config):
+    from drlbench.config import selected_studies
+
+    assert list(selected_studies(config)) == ["general", "normalization", "network"]
+    config["select_studies"] = ["network"]
+    assert list(selected_studies(config)) == ["network"]
+    config["select_studies"] = ["networks"]
+    expect_error(config, "select_studies[0]", "'networks'", "'normalization'")
+
+
 def test_missing_key(config):
     del config["protocol"]["eval_steps"]
     expect_error(config, "config key 'protocol'", "'eval_steps' is a required property")

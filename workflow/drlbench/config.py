@@ -110,8 +110,18 @@ def rollout_steps(algorithm: Mapping[str, Any]) -> int:
     return hyperparameter(algorithm, name) * algorithm["n_envs"]
 
 
+def selected_studies(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The studies to run: those `select_studies` names (a config overlay cannot delete a study,
+    so selecting is how one runs alone), else all."""
+    names = config.get("select_studies", list(config["studies"]))
+    return {name: config["studies"][name] for name in names}
+
+
 def _names_errors(config: Mapping[str, Any]) -> list[str]:
     errors = []
+    for index, name in enumerate(config.get("select_studies", [])):
+        if name not in config["studies"]:
+            errors.append(_unknown(f"select_studies[{index}]", name, config["studies"]))
     for name, algorithm in config["algorithms"].items():
         if algorithm["class"] not in ALGORITHM_CLASSES:
             errors.append(_unknown(f"algorithms.{name}.class", algorithm["class"], ALGORITHM_CLASSES))

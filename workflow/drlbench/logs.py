@@ -23,3 +23,10 @@ def job_log(path: str) -> Iterator[logging.Logger]:
     finally:
         logging.shutdown()
         sys.stdout.flush()
+
+
+class RunLog(logging.LoggerAdapter):
+    """Every line names the run it is about."""
+
+    def process(self, msg, kwargs):
+        return f"run {self.extra['run']}: {msg}", kwargs

@@ -111,14 +111,15 @@ def cost_table(config: Mapping[str, Any], plan: Plan, throughput):
             "train_steps": train_steps, "eval_steps": eval_steps,
             "core_hours": (train_steps / row["train_steps_per_s"] + eval_steps / row["eval_steps_per_s"]) / 3600 if measured else float("nan"),
             "snapshot_bytes": len(runs.kept_snapshots(points, keep)) * row["snapshot_bytes"] if measured else float("nan"),
+            "all_snapshot_bytes": len(points) * row["snapshot_bytes"] if measured else float("nan"),
             "final_bytes": row["final_bytes"] if measured else float("nan"),
             "table_bytes": len(points) * EPISODES_PER_EVALUATION * BYTES_PER_ROW,
         })
     return pd.DataFrame(rows)
 
 
-def _gb(value: float) -> str:
-    return f"{value / 1e9:,.1f} GB"
+def _bytes(value: float) -> str:
+    return f"{value / 1e9:,.1f} GB" if value >= 1e9 else f"{value / 1e6:,.0f} MB"
 
 
 def plan_text(config: Mapping[str, Any], plan: Plan, throughput) -> str:
@@ -153,8 +154,10 @@ def plan_text(config: Mapping[str, Any], plan: Plan, throughput) -> str:
         core_hours=("core_hours", "sum"), unmeasured=("measured", lambda m: int((~m).sum())),
         disk=("snapshot_bytes", "sum"), final=("final_bytes", "sum"),
     ).reset_index()
-    by_algo["disk"] = [_gb(s + f) for s, f in zip(by_algo["disk"], by_algo["final"])]
+    by_algo["disk"] = [_bytes(s + f) for s, f in zip(by_algo["disk"], by_algo["final"])]
     by_algo["core_hours"] = by_algo["core_hours"].round(0).astype("int64")
+    for column in ("train_steps", "eval_steps"):
+        by_algo[column] = [f"{steps:,}" for steps in by_algo[column]]
     by_algo = by_algo.drop(columns="final").rename(columns={"core_hours": "core-hours (1 thread)", "disk": "snapshots + final models"})
     lines += [
         "## Cost per algorithm and network",
@@ -164,8 +167,9 @@ def plan_text(config: Mapping[str, Any], plan: Plan, throughput) -> str:
         f"Core-hours in total: {costs['core_hours'].sum():,.0f} (training {costs['train_steps'].sum():,} steps and "
         f"evaluation at the measured steps per second of each algorithm, network and environment; "
         f"{int((~costs['measured']).sum())} runs have no measurement and are not counted).",
-        f"Disk: snapshots {_gb(costs['snapshot_bytes'].sum())} (protocol.snapshots: {config['protocol']['snapshots']}), "
-        f"final models {_gb(costs['final_bytes'].sum())}, tables about {_gb(costs['table_bytes'].sum())} "
+        f"Disk: snapshots {_bytes(costs['snapshot_bytes'].sum())} (protocol.snapshots: {config['protocol']['snapshots']}; "
+        f"{_bytes(costs['all_snapshot_bytes'].sum())} if every evaluation point kept one), "
+        f"final models {_bytes(costs['final_bytes'].sum())}, tables about {_bytes(costs['table_bytes'].sum())} "
         f"(assuming {EPISODES_PER_EVALUATION} episodes per evaluation).",
         f"Throughput table: {THROUGHPUT.relative_to(THROUGHPUT.parents[2])}, re-measured by "
         "`python workflow/benchmarks/throughput.py` (one torch thread).",

@@ -17,6 +17,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from drlbench import io, runs
 from drlbench.evaluation import Evaluator
+from drlbench.logs import RunLog
 from drlbench.models import build_model, make_training_env, resolved_hyperparameters
 from drlbench.policies import ObservationNormalizer, greedy_policy
 
@@ -36,7 +37,7 @@ class EvaluationCallback(BaseCallback):
     exactly as it would without it.
     """
 
-    def __init__(self, spec: Mapping[str, Any], evaluator: Evaluator, snapshots: Path, keep: list[int], progress: logging.LoggerAdapter):
+    def __init__(self, spec: Mapping[str, Any], evaluator: Evaluator, snapshots: Path, keep: list[int], progress: RunLog):
         super().__init__()
         self.identity = spec["identity"]
         self.points = runs.Schedule(tuple(map(tuple, spec["schedule"]["evaluate"]))).points()
@@ -116,8 +117,7 @@ def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep
     neither the rows nor the identity."""
     identity = spec["identity"]
     torch.set_num_threads(identity["threads"])
-    progress = logging.LoggerAdapter(log, {})
-    progress.process = lambda message, kwargs: (f"run {spec['key']}: {message}", kwargs)
+    progress = RunLog(log, {"run": spec["key"]})
     env = make_training_env(identity)
     model = build_model(identity, env)
     evaluator = Evaluator(identity, eval_envs)

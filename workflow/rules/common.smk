@@ -6,12 +6,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 
 from drlbench import runs  # noqa: E402
-from drlbench.config import check_config  # noqa: E402
+from drlbench.config import check_config, selected_studies  # noqa: E402
 from drlbench.planning import figures_of  # noqa: E402
 from drlbench.studies import plan_of, study_steps  # noqa: E402
 
 # Fails before any job starts, naming every bad key and its allowed values.
 check_config(config)
+# `--config select_studies=[normalization]` runs one study alone; from here on, the others are gone.
+config["studies"] = selected_studies(config)
 
 ENVS = "../../envs/benchmark.yaml"
 # Every label of every study mapped onto the run that computes it; every run with its schedule.

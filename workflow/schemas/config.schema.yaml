@@ -69,6 +69,12 @@ $defs:
       n_critic_updates: {$ref: "#/$defs/positive_int"}
       gamma: {type: number, exclusiveMinimum: 0, maximum: 1}
 properties:
+  select_studies:
+    description: "run only these studies (default: all of `studies`)"
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string}
   partial:
     description: "build aggregates, figures and report from the finished runs only, under results/partial/, training nothing"
     type: boolean

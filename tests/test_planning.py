@@ -1,0 +1,59 @@
+"""The planner's numbers follow from the config and the throughput table; every thesis figure
+has its figure."""
+
+import pandas as pd
+import pytest
+
+from drlbench import runs
+from drlbench.planning import cost_table, figures_of, net_of, plan_text
+from drlbench.report.reference import THESIS_FIGURES
+from drlbench.studies import labels_of, plan_of, study_steps
+
+
+def uniform_throughput(config, plan, train_rate, eval_rate, snapshot_bytes):
+    """A table with one row per (environment, algorithm, network) the plan needs."""
+    rows = {}
+    for label, key in plan.labels.items():
+        net = net_of(plan.specs[key]["identity"]["algorithm"])
+        rows[(label.environment, label.algo, net)] = {
+            "train_steps_per_s": train_rate, "eval_steps_per_s": eval_rate, "snapshot_bytes": snapshot_bytes, "final_bytes": 1000,
+        }
+    return pd.DataFrame(rows.values(), index=pd.MultiIndex.from_tuples(rows, names=["environment", "algo", "net"]))
+
+
+def test_steps_with_and_without_sharing(thesis_config):
+    plan = plan_of(thesis_config)
+    text = plan_text(thesis_config, plan, uniform_throughput(thesis_config, plan, 1000.0, 1000.0, 10))
+    without = sum(len(labels_of(thesis_config, s)) * study_steps(thesis_config, s)[1] for s in thesis_config["studies"])
+    first = {}
+    for label, key in plan.labels.items():
+        first[key] = max(first.get(key, 0), study_steps(thesis_config, label.study)[1])
+    shared = sum(first.values())
+    assert f"Training steps: {shared:,} with sharing, {without:,} without" in text
+    assert f"Distinct runs (training jobs): {len(plan.specs)} for {len(plan.labels)} runs asked for." in text
+
+
+def test_core_hours_and_disk_come_from_the_table(default_config):
+    plan = plan_of(default_config)
+    costs = cost_table(default_config, plan, uniform_throughput(default_config, plan, 3600.0, 7200.0, 100))
+    for row in costs.itertuples():
+        points = runs.Schedule(tuple(map(tuple, plan.specs[row.run]["schedule"]["evaluate"]))).points()
+        assert row.eval_steps == len(points) * default_config["protocol"]["eval_steps"]
+        assert row.core_hours == pytest.approx((row.train_steps / 3600 + row.eval_steps / 7200) / 3600)
+        assert row.snapshot_bytes == 100 * len(points)  # protocol.snapshots: all
+
+
+def test_unmeasured_runs_are_counted_not_guessed(default_config):
+    plan = plan_of(default_config)
+    table = uniform_throughput(default_config, plan, 1000.0, 1000.0, 10).drop(index="sac", level="algo")
+    costs = cost_table(default_config, plan, table)
+    assert costs.loc[costs["algo"] == "sac", "core_hours"].isna().all() and not costs["measured"].all()
+    assert f"{int((costs['algo'] == 'sac').sum())} runs have no measurement" in plan_text(default_config, plan, table)
+
+
+def test_every_thesis_figure_is_drawn(thesis_config):
+    drawn = {(figure.study, figure.task, figure.name) for study in thesis_config["studies"] for figure in figures_of(thesis_config, study)}
+    assert set(THESIS_FIGURES) == drawn  # 4.1-4.34, no more, no fewer
+    assert len(drawn) == 34
+    assert THESIS_FIGURES[("general", "ant", "value_estimate")] == "4.17" and THESIS_FIGURES[("general", "ant", "length")] == "4.18"
+    assert THESIS_FIGURES[("general", "cheetah", "entropy")] == "4.14"  # no length figure for the fixed-horizon Cheetah
