@@ -52,7 +52,7 @@ studies:
       5734400 steps, i.e. epochs of 16384 steps in this study. Evaluation points are keyed by
       training steps, so this study's runs at 16384-step epochs and the general study's at
       32768-step epochs share their evaluations.
-    environments: [gym/hopper, dmc/cheetah]
+    environments: [gym/hopper]
     algorithms: [a2c, trpo, ppo1, ppo2]
     variants: [normalized, unnormalized]
     epoch_steps: 512      # half the general study's epoch, as 16384 is of 32768
