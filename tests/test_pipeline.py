@@ -171,7 +171,9 @@ def test_partial_report_trains_nothing_and_counts_what_is_missing(workdir, plan,
 
 
 def test_plan_prints_the_counts(workdir, plan):
-    result = snakemake(workdir, "--cores", "1", targets=["plan"])
+    """Also: the default profile (profiles/default) is found, so no --cores is needed."""
+    result = snakemake(workdir, targets=["plan"])
+    assert "Using workflow specific profile" in result.stderr
     assert f"Distinct runs (training jobs): {len(plan.specs)} for {len(plan.labels)} runs asked for." in result.stdout
 
 
