@@ -8,7 +8,7 @@ protocol:
   epoch_steps: 32768
   eval_steps: 16384
   eval_envs: 16
-  snapshots: {every: 10}   # every 10th evaluation point and the last; all of them would take ~1 TB
+  snapshots: {every: 10}   # every 10th evaluation point and the last: 17 GB (all of them: 154 GB, says the planner)
 studies:
   general:                 # Section 4.1, Figures 4.1-4.19
     environments: &all_twelve
