@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from drlbench import runs
-from drlbench.config import LABELS, epoch_steps_of, resolve_algorithm, seeds_of, variants_of
+from drlbench.config import epoch_steps_of, resolve_algorithm, seeds_of, variants_of
 from drlbench.registry import depends_on_total_steps, has_sampled_entropy
 
 
