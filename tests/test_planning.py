@@ -37,7 +37,7 @@ def test_core_hours_and_disk_come_from_the_table(default_config):
     plan = plan_of(default_config)
     costs = cost_table(default_config, plan, uniform_throughput(default_config, plan, 3600.0, 7200.0, 100))
     for row in costs.itertuples():
-        points = runs.Schedule(tuple(map(tuple, plan.specs[row.run]["schedule"]["evaluate"]))).points()
+        points = runs.Schedule.from_data(plan.specs[row.run]["schedule"]).points()
         assert row.eval_steps == len(points) * default_config["protocol"]["eval_steps"]
         assert row.core_hours == pytest.approx((row.train_steps / 3600 + row.eval_steps / 7200) / 3600)
         assert row.snapshot_bytes == 100 * len(points)  # protocol.snapshots: all

@@ -64,7 +64,7 @@ def test_trpo_and_ppo2_general_runs_are_prefixes_of_normalization_runs(thesis_pl
         if label.study != "general" or label.algo not in ("trpo", "ppo2"):
             continue
         assert key in normalization
-        schedule = runs.Schedule(tuple(map(tuple, thesis_plan.specs[key]["schedule"]["evaluate"])))
+        schedule = runs.Schedule.from_data(thesis_plan.specs[key]["schedule"])
         assert schedule.evaluate == ((16384, 5734400),)  # the general study's points are a subset
         assert set(range(0, 3276800 + 1, 32768)) <= set(schedule.points())
 

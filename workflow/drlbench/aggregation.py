@@ -12,6 +12,9 @@ from drlbench.config import LABELS
 from drlbench.evaluation import EPISODE_COLUMNS
 from drlbench.metrics import aggregate
 
+#: A run's training.parquet after `run`: one row per evaluation point.
+TIMING_COLUMNS = ["timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
+
 
 def study_rows(index: pd.DataFrame, rows: pd.DataFrame, epoch_steps: int, epochs: int) -> pd.DataFrame:
     """A study's view of its runs' evaluation rows: the rows at its epoch boundaries
@@ -38,8 +41,7 @@ def study_timing(index: pd.DataFrame, timing: pd.DataFrame, epoch_steps: int, ep
     boundary = timing[timing["timesteps"] % epoch_steps == 0][["run", "epoch", "timesteps", "eval_wall_s", "eval_cpu_s", "episodes"]]
     per_run = boundary.merge(train, on=["run", "epoch"], how="left")
     labelled = index.merge(per_run, on="run", how="inner")
-    columns = [*LABELS, "run", "epoch", "timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
-    return labelled[columns].sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
+    return labelled[[*LABELS, "run", "epoch", *TIMING_COLUMNS]].sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
 
 
 def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], epoch_steps: int, epochs: int) -> dict[str, pd.DataFrame]:
@@ -49,9 +51,7 @@ def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], 
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     rows = io.read_tables(evaluation) if evaluation else pd.DataFrame(columns=["run", "timesteps", *EPISODE_COLUMNS])
     training = [runs.run_outputs(key)["training"] for key in dict.fromkeys(rows["run"])]
-    timing = io.read_tables(training) if training else pd.DataFrame(
-        columns=["run", "timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
-    )
+    timing = io.read_tables(training) if training else pd.DataFrame(columns=["run", *TIMING_COLUMNS])
     index["finished"] = index["run"].isin(set(rows["run"]))
     episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
     return {

@@ -91,16 +91,16 @@ def read_throughput(path: Path = THROUGHPUT):
 def cost_table(config: Mapping[str, Any], plan: Plan, throughput):
     """One row per distinct run: its first label's environment and algorithm, network, training
     and evaluation steps, estimated core-hours, and disk (snapshots kept, final model)."""
+    import pandas as pd
+
     first: dict[str, Any] = {}
     for label, key in plan.labels.items():
         first.setdefault(key, label)
-    import pandas as pd
-
     keep = config["protocol"]["snapshots"]
     rows = []
     for key, spec in plan.specs.items():
         label = first[key]
-        schedule = runs.Schedule(tuple(map(tuple, spec["schedule"]["evaluate"])))
+        schedule = runs.Schedule.from_data(spec["schedule"])
         points = schedule.points()
         net = net_of(spec["identity"]["algorithm"])
         train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]

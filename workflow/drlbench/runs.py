@@ -98,6 +98,11 @@ class Schedule:
         ]
         return cls(tuple(kept))
 
+    @classmethod
+    def from_data(cls, data: Mapping[str, Any]) -> "Schedule":
+        """From `as_data`'s spelling (a run spec's `schedule`, lists from JSON or YAML)."""
+        return cls(tuple(tuple(pair) for pair in data["evaluate"]))
+
     @property
     def total_steps(self) -> int:
         return max(until for _, until in self.evaluate)

@@ -37,10 +37,10 @@ class EvaluationCallback(BaseCallback):
     exactly as it would without it.
     """
 
-    def __init__(self, spec: Mapping[str, Any], evaluator: Evaluator, snapshots: Path, keep: list[int], progress: RunLog):
+    def __init__(self, identity: Mapping[str, Any], points: list[int], evaluator: Evaluator, snapshots: Path, keep: list[int], progress: RunLog):
         super().__init__()
-        self.identity = spec["identity"]
-        self.points = runs.Schedule(tuple(map(tuple, spec["schedule"]["evaluate"]))).points()
+        self.identity = identity
+        self.points = points
         self.evaluator = evaluator
         self.snapshots = snapshots
         self.keep = set(keep)
@@ -121,11 +121,11 @@ def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep
     env = make_training_env(identity)
     model = build_model(identity, env)
     evaluator = Evaluator(identity, eval_envs)
-    points = runs.Schedule(tuple(map(tuple, spec["schedule"]["evaluate"]))).points()
-    total = spec["schedule"]["total_steps"]
+    schedule = runs.Schedule.from_data(spec["schedule"])
+    points, total = schedule.points(), schedule.total_steps
 
     with io.atomic_directory(out["snapshots"]) as snapshot_dir:
-        callback = EvaluationCallback(spec, evaluator, snapshot_dir, runs.kept_snapshots(points, keep_snapshots), progress)
+        callback = EvaluationCallback(identity, points, evaluator, snapshot_dir, runs.kept_snapshots(points, keep_snapshots), progress)
         callback.init_callback(model)
         progress.info("%d training steps, %d evaluation points, %d threads", total, len(points), identity["threads"])
         callback.evaluate()  # the untrained policy
