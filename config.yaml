@@ -13,7 +13,8 @@ protocol:
   epoch_steps: 1024
   eval_steps: 1000
   eval_envs: 2            # environments stepped side by side in evaluation; the counted episodes do not depend on it
-  entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy
+  sac_entropy: gaussian   # SAC's entropy: of the Gaussian before the tanh, which Stable Baselines 2's SAC policy exposes; squashed: after it
+  entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy (sac_entropy: squashed)
   entropy_seed: 0         # seed of those samples (the same samples for every state)
   threads: 1              # torch threads per training job; more than one changes the rows of big networks
   snapshots: all          # evaluation points that keep a policy snapshot: all, final, or {every: k}
@@ -73,35 +74,63 @@ studies:
       groups: {off_policy: [ddpg, td3, sac]}
       metrics: [discounted_return, return]
       one_per_metric: false
+  port:
+    title: Stable Baselines 2.10 against Stable-Baselines3 (beyond the thesis)
+    note: >-
+      How much does moving from the thesis's library, Stable Baselines 2.10 (TensorFlow), to
+      Stable-Baselines3 change benchmark results? Every algorithm runs in both arms with the same
+      seeds, protocol, environments and hyperparameters: `default`, Stable Baselines 2.10's
+      behaviour (the thesis configuration), and `sb3`, Stable-Baselines3's own (each algorithm's
+      `variants.sb3`: what this pipeline ran before the port). The arms differ by everything the
+      mapping table lists for that algorithm, time limits included. Input normalization is each
+      algorithm's own (off for the on-policy four, DDPG's own normalizer on). DeepMind Cheetah
+      has a fixed horizon that shimmy reports as a truncation; Gym Hopper ends by falling, and
+      by its time limit once a policy stays up.
+    environments: [gym/hopper, dmc/cheetah]
+    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
+    variants: [default, sb3]
+    seeds: 2
+    epochs: 5
+    figures:              # one figure per algorithm: both arms
+      groups: {a2c: [a2c], trpo: [trpo], ppo1: [ppo1], ppo2: [ppo2], ddpg: [ddpg], td3: [td3], sac: [sac]}
+      metrics: [discounted_return, return, value_estimate]
+      one_per_metric: false
 
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
 # `fixed_horizon`: episodes always run to the limit, so the episode-length figure is left out.
 # `thesis`: the row of Table 2.1, for the report's comparison with what is measured here.
 environments:
+  # Gym: the v4 tasks, which are the thesis's v3 on the new MuJoCo bindings (Gymnasium's version
+  # history, hopper_v5.py: "v4: All MuJoCo environments now use the MuJoCo bindings in mujoco >= 2.1.3"). v5
+  # changes dynamics and rewards the thesis did not have: Walker2d's foot friction, no alive
+  # bonus on the terminal step (Hopper, Walker2d), Ant's contact forces.
   gym/hopper:
-    id: Hopper-v5
+    id: Hopper-v4
     fixed_horizon: false
     thesis: {id: Hopper-v3, obs_dim: 11, act_dim: 3}
   gym/walker:
-    id: Walker2d-v5
+    id: Walker2d-v4
     fixed_horizon: false
     thesis: {id: Walker2d-v3, obs_dim: 17, act_dim: 6}
   gym/cheetah:
-    id: HalfCheetah-v5
+    id: HalfCheetah-v4
     fixed_horizon: true
     thesis: {id: HalfCheetah-v3, obs_dim: 17, act_dim: 6}
   gym/ant:
-    id: Ant-v5
+    id: Ant-v4
+    kwargs: {use_contact_forces: false}   # v3 as the thesis ran it (under MuJoCo 2.0 the forces were zero)
     fixed_horizon: false
     thesis:
       id: Ant-v3
       obs_dim: 111
       act_dim: 8
       note: >-
-        Ant-v5 leaves the world body's 6 contact-force entries out of the observation; they are
-        always zero in Ant-v3, which is why v3 has 111 dimensions and v5 105 (Gymnasium's v5
-        changelog). The other 105 entries are the same quantities.
+        Ant-v4 without contact forces has 27 observations: Ant-v3's 111 less its 84 contact-force
+        entries. Under mujoco-py 2.0, which the thesis ran, those entries and the contact cost
+        were always zero (gym issue #1541), so the dynamics, the reward and the other 27 entries
+        are the thesis's. use_contact_forces=True gives 111 entries, but the forces are no
+        longer zero (and the contact cost is added), so it would not be the thesis's task.
   pybullet/hopper:
     id: HopperBulletEnv-v0
     fixed_horizon: false
@@ -139,61 +168,96 @@ environments:
     fixed_horizon: true
     thesis: {id: "Quadruped; Walk", obs_dim: 78, act_dim: 12}
 
-# Table 3.1 and Section 3.2.1, mapped onto Stable-Baselines3 (see the report's mapping section).
-# `class`: a class of stable_baselines3, sb3_contrib or drlbench.algorithms.
-# `n_envs`: training environments; `normalize`: VecNormalize on observations (never rewards).
+# Table 3.1 and Section 3.2.1, run with Stable Baselines 2.10's behaviour (the thesis's library)
+# where Stable-Baselines3 differs; the report's mapping table gives each difference with its
+# source lines in both code bases. Each entry's `variants.sb3` is Stable-Baselines3's own
+# behaviour (what this pipeline ran before the port), for the `port` study.
+# `class`: a class of stable_baselines3, sb3_contrib, drlbench.algorithms or drlbench.sb2
+#   (Stable Baselines 2's updates on SB3's structure).
+# `n_envs`: training environments. `normalize`: observations only, never rewards: true is
+#   VecNormalize (clip 10); {clip_obs, min_var} is Stable Baselines 2 DDPG's own normalizer.
+# `time_limits`: terminal (Stable Baselines 2 stored every `done`, the time limit's included, and
+#   bootstrapped nowhere) or bootstrap (SB3: a truncated episode's last state is bootstrapped).
 # `hyperparameters`: keyword arguments of the class. Non-numbers are spelled as data:
 #   learning_rate or clip_range: {schedule: linear, initial: x}   (x * progress_remaining, Stable Baselines' 'linear')
 #   action_noise: {type: normal, sigma: s}           (Gaussian, mean 0, per action dimension)
 #   policy_kwargs.activation_fn: relu | tanh | elu | leaky_relu
+#   policy_kwargs.optimizer_class: adam | rmsprop (torch's) | rmsprop_tf_like (TensorFlow's)
 # Everything not given here runs at the class's default; the report prints every value a model ran with.
 algorithms:
   a2c:
-    class: stable_baselines3.A2C
+    class: stable_baselines3.A2C    # SB2's A2C update, but for its optimizer (below)
     n_envs: 1
     normalize: false
+    time_limits: terminal
     hyperparameters:
       n_steps: 32
-      learning_rate: {schedule: linear, initial: 0.001}
+      learning_rate: {schedule: linear, initial: 0.001}   # lr_schedule 'linear' (Table 3.1)
       gamma: 0.99
       vf_coef: 0.5
       ent_coef: 0.0
-      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+      max_grad_norm: 0.5
+      policy_kwargs:
+        net_arch: {pi: [32, 32], vf: [32, 32]}
+        activation_fn: relu
+        optimizer_class: rmsprop_tf_like               # tf.train.RMSPropOptimizer: eps inside the sqrt, accumulator from 1
+        optimizer_kwargs: {alpha: 0.99, eps: 1.0e-5, weight_decay: 0}   # SB2 A2C's alpha and epsilon
+    variants:
+      sb3:
+        time_limits: bootstrap
+        hyperparameters: {policy_kwargs: {optimizer_class: rmsprop}}   # torch's RMSprop, SB3's use_rms_prop
   trpo:
-    class: sb3_contrib.TRPO
+    class: drlbench.sb2.TRPO        # Fisher-vector product on every 5th sample, KL <= 1.5 max_kl accepted
     n_envs: 1
     normalize: false
+    time_limits: terminal
     hyperparameters:
       n_steps: 2048
-      target_kl: 0.01
-      learning_rate: 0.00025        # the critic's; the actor's step is set by target_kl
-      n_critic_updates: 5
+      target_kl: 0.01               # max_kl
+      learning_rate: 0.00025        # the critic's (vf_stepsize); the actor's step is set by max_kl
+      n_critic_updates: 5           # vf_iters
       gae_lambda: 0.98
       cg_damping: 0.01              # Stable Baselines' TRPO defaults (sb3-contrib: 0.1, 15, 0.8)
       cg_max_steps: 10
       line_search_shrinking_factor: 0.5
       gamma: 0.99
-      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+      policy_kwargs:
+        net_arch: {pi: [32, 32], vf: [32, 32]}
+        activation_fn: relu
+        optimizer_kwargs: {eps: 1.0e-8}   # the critic's Adam: MpiAdam's epsilon (SB3's policies: 1e-5)
+    variants:
+      sb3:
+        class: sb3_contrib.TRPO
+        time_limits: bootstrap
+        hyperparameters: {policy_kwargs: {optimizer_kwargs: {eps: 1.0e-5}}}
   ppo1:
-    class: stable_baselines3.PPO
+    class: drlbench.sb2.PPO1
     n_envs: 1
     normalize: false
-    hyperparameters:
-      n_steps: 2048
-      batch_size: 32                # 2048 / 64 minibatches
-      n_epochs: 10
-      learning_rate: {schedule: linear, initial: 0.0003}  # PPO1 anneals step size and clip range
-      clip_range: {schedule: linear, initial: 0.2}        # linearly to 0 (its schedule='linear')
-      clip_range_vf: null           # PPO1: no value-function clipping
-      gae_lambda: 0.95
+    time_limits: terminal
+    hyperparameters:                # Table 3.1's PPO column in PPO1's terms (pposgd_simple's names)
+      n_steps: 2048                 # timesteps_per_actorbatch (the batch size)
+      batch_size: 64                # optim_batchsize, Stable Baselines 2's default: nminibatches is PPO2's
+      n_epochs: 10                  # optim_epochs (noptepochs)
+      learning_rate: {schedule: linear, initial: 0.0003}  # optim_stepsize, annealed by schedule='linear'
+      clip_range: {schedule: linear, initial: 0.2}        # clip_param, annealed by the same multiplier
+      clip_range_vf: null           # PPO1 does not clip the value function
+      gae_lambda: 0.95              # lam
       gamma: 0.99
-      vf_coef: 0.5
-      ent_coef: 0.0
+      vf_coef: 1.0                  # PPO1 has no vf coefficient: its loss adds the value loss with weight 1
+      ent_coef: 0.0                 # entcoeff
+      max_grad_norm: null           # PPO1 does not clip gradients
       policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+    variants:
+      sb3:                          # SB3's PPO with Table 3.1 read as PPO2's names
+        class: stable_baselines3.PPO
+        time_limits: bootstrap
+        hyperparameters: {batch_size: 32, vf_coef: 0.5, max_grad_norm: 0.5}
   ppo2:
-    class: stable_baselines3.PPO
+    class: drlbench.sb2.PPO2        # value loss 0.5 * mean(max(unclipped^2, clipped^2))
     n_envs: 8
     normalize: false
+    time_limits: terminal
     hyperparameters:
       n_steps: 256                  # x 8 environments = 2048 per update
       batch_size: 32                # 2048 / 64 minibatches
@@ -205,11 +269,15 @@ algorithms:
       gamma: 0.99
       vf_coef: 0.5
       ent_coef: 0.0
+      max_grad_norm: 0.5
       policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+    variants:
+      sb3: {class: stable_baselines3.PPO, time_limits: bootstrap}
   ddpg:
-    class: drlbench.algorithms.DDPG  # SB3's DDPG with an optimizer learning rate each
+    class: drlbench.sb2.DDPG        # action enters the critic after its first layer; outputs from U(+-3e-3)
     n_envs: 1
-    normalize: true
+    normalize: {clip_obs: 5.0, min_var: 0.01}   # DDPG's own: observation_range (-5, 5), std >= sqrt(1e-2)
+    time_limits: terminal
     hyperparameters:
       batch_size: 64
       learning_rate: 0.0001         # actor
@@ -217,14 +285,22 @@ algorithms:
       tau: 0.001
       gamma: 0.99
       buffer_size: 500000
+      learning_starts: 0            # no random warm-up: the noisy policy acts from the first step
       train_freq: 128               # Stable Baselines' DDPG: 50 gradient steps per 100 environment
       gradient_steps: 64            # steps; the same ratio on a period that divides the epoch
       action_noise: {type: normal, sigma: 0.2}
       policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+    variants:
+      sb3:
+        class: drlbench.algorithms.DDPG   # SB3's DDPG with an actor and a critic learning rate
+        normalize: true
+        time_limits: bootstrap
+        hyperparameters: {learning_starts: 100}   # SB3's default: 100 uniformly random actions first
   td3:
-    class: stable_baselines3.TD3
+    class: drlbench.sb2.TD3         # TensorFlow's initialization; SB3's update matches SB2's
     n_envs: 1
     normalize: false
+    time_limits: terminal
     hyperparameters:
       batch_size: 128
       learning_rate: 0.001
@@ -236,10 +312,13 @@ algorithms:
       gradient_steps: 1024
       action_noise: {type: normal, sigma: 0.1}
       policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+    variants:
+      sb3: {class: stable_baselines3.TD3, time_limits: bootstrap}
   sac:
-    class: stable_baselines3.SAC
+    class: drlbench.sb2.SAC         # the original SAC: a V network and its target, the policy loss on Q1
     n_envs: 1
     normalize: false
+    time_limits: terminal
     hyperparameters:
       batch_size: 256
       learning_rate: 0.0003
@@ -251,15 +330,19 @@ algorithms:
       train_freq: 1
       gradient_steps: 1
       policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+    variants:
+      sb3: {class: stable_baselines3.SAC, time_limits: bootstrap}   # twin target Q networks, no V
 
-# Named overrides of an algorithm's entry (deep-merged), used by studies. A variant that leaves
-# an algorithm as it is (unnormalized a2c, big sac) names the same run as its default.
+# Named overrides of an algorithm's entry (deep-merged, then the entry's own `variants.<name>`),
+# used by studies. A variant that leaves an algorithm as it is (unnormalized a2c, big sac) names
+# the same run as its default.
 variants:
   default: {}
   normalized: {normalize: true}     # VecNormalize on observations, clip 10 (Section 4.2)
   unnormalized: {normalize: false}
   small: {hyperparameters: {policy_kwargs: {net_arch: {pi: [32, 32], qf: [32, 32]}}}}     # SmallNet (Section 4.3)
   big: {hyperparameters: {policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}}}}   # BigNet, the general study's
+  sb3: {}                           # Stable-Baselines3's own behaviour: each algorithm's `variants.sb3`
 
 # What the embedded default scales down, per algorithm (deep-merged before the variant) and per
 # variant (after it). config/thesis.yaml turns it off. The report prints every scaled value next to the thesis's.
@@ -271,7 +354,7 @@ scaling:
         n_steps: 512              # 2 updates per 1024-step epoch (thesis: 16 per 32768-step epoch)
     ppo1:
       hyperparameters:
-        n_steps: 512              # as trpo; minibatches stay of 32 samples (16 per update)
+        n_steps: 512              # as trpo; minibatches stay of 64 samples (8 per update)
     ppo2:
       hyperparameters:
         n_steps: 64               # x 8 environments = 512

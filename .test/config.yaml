@@ -19,8 +19,13 @@ studies:
     algorithms: [ddpg, sac]
     seeds: 2
     epochs: 2
+  port:                    # both arms of the off-policy and on-policy rows whose updates differ most
+    environments: [dmc/cheetah]
+    algorithms: [trpo, sac]
+    seeds: 1
+    epochs: 2
 scaling:
   algorithms:
     trpo: {hyperparameters: {n_steps: 64}}
     sac: {hyperparameters: {learning_starts: 32}}
-    ddpg: {hyperparameters: {learning_starts: 32, train_freq: 64, gradient_steps: 32}}
+    ddpg: {hyperparameters: {train_freq: 64, gradient_steps: 32}}

@@ -26,5 +26,9 @@ studies:
     environments: [gym/hopper, gym/cheetah, gym/ant]
     seeds: 25
     epochs: 100
+  port:                    # beyond the thesis: Stable Baselines 2.10 against Stable-Baselines3
+    environments: [gym/hopper, gym/cheetah, dmc/cheetah]   # terminations; Gym's fixed horizon; shimmy's truncation
+    seeds: 25
+    epochs: 100
 scaling:
   enabled: false

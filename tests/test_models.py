@@ -55,8 +55,10 @@ def test_trpo(config):
 
 def test_ppo1_and_ppo2(config):
     ppo1, ppo2 = model_of(config, "ppo1"), model_of(config, "ppo2")
+    assert (ppo1.batch_size, ppo1.vf_coef, ppo1.max_grad_norm) == (64, 1.0, None)  # PPO1's own: optim_batchsize, weight 1
+    assert (ppo2.batch_size, ppo2.vf_coef, ppo2.max_grad_norm) == (32, 0.5, 0.5)   # Table 3.1's nminibatches 64
     for model in (ppo1, ppo2):
-        assert (model.batch_size, model.n_epochs, model.gae_lambda, model.vf_coef, model.ent_coef) == (32, 10, 0.95, 0.5, 0.0)
+        assert (model.n_epochs, model.gae_lambda, model.ent_coef) == (10, 0.95, 0.0)
         assert model.clip_range(1.0) == 0.2
         assert model.lr_schedule(1.0) == pytest.approx(0.0003)
     assert ppo1.n_envs == 1 and ppo1.clip_range_vf is None
@@ -65,20 +67,23 @@ def test_ppo1_and_ppo2(config):
     assert ppo2.clip_range(0.5) == 0.2 and ppo2.lr_schedule(0.5) == pytest.approx(0.0003)  # constant
 
 
-def test_ddpg_two_learning_rates(config, tmp_path):
-    model = model_of(config, "ddpg")
+@pytest.mark.parametrize("variant", ["default", "sb3"])
+def test_ddpg_two_learning_rates(config, tmp_path, variant):
+    model = model_of(config, "ddpg", variant)
     assert isinstance(model.get_env(), VecNormalize)  # DDPG with normalized observations
     assert (model.batch_size, model.tau, model.buffer_size) == (64, 0.001, 500000)
+    assert model.learning_starts == {"default": 0, "sb3": 100}[variant]  # SB2: no random warm-up
     assert (model.train_freq.frequency, model.gradient_steps) == (128, 64)  # Stable Baselines' 50 per 100
     assert float(model.action_noise._sigma[0]) == 0.2
     model.learn(200)  # past learning_starts: train() has set the rates from the schedules
     assert model.actor.optimizer.param_groups[0]["lr"] == pytest.approx(1e-4)
     assert model.critic.optimizer.param_groups[0]["lr"] == pytest.approx(1e-3)
-    assert hidden_sizes(model.actor.mu) == [400, 300, 3]
     assert relu_only(model.actor) and relu_only(model.critic)
-    model.save(tmp_path / "ddpg.zip")
-    loaded = SB3DDPG.load(tmp_path / "ddpg.zip")  # Stable-Baselines3 alone reads it
-    assert loaded.tau == 0.001
+    if variant == "sb3":
+        assert hidden_sizes(model.actor.mu) == [400, 300, 3]
+        model.save(tmp_path / "ddpg.zip")
+        loaded = SB3DDPG.load(tmp_path / "ddpg.zip")  # Stable-Baselines3 alone reads it
+        assert loaded.tau == 0.001
 
 
 def test_td3(config):

@@ -39,8 +39,8 @@ def test_general_study_normalizes_as_the_captions_say(thesis_config):
     labels = labels_of(thesis_config, "general")
     assert {label.environment for label in labels} == set(CAPTIONS)
     for label in labels:
-        normalized = resolve_algorithm(thesis_config, label.algo, label.variant)["normalize"]
-        expected = label.algo in CAPTIONS[label.environment] or label.algo == "ddpg"
+        normalized = bool(resolve_algorithm(thesis_config, label.algo, label.variant)["normalize"])
+        expected = label.algo in CAPTIONS[label.environment] or label.algo == "ddpg"  # DDPG: its own normalizer
         assert normalized == expected, label
 
 

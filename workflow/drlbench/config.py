@@ -93,12 +93,14 @@ def variants_of(study: Mapping[str, Any], environment: str, algo: str) -> list[s
 
 
 def resolve_algorithm(config: Mapping[str, Any], algo: str, variant: str) -> dict[str, Any]:
-    """The algorithm's registry entry with scaling (if enabled) and the variant merged in."""
-    entry = config["algorithms"][algo]
+    """The algorithm's registry entry with scaling (if enabled), the variant, and the entry's own
+    overrides for that variant merged in."""
+    entry = dict(config["algorithms"][algo])
+    own = entry.pop("variants", {}).get(variant, {})
     scaling = config["scaling"]
     if scaling["enabled"]:
         entry = deep_merge(entry, scaling.get("algorithms", {}).get(algo, {}))
-    entry = deep_merge(entry, config["variants"][variant])
+    entry = deep_merge(deep_merge(entry, config["variants"][variant]), own)
     if scaling["enabled"]:
         entry = deep_merge(entry, scaling.get("variants", {}).get(variant, {}))
     return entry
@@ -125,6 +127,14 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
     for name, algorithm in config["algorithms"].items():
         if algorithm["class"] not in ALGORITHM_CLASSES:
             errors.append(_unknown(f"algorithms.{name}.class", algorithm["class"], ALGORITHM_CLASSES))
+        for variant, override in algorithm.get("variants", {}).items():
+            if variant not in config["variants"]:
+                errors.append(_unknown(f"algorithms.{name}.variants.{variant}", variant, config["variants"]))
+            if "class" in override and override["class"] not in ALGORITHM_CLASSES:
+                errors.append(_unknown(f"algorithms.{name}.variants.{variant}.class", override["class"], ALGORITHM_CLASSES))
+    for name, variant in config["variants"].items():
+        if "class" in variant and variant["class"] not in ALGORITHM_CLASSES:
+            errors.append(_unknown(f"variants.{name}.class", variant["class"], ALGORITHM_CLASSES))
     for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
         for name in config["scaling"].get(field, {}):
             if name not in registry:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import warnings
 from typing import Any, Callable, Mapping
 
 import gymnasium as gym
@@ -39,7 +40,10 @@ def make_env(entry: Mapping[str, Any]) -> gym.Env:
     for every environment.
     """
     register_environments(entry["id"])
-    env = gym.make(entry["id"])
+    with warnings.catch_warnings():
+        # The v4 MuJoCo tasks are chosen on purpose (config.yaml says why); Gymnasium warns on each build.
+        warnings.filterwarnings("ignore", message=".*is out of date. You should consider upgrading")
+        env = gym.make(entry["id"], **entry.get("kwargs", {}))
     for wrapper in entry.get("wrappers", []):
         if isinstance(wrapper, str):
             env = WRAPPERS[wrapper](env)
@@ -97,6 +101,7 @@ def environment_table(environments: Mapping[str, Mapping[str, Any]]) -> pd.DataF
                 "library": library,
                 "task": task,
                 "id": entry["id"],
+                "kwargs": ", ".join(f"{k}={v}" for k, v in entry.get("kwargs", {}).items()) or None,
                 "obs_dim": int(np.prod(env.observation_space.shape)),
                 "act_dim": int(np.prod(env.action_space.shape)),
                 "episode_limit": episode_limit(env),

@@ -10,10 +10,41 @@ import numpy as np
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise
-from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecNormalize
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecNormalize
 
 from drlbench.envs import make_env
 from drlbench.registry import algorithm_class, model_kwargs
+
+
+class TimeLimitAsTerminal(VecEnvWrapper):
+    """Every episode end is terminal, the time limit's included, as in Stable Baselines 2 (it
+    stored `done` and bootstrapped nowhere). SB3 bootstraps where `info["TimeLimit.truncated"]`
+    is set (the on-policy rollout adds gamma * V(s_T) to the last reward, replay buffers keep
+    a timeout flag); clearing the flag turns both off."""
+
+    def reset(self):
+        return self.venv.reset()
+
+    def step_wait(self):
+        observations, rewards, dones, infos = self.venv.step_wait()
+        for info in infos:
+            info["TimeLimit.truncated"] = False
+        return observations, rewards, dones, infos
+
+
+class FlooredVecNormalize(VecNormalize):
+    """VecNormalize whose scale is sqrt(max(var, min_var)) with no epsilon, as Stable Baselines
+    2's DDPG normalized observations (its RunningMeanStd's std = sqrt(max(var, 1e-2)))."""
+
+    def __init__(self, venv: VecEnv, clip_obs: float, min_var: float):
+        super().__init__(venv, norm_obs=True, norm_reward=False, clip_obs=clip_obs, epsilon=0.0)
+        self.min_var = min_var
+
+    def _normalize_obs(self, obs: np.ndarray, obs_rms) -> np.ndarray:
+        return np.clip((obs - obs_rms.mean) / np.sqrt(np.maximum(obs_rms.var, self.min_var)), -self.clip_obs, self.clip_obs)
+
+    def _unnormalize_obs(self, obs: np.ndarray, obs_rms) -> np.ndarray:
+        return obs * np.sqrt(np.maximum(obs_rms.var, self.min_var)) + obs_rms.mean
 
 
 def make_training_env(identity: Mapping[str, Any]) -> VecEnv:
@@ -24,8 +55,13 @@ def make_training_env(identity: Mapping[str, Any]) -> VecEnv:
         seed=identity["seed"],
         vec_env_cls=DummyVecEnv,
     )
-    if algorithm["normalize"]:
-        # Observations only, clipped to 10 as in the thesis (Section 4.2): rewards stay raw.
+    if algorithm["time_limits"] == "terminal":
+        env = TimeLimitAsTerminal(env)
+    normalize = algorithm["normalize"]
+    if isinstance(normalize, Mapping):  # {clip_obs, min_var}: Stable Baselines 2 DDPG's own normalization
+        env = FlooredVecNormalize(env, clip_obs=normalize["clip_obs"], min_var=normalize["min_var"])
+    elif normalize:
+        # VecNormalize on observations only, clipped to 10 (Section 4.2): rewards stay raw.
         env = VecNormalize(env, norm_obs=True, norm_reward=False, clip_obs=10.0)
     return env
 
@@ -89,5 +125,5 @@ def resolved_hyperparameters(model: BaseAlgorithm) -> dict[str, Any]:
             values[f"{name}.optimizer_kwargs"] = {k: v for k, v in optimizer.defaults.items() if k != "lr"}
     normalizer = model.get_vec_normalize_env()
     if normalizer is not None:
-        values["observation_normalization"] = {"clip_obs": normalizer.clip_obs, "epsilon": normalizer.epsilon}
+        values["observation_normalization"] = {"clip_obs": normalizer.clip_obs, "epsilon": normalizer.epsilon, "min_var": getattr(normalizer, "min_var", 0.0)}
     return {k: _plain(v) for k, v in sorted(values.items())}

@@ -5,9 +5,13 @@ measures: the greedy action, the value estimate at a state, and the policy's ent
   bounds as SB3's `predict` does; V = the critic's V(s); entropy = the Gaussian's exact entropy.
 - DDPG: action = mu(s); V = Q(s, mu(s)); no entropy.
 - TD3: action = mu(s); V = min(Q1, Q2)(s, mu(s)); no entropy.
-- SAC: action = tanh(mean); V = min(Q1, Q2)(s, tanh(mean)); entropy of the squashed Gaussian
-  (in SB3's [-1, 1] action scale) by a Monte-Carlo estimate -mean_k log pi(a_k | s) with
-  a_k = tanh(mean + std * xi_k) for fixed samples xi_k ~ N(0, I) drawn once from a seed.
+- SAC: action = tanh(mean); V = min(Q1, Q2)(s, tanh(mean)) (Section 3.1: "the minimum value of
+  the two Q-value functions"); entropy by the protocol's `sac_entropy`:
+  'gaussian': the exact entropy of the Gaussian before the tanh, sum_i (log std_i + 0.5 log(2 pi e)),
+  the `entropy` Stable Baselines 2's SAC policy exposes (sac/policies.py:218, formula :35);
+  'squashed': the entropy of the squashed Gaussian (in SB3's [-1, 1] action scale) by a
+  Monte-Carlo estimate -mean_k log pi(a_k | s) with a_k = tanh(mean + std * xi_k) for fixed
+  samples xi_k ~ N(0, I) drawn once from a seed.
 Critics see the action in the policy's own scale, as in training.
 With observation normalization, observations go through the snapshot's frozen statistics
 (ObservationNormalizer, VecNormalize's own transform).
@@ -26,21 +30,22 @@ from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 
 
 class ObservationNormalizer:
-    """VecNormalize's observation transform with frozen statistics:
-    clip((obs - mean) / sqrt(var + epsilon), -clip_obs, clip_obs), as float32."""
+    """The training normalizer's observation transform with frozen statistics:
+    clip((obs - mean) / sqrt(max(var, min_var) + epsilon), -clip_obs, clip_obs), as float32
+    (VecNormalize: min_var 0; Stable Baselines 2's DDPG: epsilon 0, min_var 1e-2)."""
 
-    def __init__(self, mean: np.ndarray, var: np.ndarray, clip_obs: float, epsilon: float):
-        self.mean, self.var, self.clip_obs, self.epsilon = mean, var, clip_obs, epsilon
+    def __init__(self, mean: np.ndarray, var: np.ndarray, clip_obs: float, epsilon: float, min_var: float = 0.0):
+        self.mean, self.var, self.clip_obs, self.epsilon, self.min_var = mean, var, clip_obs, epsilon, min_var
 
     @classmethod
     def from_state(cls, state: Mapping[str, Any] | None) -> "ObservationNormalizer | None":
         """From a snapshot's statistics (None: the run does not normalize)."""
         if state is None:
             return None
-        return cls(np.asarray(state["mean"]), np.asarray(state["var"]), state["clip_obs"], state["epsilon"])
+        return cls(np.asarray(state["mean"]), np.asarray(state["var"]), state["clip_obs"], state["epsilon"], state.get("min_var", 0.0))
 
     def normalize_obs(self, observations: np.ndarray) -> np.ndarray:
-        normalized = (observations - self.mean) / np.sqrt(self.var + self.epsilon)
+        normalized = (observations - self.mean) / np.sqrt(np.maximum(self.var, self.min_var) + self.epsilon)
         return np.clip(normalized, -self.clip_obs, self.clip_obs).astype(np.float32)
 
 
@@ -88,20 +93,31 @@ class DeterministicActorGreedy(FrozenPolicy):
 
 
 class SACGreedy(FrozenPolicy):
-    def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None, samples: int, seed: int):
+    def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]):
         super().__init__(model, normalizer)
-        generator = torch.Generator().manual_seed(seed)
-        self.noise = torch.randn((samples, 1, model.action_space.shape[0]), generator=generator)
+        self.noise = None  # None: the Gaussian's entropy before the tanh
+        if evaluation["sac_entropy"] == "squashed":
+            generator = torch.Generator().manual_seed(evaluation["entropy_seed"])
+            self.noise = torch.randn((evaluation["entropy_samples"], 1, model.action_space.shape[0]), generator=generator)
 
     def _act(self, obs):
         mean, log_std, _ = self.policy.actor.get_action_dist_params(obs)
         actions = torch.tanh(mean).numpy()
-        return self.policy.unscale_action(actions), squashed_gaussian_entropy(mean, log_std, self.noise).numpy()
+        if self.noise is None:
+            entropy = gaussian_entropy(log_std)
+        else:
+            entropy = squashed_gaussian_entropy(mean, log_std, self.noise)
+        return self.policy.unscale_action(actions), entropy.numpy()
 
     def _value(self, obs):
         mean, _, _ = self.policy.actor.get_action_dist_params(obs)
         q_values = self.policy.critic(obs, torch.tanh(mean))
         return torch.min(torch.cat(q_values, dim=1), dim=1).values
+
+
+def gaussian_entropy(log_std: torch.Tensor) -> torch.Tensor:
+    """Entropy of a diagonal Gaussian, log_std: (K, A) -> (K,): sum_i log_std_i + 0.5 log(2 pi e)."""
+    return (log_std + 0.5 * math.log(2 * math.pi * math.e)).sum(dim=-1)
 
 
 def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
@@ -118,11 +134,12 @@ def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: 
 
 
 def greedy_policy(model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]) -> FrozenPolicy:
-    """evaluation: the run identity's evaluation numbers (entropy_samples and entropy_seed for SAC)."""
+    """evaluation: the run identity's evaluation entry (for SAC: sac_entropy, and the samples and
+    seed of the squashed estimate)."""
     if isinstance(model, OnPolicyAlgorithm):
         return OnPolicyGreedy(model, normalizer)
     if isinstance(model, SAC):
-        return SACGreedy(model, normalizer, evaluation["entropy_samples"], evaluation["entropy_seed"])
+        return SACGreedy(model, normalizer, evaluation)
     if isinstance(model, TD3):  # DDPG is a TD3 in SB3
         return DeterministicActorGreedy(model, normalizer)
     raise TypeError(f"no greedy evaluation for {type(model).__name__}")

@@ -20,12 +20,29 @@ ALGORITHM_CLASSES = (
     "stable_baselines3.SAC",
     "sb3_contrib.TRPO",
     "drlbench.algorithms.DDPG",
+    # Stable Baselines 2.10's updates on SB3's structure (drlbench.sb2):
+    "drlbench.sb2.PPO1",
+    "drlbench.sb2.PPO2",
+    "drlbench.sb2.TRPO",
+    "drlbench.sb2.DDPG",
+    "drlbench.sb2.TD3",
+    "drlbench.sb2.SAC",
 )
 
 #: On-policy classes (their rollout is n_steps x n_envs; off-policy: train_freq x n_envs).
-ON_POLICY = ("stable_baselines3.A2C", "stable_baselines3.PPO", "sb3_contrib.TRPO")
+ON_POLICY = (
+    "stable_baselines3.A2C", "stable_baselines3.PPO", "sb3_contrib.TRPO",
+    "drlbench.sb2.PPO1", "drlbench.sb2.PPO2", "drlbench.sb2.TRPO",
+)
 #: Activation names, as torch.nn classes.
 ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}
+#: Optimizer names (policy_kwargs.optimizer_class): module and class.
+OPTIMIZERS = {
+    "adam": ("torch.optim", "Adam"),
+    "rmsprop": ("torch.optim", "RMSprop"),
+    # TensorFlow's RMSProp, as Stable Baselines 2's A2C: epsilon inside the square root, accumulator starting at 1
+    "rmsprop_tf_like": ("stable_baselines3.common.sb2_compat.rmsprop_tf_like", "RMSpropTFLike"),
+}
 
 #: Hyperparameters that may be given as a schedule.
 SCHEDULED = ("learning_rate", "critic_learning_rate", "clip_range")
@@ -48,8 +65,9 @@ def has_entropy(class_name: str) -> bool:
     return class_name.rpartition(".")[2] not in ("DDPG", "TD3")
 
 
-def has_sampled_entropy(class_name: str) -> bool:
-    """Whether evaluation estimates the policy's entropy by sampling (SAC's squashed Gaussian)."""
+def has_squashed_entropy(class_name: str) -> bool:
+    """Whether the policy is a tanh-squashed Gaussian (SAC), whose entropy the protocol's
+    `sac_entropy` chooses: the Gaussian's before the tanh, or a Monte-Carlo estimate after it."""
     return class_name.rpartition(".")[2] == "SAC"
 
 
@@ -94,5 +112,8 @@ def model_kwargs(hyperparameters: Mapping[str, Any], action_dim: int) -> dict[st
         policy_kwargs = dict(kwargs["policy_kwargs"])
         if "activation_fn" in policy_kwargs:
             policy_kwargs["activation_fn"] = getattr(torch.nn, ACTIVATIONS[policy_kwargs["activation_fn"]])
+        if "optimizer_class" in policy_kwargs:
+            module, name = OPTIMIZERS[policy_kwargs["optimizer_class"]]
+            policy_kwargs["optimizer_class"] = getattr(importlib.import_module(module), name)
         kwargs["policy_kwargs"] = policy_kwargs
     return kwargs

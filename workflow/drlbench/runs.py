@@ -150,6 +150,7 @@ def snapshot_state(model: Any) -> dict[str, Any]:
             "count": float(normalizer.obs_rms.count),
             "clip_obs": float(normalizer.clip_obs),
             "epsilon": float(normalizer.epsilon),
+            "min_var": float(getattr(normalizer, "min_var", 0.0)),
         }
     return {"policy": weights, "observation_normalization": statistics}
 

@@ -16,7 +16,7 @@ from typing import Any, Mapping
 
 from drlbench import runs
 from drlbench.config import epoch_steps_of, resolve_algorithm, seeds_of, variants_of
-from drlbench.registry import depends_on_total_steps, has_sampled_entropy
+from drlbench.registry import depends_on_total_steps, has_squashed_entropy
 
 
 @dataclass(frozen=True)
@@ -60,10 +60,12 @@ def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
     protocol = config["protocol"]
     entry = config["environments"][label.environment]
     evaluation = {"eval_steps": protocol["eval_steps"]}
-    if has_sampled_entropy(algorithm["class"]):
-        evaluation |= {"entropy_samples": protocol["entropy_samples"], "entropy_seed": protocol["entropy_seed"]}
+    if has_squashed_entropy(algorithm["class"]):
+        evaluation["sac_entropy"] = protocol["sac_entropy"]
+        if protocol["sac_entropy"] == "squashed":
+            evaluation |= {"entropy_samples": protocol["entropy_samples"], "entropy_seed": protocol["entropy_seed"]}
     identity = {
-        "environment": {"id": entry["id"], "wrappers": entry.get("wrappers", [])},
+        "environment": {"id": entry["id"], "kwargs": entry.get("kwargs", {}), "wrappers": entry.get("wrappers", [])},
         "algorithm": algorithm,
         "evaluation": evaluation,
         "threads": protocol["threads"],

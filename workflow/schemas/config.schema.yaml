@@ -9,21 +9,43 @@ $defs:
   positive_int: {type: integer, minimum: 1}
   metric: {enum: [discounted_return, return, length, value_estimate, entropy]}
   name: {type: string, pattern: "^[a-z0-9][a-z0-9_]*$"}
+  class: {type: string, pattern: "^(stable_baselines3|sb3_contrib|drlbench\\.algorithms|drlbench\\.sb2)\\.[A-Za-z0-9_]+$"}
+  normalize:
+    description: "false; true (VecNormalize on observations, clip 10); or {clip_obs, min_var}: (obs - mean) / sqrt(max(var, min_var)), clipped (Stable Baselines 2's DDPG)"
+    oneOf:
+      - {type: boolean}
+      - type: object
+        additionalProperties: false
+        required: [clip_obs, min_var]
+        properties:
+          clip_obs: {type: number, exclusiveMinimum: 0}
+          min_var: {type: number, minimum: 0}
+  time_limits:
+    description: "terminal: every episode end is terminal, the time limit's included (Stable Baselines 2); bootstrap: SB3 bootstraps at truncation"
+    enum: [terminal, bootstrap]
   algorithm:
     type: object
     additionalProperties: false
-    required: [class, n_envs, normalize, hyperparameters]
+    required: [class, n_envs, normalize, time_limits, hyperparameters]
     properties:
-      class: {type: string, pattern: "^(stable_baselines3|sb3_contrib|drlbench\\.algorithms)\\.[A-Za-z0-9_]+$"}
+      class: {$ref: "#/$defs/class"}
       n_envs: {$ref: "#/$defs/positive_int"}
-      normalize: {type: boolean}
+      normalize: {$ref: "#/$defs/normalize"}
+      time_limits: {$ref: "#/$defs/time_limits"}
       hyperparameters: {$ref: "#/$defs/hyperparameters"}
+      variants:
+        description: "this algorithm's own overrides for named variants, merged after the variant's"
+        type: object
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties: {$ref: "#/$defs/algorithm_override"}
   algorithm_override:
     type: object
     additionalProperties: false
     properties:
+      class: {$ref: "#/$defs/class"}
       n_envs: {$ref: "#/$defs/positive_int"}
-      normalize: {type: boolean}
+      normalize: {$ref: "#/$defs/normalize"}
+      time_limits: {$ref: "#/$defs/time_limits"}
       hyperparameters: {$ref: "#/$defs/hyperparameters"}
   schedule:
     description: "a positive number, or {schedule: linear, initial: x} for x * progress_remaining"
@@ -59,6 +81,11 @@ $defs:
         type: object
         properties:
           activation_fn: {enum: [relu, tanh, elu, leaky_relu]}
+          optimizer_class: {enum: [adam, rmsprop, rmsprop_tf_like]}
+          optimizer_kwargs:
+            type: object
+            additionalProperties: {type: number}
+      max_grad_norm: {oneOf: [{type: number, exclusiveMinimum: 0}, {type: "null"}]}
       n_steps: {$ref: "#/$defs/positive_int"}
       batch_size: {$ref: "#/$defs/positive_int"}
       n_epochs: {$ref: "#/$defs/positive_int"}
@@ -81,11 +108,14 @@ properties:
   protocol:
     type: object
     additionalProperties: false
-    required: [epoch_steps, eval_steps, eval_envs, entropy_samples, entropy_seed, threads, snapshots]
+    required: [epoch_steps, eval_steps, eval_envs, sac_entropy, entropy_samples, entropy_seed, threads, snapshots]
     properties:
       epoch_steps: {$ref: "#/$defs/positive_int"}
       eval_steps: {$ref: "#/$defs/positive_int"}
       eval_envs: {$ref: "#/$defs/positive_int"}
+      sac_entropy:
+        description: "SAC's entropy metric: gaussian (before the tanh, as Stable Baselines 2's policy exposes it) or squashed (Monte-Carlo, after it)"
+        enum: [gaussian, squashed]
       entropy_samples: {$ref: "#/$defs/positive_int"}
       entropy_seed: {type: integer, minimum: 0}
       threads: {$ref: "#/$defs/positive_int"}
@@ -144,6 +174,10 @@ properties:
       required: [id, fixed_horizon]
       properties:
         id: {type: string, minLength: 1}
+        kwargs:
+          description: "keyword arguments of gymnasium.make (plain values)"
+          type: object
+          additionalProperties: {type: [boolean, number, string]}
         wrappers:
           type: array
           items:
