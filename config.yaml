@@ -59,6 +59,7 @@ studies:
     epoch_steps: 512      # half the general study's epoch, as 16384 is of 32768
     epochs: 18            # 9216 steps, 1.8 times the general study's (thesis: 1.75)
     seeds: 2
+    contrast: [normalized, unnormalized]   # the report's final-epoch difference table
     figures:              # Figures 4.20-4.31: per task, A2C; TRPO; PPO1 and PPO2
       groups: {a2c: [a2c], trpo: [trpo], ppo: [ppo1, ppo2]}
       metrics: [discounted_return, return]
@@ -70,6 +71,7 @@ studies:
     variants: [small, big]
     seeds: 2
     epochs: 5
+    contrast: [big, small]
     figures:              # Figures 4.32-4.34: per task, the three with small and big networks
       groups: {off_policy: [ddpg, td3, sac]}
       metrics: [discounted_return, return]
@@ -91,6 +93,7 @@ studies:
     variants: [default, sb3]
     seeds: 2
     epochs: 5
+    contrast: [default, sb3]
     figures:              # one figure per algorithm: both arms
       groups: {a2c: [a2c], trpo: [trpo], ppo1: [ppo1], ppo2: [ppo2], ddpg: [ddpg], td3: [td3], sac: [sac]}
       metrics: [discounted_return, return, value_estimate]
@@ -224,12 +227,13 @@ algorithms:
       policy_kwargs:
         net_arch: {pi: [32, 32], vf: [32, 32]}
         activation_fn: relu
-        optimizer_kwargs: {eps: 1.0e-8}   # the critic's Adam: MpiAdam's epsilon (SB3's policies: 1e-5)
+        optimizer_class: adam_tf_like     # the critic's Adam: MpiAdam, epsilon 1e-8 (SB3's policies: torch's, 1e-5)
+        optimizer_kwargs: {eps: 1.0e-8}
     variants:
       sb3:
         class: sb3_contrib.TRPO
         time_limits: bootstrap
-        hyperparameters: {policy_kwargs: {optimizer_kwargs: {eps: 1.0e-5}}}
+        hyperparameters: {policy_kwargs: {optimizer_class: adam, optimizer_kwargs: {eps: 1.0e-5}}}
   ppo1:
     class: drlbench.sb2.PPO1
     n_envs: 1
@@ -247,12 +251,16 @@ algorithms:
       vf_coef: 1.0                  # PPO1 has no vf coefficient: its loss adds the value loss with weight 1
       ent_coef: 0.0                 # entcoeff
       max_grad_norm: null           # PPO1 does not clip gradients
-      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+      policy_kwargs:
+        net_arch: {pi: [32, 32], vf: [32, 32]}
+        activation_fn: relu
+        optimizer_class: adam_tf_like   # MpiAdam, adam_epsilon 1e-5
+        optimizer_kwargs: {eps: 1.0e-5}
     variants:
       sb3:                          # SB3's PPO with Table 3.1 read as PPO2's names
         class: stable_baselines3.PPO
         time_limits: bootstrap
-        hyperparameters: {batch_size: 32, vf_coef: 0.5, max_grad_norm: 0.5}
+        hyperparameters: {batch_size: 32, vf_coef: 0.5, max_grad_norm: 0.5, policy_kwargs: {optimizer_class: adam}}
   ppo2:
     class: drlbench.sb2.PPO2        # value loss 0.5 * mean(max(unclipped^2, clipped^2))
     n_envs: 8
@@ -270,9 +278,16 @@ algorithms:
       vf_coef: 0.5
       ent_coef: 0.0
       max_grad_norm: 0.5
-      policy_kwargs: {net_arch: {pi: [32, 32], vf: [32, 32]}, activation_fn: relu}
+      policy_kwargs:
+        net_arch: {pi: [32, 32], vf: [32, 32]}
+        activation_fn: relu
+        optimizer_class: adam_tf_like   # tf.train.AdamOptimizer, epsilon 1e-5
+        optimizer_kwargs: {eps: 1.0e-5}
     variants:
-      sb3: {class: stable_baselines3.PPO, time_limits: bootstrap}
+      sb3:
+        class: stable_baselines3.PPO
+        time_limits: bootstrap
+        hyperparameters: {policy_kwargs: {optimizer_class: adam}}
   ddpg:
     class: drlbench.sb2.DDPG        # action enters the critic after its first layer; outputs from U(+-3e-3)
     n_envs: 1
@@ -289,13 +304,19 @@ algorithms:
       train_freq: 128               # Stable Baselines' DDPG: 50 gradient steps per 100 environment
       gradient_steps: 64            # steps; the same ratio on a period that divides the epoch
       action_noise: {type: normal, sigma: 0.2}
-      policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+      policy_kwargs: &sb2_off_policy_nets
+        net_arch: {pi: [400, 300], qf: [400, 300]}
+        activation_fn: relu
+        optimizer_class: adam_tf_like   # MpiAdam / tf.train.AdamOptimizer, epsilon 1e-8
+        optimizer_kwargs: {eps: 1.0e-8}
     variants:
       sb3:
         class: drlbench.algorithms.DDPG   # SB3's DDPG with an actor and a critic learning rate
         normalize: true
         time_limits: bootstrap
-        hyperparameters: {learning_starts: 100}   # SB3's default: 100 uniformly random actions first
+        hyperparameters:
+          learning_starts: 100            # SB3's default: 100 uniformly random actions first
+          policy_kwargs: &sb3_off_policy_optimizer {optimizer_class: adam}
   td3:
     class: drlbench.sb2.TD3         # TensorFlow's initialization; SB3's update matches SB2's
     n_envs: 1
@@ -311,9 +332,12 @@ algorithms:
       train_freq: 1024
       gradient_steps: 1024
       action_noise: {type: normal, sigma: 0.1}
-      policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+      policy_kwargs: *sb2_off_policy_nets
     variants:
-      sb3: {class: stable_baselines3.TD3, time_limits: bootstrap}
+      sb3:
+        class: stable_baselines3.TD3
+        time_limits: bootstrap
+        hyperparameters: {policy_kwargs: *sb3_off_policy_optimizer}
   sac:
     class: drlbench.sb2.SAC         # the original SAC: a V network and its target, the policy loss on Q1
     n_envs: 1
@@ -329,9 +353,12 @@ algorithms:
       learning_starts: 10000
       train_freq: 1
       gradient_steps: 1
-      policy_kwargs: {net_arch: {pi: [400, 300], qf: [400, 300]}, activation_fn: relu}
+      policy_kwargs: *sb2_off_policy_nets
     variants:
-      sb3: {class: stable_baselines3.SAC, time_limits: bootstrap}   # twin target Q networks, no V
+      sb3:                          # twin target Q networks, no V
+        class: stable_baselines3.SAC
+        time_limits: bootstrap
+        hyperparameters: {policy_kwargs: *sb3_off_policy_optimizer}
 
 # Named overrides of an algorithm's entry (deep-merged, then the entry's own `variants.<name>`),
 # used by studies. A variant that leaves an algorithm as it is (unnormalized a2c, big sac) names

@@ -72,7 +72,7 @@ def test_partial_flag_spelled_as_snakemake_reads_it(config):
 def test_selecting_studies(config):
     from drlbench.config import selected_studies
 
-    assert list(selected_studies(config)) == ["general", "normalization", "network"]
+    assert list(selected_studies(config)) == ["general", "normalization", "network", "port"]
     config["select_studies"] = ["network"]
     assert list(selected_studies(config)) == ["network"]
     config["select_studies"] = ["networks"]
@@ -119,3 +119,26 @@ def test_scaling_and_variants_merge_in_order(config):
     assert resolve_algorithm(config, "sac", "small")["hyperparameters"]["policy_kwargs"]["net_arch"] == {"pi": [32, 32], "qf": [32, 32]}
     config["scaling"]["enabled"] = False
     assert resolve_algorithm(config, "sac", "big")["hyperparameters"]["policy_kwargs"]["net_arch"] == {"pi": [400, 300], "qf": [400, 300]}
+
+
+def test_bad_stable_baselines_2_settings_name_their_key(config):
+    config["algorithms"]["a2c"]["time_limits"] = "truncate"
+    config["algorithms"]["ppo1"]["hyperparameters"]["policy_kwargs"]["optimizer_class"] = "sgd"
+    expect_error(config, "algorithms.a2c.time_limits", "'truncate'", "'terminal'", "'bootstrap'",
+                 "algorithms.ppo1.hyperparameters.policy_kwargs.optimizer_class", "'rmsprop_tf_like'")
+
+
+def test_an_algorithms_own_variant_must_be_a_named_variant(config):
+    config["algorithms"]["td3"]["variants"]["sb2"] = {"time_limits": "terminal"}
+    config["studies"]["port"]["contrast"] = ["default", "native"]
+    expect_error(config, "algorithms.td3.variants.sb2", "'sb3'", "studies.port.contrast[1]", "'native'")
+
+
+def test_an_algorithms_own_variant_is_merged_last_and_leaves_no_trace(config):
+    native = resolve_algorithm(config, "ppo1", "sb3")
+    assert native["class"] == "stable_baselines3.PPO" and native["time_limits"] == "bootstrap"
+    assert native["hyperparameters"]["batch_size"] == 32 and native["hyperparameters"]["n_epochs"] == 10
+    faithful = resolve_algorithm(config, "ppo1", "default")
+    assert faithful["class"] == "drlbench.sb2.PPO1" and "variants" not in faithful
+    config["algorithms"]["ppo1"]["variants"]["sb3"]["hyperparameters"]["batch_size"] = 16
+    assert resolve_algorithm(config, "ppo1", "default") == faithful  # the default run's identity is untouched

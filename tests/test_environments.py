@@ -22,10 +22,25 @@ def test_all_twelve_build_with_their_dimensions(table, default_config):
         assert len(env.observation_space.shape) == 1  # DMC's Dict observations arrive flattened
         env.close()
         assert row["episode_limit"] == 1000
-        if name != "gym/ant":  # Ant-v5 has 105, Ant-v3 had 111: the report explains it
+        if name != "gym/ant":  # Ant-v3 had 111 with 84 always-zero contact forces: the report explains it
             assert (row["obs_dim"], row["act_dim"]) == (entry["thesis"]["obs_dim"], entry["thesis"]["act_dim"])
-    assert table.loc["gym/ant", "obs_dim"] == 105
+    assert table.loc["gym/ant", "obs_dim"] == 111 - 84
     assert "contact-force" in table.loc["gym/ant", "note"]
+
+
+def test_gym_tasks_are_the_v4_closest_to_the_thesis_v3(table, default_config):
+    """v4 = v3 on the new bindings (the thesis ran v3); Ant without contact forces, whose
+    entries and cost were zero under mujoco-py 2.0, so its reward has no contact cost."""
+    for name in ("gym/hopper", "gym/walker", "gym/cheetah", "gym/ant"):
+        assert table.loc[name, "id"].endswith("-v4")
+        assert table.loc[name, "thesis_id"] == table.loc[name, "id"].replace("-v4", "-v3")
+    assert table.loc["gym/ant", "kwargs"] == "use_contact_forces=False"
+    env = make_env(default_config["environments"]["gym/ant"])
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(env.action_space.sample())
+    assert "reward_ctrl" in info and "contact_cost" not in info
+    with_forces = gym.make("Ant-v4", use_contact_forces=True)
+    assert with_forces.observation_space.shape == (111,)  # the thesis's count, but the forces are no longer zero
 
 
 def _episode(env, seed, steps=60):

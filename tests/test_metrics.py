@@ -85,3 +85,18 @@ def test_interval_is_over_per_seed_means():
     assert (row["ci_low"], row["ci_high"]) == (pytest.approx(low), pytest.approx(high))
     assert table.loc["length", "mean"] == pytest.approx(np.mean([15.0, 10.0, 20.0]))
     assert "entropy" not in table.index  # TD3 has no entropy: no rows rather than NaN rows
+
+
+def test_welch_interval_matches_scipy():
+    from scipy import stats
+
+    from drlbench.metrics import welch_interval
+
+    rng = np.random.default_rng(4)
+    a, b = rng.normal(1.0, 2.0, size=7), rng.normal(0.0, 0.5, size=12)
+    d, low, high, df = welch_interval(len(a), a.mean(), a.std(ddof=1), len(b), b.mean(), b.std(ddof=1))
+    expected = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
+    assert (low, high) == pytest.approx((expected.low, expected.high))
+    assert d == pytest.approx(a.mean() - b.mean())
+    assert df == pytest.approx(stats.ttest_ind(a, b, equal_var=False).df)
+    assert np.isnan(welch_interval(1, 0.0, float("nan"), 3, 0.0, 1.0)[1])  # one seed: no interval

@@ -71,7 +71,10 @@ def test_report_has_a_chapter_per_study(workdir, config):
         assert study["title"] in report
     assert "Thesis: Figure 4.20." in report and "Thesis: Figure 4.32." in report  # normalization A2C, network Hopper
     assert "5734400 = 350 x 16384" in report  # the normalization study's epoch contradiction, stated
-    assert "Hopper-v5" in report and "dm_control/cheetah-run-v0" in report
+    assert "Hopper-v4" in report and "dm_control/cheetah-run-v0" in report
+    assert "Where Stable Baselines 2.10 and Stable-Baselines3 differ" in report
+    assert "trpo_mpi/trpo_mpi.py:356" in report and "sb3_contrib/trpo/trpo.py:341-346" in report  # sources, both sides
+    assert "default − sb3, with Welch" in report  # the port study's table of final-epoch differences
     assert "critic.optimizer_learning_rate_at_start" in report  # the full hyperparameter table
     assert "Partial report" not in report
 
@@ -104,12 +107,16 @@ def test_a_prefix_shared_run_is_read_not_retrained(workdir, plan):
     assert set(normalization.loc[normalization["run"] == key, "epoch"]) == set(range(7))
 
 
-def test_final_model_loads_with_sb3_alone(workdir, plan):
+def test_final_models_load(workdir, plan):
     from stable_baselines3 import SAC
 
+    from drlbench.sb2 import SAC as SB2SAC
+
     key = key_of(plan, "general", "dmc/cheetah", "sac", "default")
-    model = SAC.load(workdir / runs.run_outputs(key)["final"] / "model.zip")
+    model = SB2SAC.load(workdir / runs.run_outputs(key)["final"] / "model.zip")  # the class its manifest names
     assert model.num_timesteps == 2 * 128
+    native = key_of(plan, "port", "dmc/cheetah", "sac", "sb3")
+    assert SAC.load(workdir / runs.run_outputs(native)["final"] / "model.zip").num_timesteps == 2 * 128  # SB3 alone
     assert (workdir / runs.run_outputs(key_of(plan, "general", "gym/hopper", "ddpg", "default"))["final"] / "vecnormalize.pkl").exists()
 
 

@@ -52,7 +52,8 @@ def test_unmeasured_runs_are_counted_not_guessed(default_config):
 
 
 def test_every_thesis_figure_is_drawn(thesis_config):
-    drawn = {(figure.study, figure.task, figure.name) for study in thesis_config["studies"] for figure in figures_of(thesis_config, study)}
+    thesis_studies = ("general", "normalization", "network")  # the port study is beyond the thesis
+    drawn = {(figure.study, figure.task, figure.name) for study in thesis_studies for figure in figures_of(thesis_config, study)}
     assert set(THESIS_FIGURES) == drawn  # 4.1-4.34, no more, no fewer
     assert len(drawn) == 34
     assert THESIS_FIGURES[("general", "ant", "value_estimate")] == "4.17" and THESIS_FIGURES[("general", "ant", "length")] == "4.18"

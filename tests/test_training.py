@@ -4,9 +4,9 @@ run is a prefix of a longer one, and a snapshot re-evaluates to the rows trainin
 import pandas as pd
 import pytest
 import torch
-from stable_baselines3 import PPO, SAC
 
 from drlbench import runs, training
+from drlbench.registry import algorithm_class
 from drlbench.runs import Schedule
 from conftest import identity
 
@@ -48,8 +48,9 @@ def small(config):
     return config
 
 
-@pytest.mark.parametrize("algo, cls", [("ppo1", PPO), ("sac", SAC)])
-def test_evaluation_does_not_perturb_training(small, tmp_path, monkeypatch, algo, cls):
+@pytest.mark.parametrize("algo", ["ppo1", "sac"])
+def test_evaluation_does_not_perturb_training(small, tmp_path, monkeypatch, algo):
+    cls = algorithm_class(identity(small, "gym/hopper", algo)["algorithm"]["class"])  # drlbench.sb2's
     evaluated = train(small, algo, tmp_path / "evaluated", total=1024, every=512)
     monkeypatch.setattr(training, "Evaluator", NoEvaluation)
     plain = train(small, algo, tmp_path / "plain", total=1024, every=512)
@@ -83,7 +84,9 @@ def test_a_linear_schedule_is_not_a_prefix(small, tmp_path):
 @pytest.mark.parametrize("algo", ["ddpg", "sac", "ppo2"])
 def test_snapshots_reevaluate_to_the_rows_training_wrote(small, tmp_path, algo):
     """A snapshot holds the weights (no target networks, no optimizer) and the frozen
-    normalization statistics: DDPG normalizes, SAC's entropy is sampled, ppo2 is normalized."""
+    normalization statistics: DDPG has its own floored normalizer, SAC's entropy is sampled
+    (the squashed estimate), ppo2 is normalized."""
+    small["protocol"]["sac_entropy"] = "squashed"
     out = train(small, algo, tmp_path, total=1024, every=512, variant="normalized" if algo == "ppo2" else "default",
                 keep={"every": 2})
     manifest = runs.read_manifest(out["manifest"])

@@ -152,6 +152,9 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
             for index, name in enumerate(study[field]):
                 if name not in registry:
                     errors.append(_unknown(f"{prefix}.{field}[{index}]", name, registry))
+        for index, variant in enumerate(study.get("contrast", [])):
+            if variant not in study["variants"]:
+                errors.append(_unknown(f"{prefix}.contrast[{index}]", variant, study["variants"]))
         for env, by_algo in study.get("variants_for", {}).items():
             if env not in config["environments"]:  # registered but not studied: unused
                 errors.append(_unknown(f"{prefix}.variants_for.{env}", env, config["environments"]))

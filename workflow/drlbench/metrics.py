@@ -46,6 +46,25 @@ def t_interval(values: Sequence[float], confidence: float = 0.95) -> tuple[int, 
     return n, mean, s, mean - half, mean + half
 
 
+def welch_interval(n_a: int, mean_a: float, s_a: float, n_b: int, mean_b: float, s_b: float,
+                   confidence: float = 0.95) -> tuple[float, float, float, float]:
+    """(d, low, high, df): Welch's Student-t interval for the difference of two independent means,
+    d = mean_a - mean_b -/+ t_df sqrt(s_a^2 / n_a + s_b^2 / n_b), with the Welch-Satterthwaite
+    degrees of freedom df = (v_a + v_b)^2 / (v_a^2 / (n_a - 1) + v_b^2 / (n_b - 1)), v = s^2 / n.
+
+    From each group's seed count, mean and sample standard deviation (ddof=1), as `aggregate`
+    rows hold them. With fewer than 2 seeds in a group the bounds are NaN."""
+    d = mean_a - mean_b
+    if n_a < 2 or n_b < 2:
+        return d, float("nan"), float("nan"), float("nan")
+    v_a, v_b = s_a**2 / n_a, s_b**2 / n_b
+    if v_a + v_b == 0:
+        return d, d, d, float("inf")
+    df = (v_a + v_b) ** 2 / (v_a**2 / (n_a - 1) + v_b**2 / (n_b - 1))
+    half = float(stats.t.ppf(0.5 + confidence / 2, df)) * np.sqrt(v_a + v_b)
+    return d, d - half, d + half, float(df)
+
+
 GROUP = [*(column for column in LABELS if column != "seed"), "epoch"]
 
 

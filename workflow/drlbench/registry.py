@@ -42,6 +42,8 @@ OPTIMIZERS = {
     "rmsprop": ("torch.optim", "RMSprop"),
     # TensorFlow's RMSProp, as Stable Baselines 2's A2C: epsilon inside the square root, accumulator starting at 1
     "rmsprop_tf_like": ("stable_baselines3.common.sb2_compat.rmsprop_tf_like", "RMSpropTFLike"),
+    # Stable Baselines 2's MpiAdam and TensorFlow's Adam: epsilon added before the bias correction
+    "adam_tf_like": ("drlbench.sb2.optim", "MpiAdam"),
 }
 
 #: Hyperparameters that may be given as a schedule.

@@ -81,7 +81,7 @@ $defs:
         type: object
         properties:
           activation_fn: {enum: [relu, tanh, elu, leaky_relu]}
-          optimizer_class: {enum: [adam, rmsprop, rmsprop_tf_like]}
+          optimizer_class: {enum: [adam, adam_tf_like, rmsprop, rmsprop_tf_like]}
           optimizer_kwargs:
             type: object
             additionalProperties: {type: number}
@@ -148,6 +148,13 @@ properties:
             type: object
             additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         epoch_steps: {$ref: "#/$defs/positive_int"}
+        contrast:
+          description: "two of the study's variants: the report tabulates their final-epoch difference (first - second) with Welch's 95% interval"
+          type: array
+          minItems: 2
+          maxItems: 2
+          uniqueItems: true
+          items: {type: string}
         figures:
           type: object
           additionalProperties: false

@@ -15,7 +15,7 @@ import pandas as pd
 from drlbench.config import METRICS, epoch_steps_of, seeds_of
 from drlbench.plots import METRIC_LABELS
 from drlbench.report import tables
-from drlbench.report.reference import MAPPING, THESIS_FIGURES
+from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, THESIS_FIGURES
 from drlbench.runs import read_manifest
 
 TEMPLATE = "template.html.j2"
@@ -46,6 +46,10 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
         for metric in METRICS if (aggregate["metric"] == metric).any()
     ]
     completeness = tables.completeness_table(index)
+    contrast = None
+    if study.get("contrast"):
+        first, second = study["contrast"]
+        contrast = {"first": first, "second": second, "table": html_table(tables.contrast_table(aggregate, first, second))}
     return {
         "name": name,
         "title": study.get("title", name),
@@ -59,6 +63,7 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
         "summaries": summaries,
         "completeness": html_table(completeness[completeness["missing"] > 0]) if (completeness["missing"] > 0).any() else None,
         "cost": html_table(tables.cost_table(timing)) if len(timing) else None,
+        "contrast": contrast,
     }
 
 
@@ -93,12 +98,14 @@ def build_report(
               "finished": all_index.drop_duplicates("run")["finished"].sum()},
         protocol=config["protocol"],
         versions=html_table(tables.versions()),
-        environments=html_table(environment_table[["environment", "id", "obs_dim", "act_dim", "episode_limit", "fixed_horizon",
+        environments=html_table(environment_table[["environment", "id", "kwargs", "obs_dim", "act_dim", "episode_limit", "fixed_horizon",
                                                    "thesis_id", "thesis_obs_dim", "thesis_act_dim"]]),
         environment_notes=[row._asdict() for row in differing.itertuples()],
         scaled=html_table(scaled) if len(scaled) else None,
         updates=html_table(tables.updates_table(config)) if len(scaled) else None,
         mapping=MAPPING,
+        differences=DIFFERENCES,
+        known_differences=KNOWN_DIFFERENCES,
         hyperparameters=html_table(tables.hyperparameter_table({m["key"]: m for m in loaded}, all_index)) if loaded else None,
         chapters=[study_chapter(name, config, index[name], aggregate[name], timing[name], figures) for name in studies],
     )

@@ -10,6 +10,7 @@ from typing import Any, Mapping, Sequence
 import pandas as pd
 
 from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
+from drlbench.metrics import welch_interval
 from drlbench.plots import METRIC_LABELS
 from drlbench.registry import hyperparameter, is_on_policy
 from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
@@ -185,3 +186,26 @@ def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mappin
         f"seeds {', '.join(map(str, seeds_of(study)))}. Finished: {finished} of {asked} runs."
     )
     return caption + (f" Thesis: Figure {thesis}." if thesis else "")
+
+
+def contrast_table(aggregate: pd.DataFrame, first: str, second: str) -> pd.DataFrame:
+    """Per environment, algorithm and metric: the two variants' means at the last epoch both have
+    reached and their difference (first - second) with Welch's 95% interval over seeds
+    (drlbench.metrics.welch_interval). An interval that excludes 0 is marked."""
+    rows = []
+    arms = aggregate[aggregate["variant"].isin([first, second])]
+    for (library, task, algo, metric), group in arms.groupby(["library", "task", "algo", "metric"], sort=False):
+        epochs = [set(group.loc[group["variant"] == v, "epoch"]) for v in (first, second)]
+        common = epochs[0] & epochs[1]
+        if not common:
+            continue
+        at = group[group["epoch"] == max(common)].set_index("variant")
+        a, b = at.loc[first], at.loc[second]
+        d, low, high, _ = welch_interval(a["n"], a["mean"], a["std"], b["n"], b["mean"], b["std"])
+        excludes_zero = bool(low > 0 or high < 0)
+        rows.append({
+            "environment": f"{library}/{task}", "algorithm": algo, "metric": METRIC_LABELS[metric],
+            "epoch": int(max(common)), first: f"{a['mean']:.2f} (n={a['n']})", second: f"{b['mean']:.2f} (n={b['n']})",
+            f"{first} − {second}": f"{d:.2f}", "95% interval": f"[{low:.2f}, {high:.2f}]" + (" *" if excludes_zero else ""),
+        })
+    return pd.DataFrame(rows)

@@ -1,27 +1,33 @@
 """Stable Baselines 2.10's DDPG networks and update inside Stable-Baselines3's DDPG.
 
-SB3's constructor, replay buffer, rollouts and save/load are kept; what follows is SB2's
-(paths relative to stable_baselines/, v2.10.0):
+SB3's constructor, replay buffer, rollouts and save/load are kept; the rest is SB2's. SB2 paths
+are relative to stable_baselines/ (v2.10.0), SB3 paths (2.9.2) start with stable_baselines3/.
 
-- Critic: the observation passes the first hidden layer alone; the action is concatenated to
+- Critic: the observation alone passes the first hidden layer; the action is concatenated to
   its activated output, then the remaining hidden layers and the output
-  (ddpg/policies.py:157-168). SB3 concatenates at the input (common/policies.py:966,976).
+  (ddpg/policies.py:157-168, concat at 162-163). SB3 concatenates at the input
+  (stable_baselines3/common/policies.py:966,976).
 - Hidden layers start as `tf.layers.dense` defaults, Glorot-uniform kernel and zero bias
-  (ddpg/policies.py:137,158); the output layers of actor and critic start U(-3e-3, 3e-3)
-  with zero bias (ddpg/policies.py:141-143,166-168). Targets start as copies (ddpg/ddpg.py:722).
-- Default hidden layers [64, 64] for both networks (ddpg/policies.py:119-120); SB3 [400, 300].
-- One training step: the target r + (1 - done) * gamma * Q'(s', mu'(s')) (ddpg/ddpg.py:396-397,
-  410, 673-677); critic loss mean((Q(s, a) - target)^2) (ddpg/ddpg.py:514); actor loss
+  (ddpg/policies.py:137,158); the actor's and critic's output layers start U(-3e-3, 3e-3), zero
+  bias (ddpg/policies.py:141-143,166-168). Targets start as copies (ddpg/ddpg.py:722).
+  SB3 keeps PyTorch's nn.Linear default.
+- Hidden layers default to [64, 64] (ddpg/policies.py:119-120); SB3 [400, 300]
+  (stable_baselines3/td3/policies.py:145).
+- One training step: target r + (1 - done) * gamma * Q'(s', mu'(s')) (ddpg/ddpg.py:396-397,410,
+  673-677); critic loss mean((Q(s, a) - target)^2) (ddpg/ddpg.py:514); actor loss
   -mean(Q(s, mu(s))) (ddpg/ddpg.py:495). Both gradients come from one sess.run at the same,
-  pre-update parameters, then both Adam updates are applied (ddpg/ddpg.py:680-708). SB3 steps the
-  critic first and builds the actor loss with the updated critic (td3/td3.py:195-208).
-- No target policy smoothing (ddpg/ddpg.py:396-397); SB3's DDPG samples noise that it clamps
-  to zero (ddpg/ddpg.py:108-109, td3/td3.py:177-179), so this class skips that draw.
-- Targets soft-updated, target <- (1 - tau) target + tau online (ddpg/ddpg.py:95), after every
-  training step (ddpg/ddpg.py:973-976).
-- Adam as MpiAdam, beta1 0.9, beta2 0.999, epsilon 1e-8 (ddpg/ddpg.py:503-504,534-535): same
-  constants as torch.optim.Adam, but bias correction is folded into the step size and epsilon
-  is added to the uncorrected sqrt(v) (common/mpi_adam.py:55-62), which torch does not do.
+  pre-update parameters, then both Adam updates are applied (ddpg/ddpg.py:680-708). SB3 steps
+  the critic first and builds the actor loss with the updated critic
+  (stable_baselines3/td3/td3.py:195-208).
+- No target policy smoothing (ddpg/ddpg.py:396-397). SB3's DDPG draws noise that it clamps to
+  zero (stable_baselines3/ddpg/ddpg.py:107-109, stable_baselines3/td3/td3.py:177-179); this
+  class skips that draw.
+- Targets: target <- (1 - tau) target + tau online (ddpg/ddpg.py:95) after every training step
+  (ddpg/ddpg.py:973-976).
+- Adam as MpiAdam, beta1 0.9, beta2 0.999, epsilon 1e-8 (ddpg/ddpg.py:503-504,534-535): the
+  constants of torch.optim.Adam (stable_baselines3/td3/policies.py:124), but the bias correction
+  is folded into the step size and epsilon is added to the uncorrected sqrt(v)
+  (common/mpi_adam.py:55-62), i.e. torch's epsilon times 1 / sqrt(1 - beta2^t).
 """
 
 from __future__ import annotations
@@ -42,33 +48,7 @@ from torch.nn import functional as F
 
 from drlbench import algorithms
 from drlbench.sb2.init import tf_dense_init, uniform_output_init
-
-
-class MpiAdam(th.optim.Optimizer):
-    """Adam with SB2 MpiAdam's arithmetic (common/mpi_adam.py:55-62): the parameter moves by
-    -lr * sqrt(1 - beta2^t) / (1 - beta1^t) * m / (sqrt(v) + eps)."""
-
-    def __init__(self, params, lr: float = 1e-3, betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-8):
-        super().__init__(params, dict(lr=lr, betas=betas, eps=eps))
-
-    @th.no_grad()
-    def step(self, closure=None):
-        for group in self.param_groups:
-            beta1, beta2 = group["betas"]
-            for param in group["params"]:
-                if param.grad is None:
-                    continue
-                state = self.state[param]
-                if not state:
-                    state["step"] = 0
-                    state["exp_avg"] = th.zeros_like(param)
-                    state["exp_avg_sq"] = th.zeros_like(param)
-                state["step"] += 1
-                t = state["step"]
-                step_size = group["lr"] * math.sqrt(1 - beta2**t) / (1 - beta1**t)
-                state["exp_avg"].mul_(beta1).add_(param.grad, alpha=1 - beta1)
-                state["exp_avg_sq"].mul_(beta2).addcmul_(param.grad, param.grad, value=1 - beta2)
-                param.addcdiv_(state["exp_avg"], state["exp_avg_sq"].sqrt().add_(group["eps"]), value=-step_size)
+from drlbench.sb2.optim import MpiAdam
 
 
 class SB2QNetwork(nn.Module):

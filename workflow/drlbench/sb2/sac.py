@@ -3,8 +3,8 @@ inside Stable-Baselines3's SAC: SB3's constructor, replay buffer, rollouts and s
 networks and updates. Citations: SB2 paths under stable_baselines/ (v2.10.0).
 
 - V(s) with the critics' hidden layers; SB2's one `layers` builds pi, qf1, qf2 and vf
-  (sac/policies.py:196, 238-242, 250-256). V_target is a copy of V only; there are no target
-  Q networks (sac/sac.py:206-210, 309, 320-328 [target_init_op]).
+  (sac/policies.py:196, 238-242, 250-256). V_target is a copy of V only, equal to V at the
+  start; there are no target Q networks (sac/sac.py:206-210, 272-275, 309, 314).
 - Q target for both Q1 and Q2: r + (1 - done) * gamma * V_target(s'), no gradient
   (sac/sac.py:217-220); losses 0.5 * mean squared error each (sac/sac.py:224-225).
 - V target: min(Q1, Q2)(s, a~pi) - alpha * log pi(a|s), no gradient; loss 0.5 * MSE
@@ -17,8 +17,8 @@ networks and updates. Citations: SB2 paths under stable_baselines/ (v2.10.0).
 - One sess.run per gradient step: the three updates are chained by control_dependencies
   (pi, then Q/V, then alpha) but all read the same forward pass, and each gradient involves only
   its own variables, so every gradient is from the pre-update parameters, with the same sampled
-  action a~pi for every loss (sac/sac.py:279-293, 343). SB3 instead steps the critic first and
-  takes the actor's gradient through the updated critic.
+  action a~pi for every loss (sac/sac.py:167, 279-293, 343). SB3 instead steps the critic first
+  and takes the actor's gradient through the updated critic.
 - log pi(a|s): Gaussian log-likelihood with (std + 1e-6) in the denominator, then the tanh
   correction log(1 - tanh(u)^2 + 1e-6) (sac/policies.py:8, 24-25, 63, 212-221).
 - V_target <- (1 - tau) V_target + tau V when (step + grad_step) % target_update_interval == 0,
@@ -105,6 +105,7 @@ class SAC(SB3SAC):
     def _setup_model(self) -> None:
         # SB3's SAC._setup_model would read critic_target, which this policy does not have.
         OffPolicyAlgorithm._setup_model(self)
+        assert self.n_steps == 1, "SB2's SAC has one-step targets"
         self._create_aliases()
         if self.target_entropy == "auto":
             self.target_entropy = float(-np.prod(self.env.action_space.shape).astype(np.float32))
@@ -113,7 +114,8 @@ class SAC(SB3SAC):
         if isinstance(self.ent_coef, str) and self.ent_coef.startswith("auto"):
             init_value = float(self.ent_coef.split("_")[1]) if "_" in self.ent_coef else 1.0
             self.log_ent_coef = th.log(th.ones(1, device=self.device) * init_value).requires_grad_(True)
-            self.ent_coef_optimizer = th.optim.Adam([self.log_ent_coef], lr=self.lr_schedule(1))
+            # SB2: a third Adam of the same kind (sac/sac.py:233); SB3 hard-codes torch's Adam.
+            self.ent_coef_optimizer = self.policy.optimizer_class([self.log_ent_coef], lr=self.lr_schedule(1), **self.policy.optimizer_kwargs)
         else:
             self.ent_coef_tensor = th.tensor(float(self.ent_coef), device=self.device)
 
