@@ -2,13 +2,13 @@
 # config.yaml, whose registry already holds Table 3.1 and whose general study already holds the
 # captions' normalization choices. This restores the protocol's numbers (Section 3.1: epochs of
 # 32768 steps, 16384 evaluation steps, 25 seeds), runs the three studies of Chapter 4 at full
-# size, and turns the miniature's scaling off. `snakemake --cores 1 plan --configfile
+# size with the port study beside them, and turns the miniature's scaling off. `snakemake --cores 1 plan --configfile
 # config/thesis.yaml` prints the runs, steps, core-hours and disk this takes.
 protocol:
   epoch_steps: 32768
   eval_steps: 16384
   eval_envs: 16
-  snapshots: {every: 10}   # every 10th evaluation point and the last: 17 GB (all of them: 154 GB, says the planner)
+  snapshots: {every: 10}   # every 10th evaluation point and the last: 22 GB (all of them: 202 GB, says the planner)
 studies:
   general:                 # Section 4.1, Figures 4.1-4.19
     environments: &all_twelve

@@ -51,3 +51,23 @@ def distinct_runs(config):
         steps = study["epochs"] * study.get("epoch_steps", config["protocol"]["epoch_steps"])
         keys |= {independent_key(config, label, steps) for label in labels_of(config, name)}
     return keys
+
+
+def greedy_return(model, env_id, seeds):
+    """Mean undiscounted return of the model's deterministic policy over one episode per reset
+    seed: the learning checks' measure of a policy."""
+    import gymnasium as gym
+    import numpy as np
+
+    env = gym.make(env_id)
+    returns = []
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        total, done = 0.0, False
+        while not done:
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total, done = total + float(reward), terminated or truncated
+        returns.append(total)
+    env.close()
+    return float(np.mean(returns))

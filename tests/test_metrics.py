@@ -100,3 +100,25 @@ def test_welch_interval_matches_scipy():
     assert d == pytest.approx(a.mean() - b.mean())
     assert df == pytest.approx(stats.ttest_ind(a, b, equal_var=False).df)
     assert np.isnan(welch_interval(1, 0.0, float("nan"), 3, 0.0, 1.0)[1])  # one seed: no interval
+
+
+def test_contrast_table_compares_the_last_common_epoch():
+    from drlbench.report.tables import contrast_table
+
+    rng = np.random.default_rng(7)
+    per_seed = {"default": rng.normal(5.0, 1.0, size=4), "sb3": rng.normal(3.0, 2.0, size=5)}
+    rows = []
+    for variant, values in per_seed.items():
+        for epoch in (0, 1):
+            n, mean, s, low, high = t_interval(values + epoch)
+            rows.append(dict(library="gym", task="hopper", algo="td3", variant=variant, epoch=epoch, metric="return",
+                             n=n, mean=mean, std=s, ci_low=low, ci_high=high))
+            rows.append(dict(library="gym", task="hopper", algo="td3", variant=variant, epoch=epoch, metric="length",
+                             n=n, mean=1000.0, std=0.0, ci_low=1000.0, ci_high=1000.0))
+    rows.append(rows[-1] | {"epoch": 2})  # only one arm has reached epoch 2: not compared there
+    table = contrast_table(pd.DataFrame(rows), "default", "sb3")
+    assert len(table) == 1  # the constant episode length is left out
+    row = table.iloc[0]
+    expected = stats.ttest_ind(per_seed["default"] + 1, per_seed["sb3"] + 1, equal_var=False).confidence_interval(0.95)
+    assert row["epoch"] == 1 and row["95% interval"].startswith(f"[{expected.low:.2f}, {expected.high:.2f}]")
+    assert float(row["default − sb3"]) == pytest.approx(per_seed["default"].mean() - per_seed["sb3"].mean(), abs=0.005)

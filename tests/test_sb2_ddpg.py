@@ -14,6 +14,9 @@ from torch import nn
 
 from drlbench.sb2.ddpg import DDPG, SB2DDPGPolicy
 from drlbench.sb2.optim import MpiAdam
+from conftest import greedy_return
+
+PENDULUM_SEEDS = (100, 101, 102)
 
 torch.set_num_threads(1)
 
@@ -178,26 +181,13 @@ def test_save_load_round_trip(tmp_path):
     assert all(torch.equal(state[k]["exp_avg_sq"], loaded_state[k]["exp_avg_sq"]) for k in state)
 
 
-def greedy_return(model, seeds=(100, 101, 102)):
-    env, total = gym.make("Pendulum-v1"), 0.0
-    for seed in seeds:
-        obs, _ = env.reset(seed=seed)
-        done = False
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += reward
-            done = terminated or truncated
-    return total / len(seeds)
-
-
 def test_learns_pendulum():
     # Seeds 0-3 all improved by 740+ at this budget; SB2's U(+-3e-3) output layers learn
     # Pendulum more slowly than SB3's init (4000 steps were not enough for every seed).
     model = make_model(seed=1, hidden=(64, 64), batch_size=128, learning_rate=1e-3, critic_learning_rate=1e-3,
                        tau=0.005, gamma=0.98, buffer_size=8000, learning_starts=1000,
                        action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)))
-    untrained = greedy_return(model)
+    untrained = greedy_return(model, "Pendulum-v1", PENDULUM_SEEDS)
     model.learn(8000)
-    trained = greedy_return(model)
+    trained = greedy_return(model, "Pendulum-v1", PENDULUM_SEEDS)
     assert trained > untrained + 500, (untrained, trained)

@@ -3,14 +3,13 @@ written out by hand from SB2's formulas, with plain SGD so that every gradient s
 
 import copy
 
-import gymnasium as gym
 import numpy as np
 import pytest
 import torch
 
 from drlbench.sb2.ppo import PPO1, PPO2
 from drlbench.models import build_model, make_training_env
-from conftest import identity
+from conftest import greedy_return, identity
 
 N_STEPS, BATCH = 64, 32
 
@@ -143,20 +142,6 @@ def test_the_config_builds_them_as_stable_baselines_2(config):
     assert type(ppo1) is PPO1 and type(ppo2) is PPO2
     assert (ppo1.vf_coef, ppo1.max_grad_norm, ppo1.clip_range_vf, ppo1.batch_size) == (1.0, None, None, 64)
     assert (ppo2.vf_coef, ppo2.max_grad_norm, ppo2.batch_size) == (0.5, 0.5, 32) and ppo2.clip_range_vf(1.0) == 0.2
-
-
-def greedy_return(model, env_id, seeds):
-    env = gym.make(env_id)
-    returns = []
-    for seed in seeds:
-        obs, _ = env.reset(seed=seed)
-        total, done = 0.0, False
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total, done = total + reward, terminated or truncated
-        returns.append(total)
-    return float(np.mean(returns))
 
 
 @pytest.mark.parametrize("cls, kwargs", [(PPO1, dict(vf_coef=1.0, max_grad_norm=None)), (PPO2, {})])

@@ -11,6 +11,7 @@ import torch
 from stable_baselines3.common.buffers import ReplayBufferSamples
 
 from drlbench.sb2.sac import SAC
+from conftest import greedy_return
 
 torch.set_num_threads(1)
 
@@ -233,27 +234,12 @@ def test_same_seed_same_parameters():
     assert not all(torch.equal(a, b) for a, b in zip(first, other))
 
 
-def greedy_return(model, seeds=(100, 101, 102)):
-    env = gym.make("Pendulum-v1")
-    returns = []
-    for seed in seeds:
-        obs, _ = env.reset(seed=seed)
-        done, total = False, 0.0
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += float(reward)
-            done = terminated or truncated
-        returns.append(total)
-    return float(np.mean(returns))
-
-
 def test_learns_pendulum():
     # Seeds 0-5 by hand: untrained -1390 to -1830, after 3000 steps -250 to -335.
     model = make(seed=3, learning_starts=500, batch_size=128, learning_rate=1e-3, tau=0.02,
                  policy_kwargs={"net_arch": {"pi": [64, 64], "qf": [64, 64]}, "activation_fn": torch.nn.ReLU})
-    untrained = greedy_return(model)
+    untrained = greedy_return(model, "Pendulum-v1", (100, 101, 102))
     model.learn(3000)
-    trained = greedy_return(model)
+    trained = greedy_return(model, "Pendulum-v1", (100, 101, 102))
     assert untrained < -1000
     assert trained > -600 and trained > untrained + 700

@@ -2,13 +2,13 @@
 
 import math
 
-import gymnasium as gym
 import numpy as np
 import pytest
 import torch
 from torch.func import functional_call
 
 from drlbench.sb2.trpo import TRPO, accept_step, conjugate_gradient, mean_kl
+from conftest import greedy_return
 
 torch.set_num_threads(1)
 
@@ -215,26 +215,12 @@ def test_same_seed_determinism_and_save_load(tmp_path):
         assert torch.equal(a.policy.predict_values(t), loaded.policy.predict_values(t))
 
 
-def greedy_return(model, env_id, episodes=3):
-    env = gym.make(env_id)
-    total = 0.0
-    for i in range(episodes):
-        obs, _ = env.reset(seed=1000 + i)
-        done = False
-        while not done:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, reward, terminated, truncated, _ = env.step(action)
-            total += reward
-            done = terminated or truncated
-    return total / episodes
-
-
 # 5. learning check: InvertedPendulum-v5, 16384 steps (about 6 s); untrained greedy return is ~28
 def test_learns_inverted_pendulum():
     pytest.importorskip("mujoco")
     model = build("InvertedPendulum-v5", seed=0, n_steps=1024)
-    untrained = greedy_return(model, "InvertedPendulum-v5")
+    untrained = greedy_return(model, "InvertedPendulum-v5", range(1000, 1003))
     model.learn(16384)
-    trained = greedy_return(model, "InvertedPendulum-v5")
+    trained = greedy_return(model, "InvertedPendulum-v5", range(1000, 1003))
     assert untrained < 100
     assert trained > untrained + 300

@@ -201,6 +201,8 @@ def contrast_table(aggregate: pd.DataFrame, first: str, second: str) -> pd.DataF
             continue
         at = group[group["epoch"] == max(common)].set_index("variant")
         a, b = at.loc[first], at.loc[second]
+        if a["std"] == 0 and b["std"] == 0 and a["mean"] == b["mean"]:
+            continue  # the same constant in both (a fixed horizon's episode length): nothing to compare
         d, low, high, _ = welch_interval(a["n"], a["mean"], a["std"], b["n"], b["mean"], b["std"])
         excludes_zero = bool(low > 0 or high < 0)
         rows.append({

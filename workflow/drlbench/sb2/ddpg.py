@@ -32,7 +32,6 @@ are relative to stable_baselines/ (v2.10.0), SB3 paths (2.9.2) start with stable
 
 from __future__ import annotations
 
-import math
 from typing import Any, ClassVar
 
 import numpy as np

@@ -30,7 +30,7 @@ networks and updates. Citations: SB2 paths under stable_baselines/ (v2.10.0).
 from __future__ import annotations
 
 import math
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 import torch as th
