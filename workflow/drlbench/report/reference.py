@@ -106,8 +106,10 @@ DIFFERENCES = [
      "common/vec_env/dummy_vec_env.py:66 sets TimeLimit.truncated. shimmy/utils/dm_env.py:89-94 reports "
      "DeepMind Control's 1000-step end as truncated (dm_control/rl/control.py:115-116: discount 1).",
      "time_limits: terminal (drlbench.models.TimeLimitAsTerminal clears TimeLimit.truncated, so neither "
-     "bootstrap happens). Changes every value estimate on fixed-horizon tasks (all of DMC, both Cheetahs) and "
-     "every episode that reaches the limit elsewhere.",
+     "bootstrap happens). Changes the value targets of the last steps of every episode that reaches the limit "
+     "(a state k steps before it loses gamma^k V(s_T)): all episodes of DMC and both Cheetahs, and Hopper, "
+     "Walker and Ant once they stay up; and through them the learning. The value at the initial state, the "
+     "thesis's metric, is affected directly only by gamma^1000 = 4.3e-5 times the value at the limit.",
      "time_limits: bootstrap"),
     ("SAC: V network",
      "The original SAC: a state-value network V and its target; the Q target is r + gamma (1 - d) V_target(s') "

@@ -113,6 +113,7 @@ def hyperparameter_table(manifests: Mapping[str, Mapping[str, Any]], indexes: pd
             "class": identity["algorithm"]["class"],
             "n_envs (training)": identity["algorithm"]["n_envs"],
             "observation normalization": identity["algorithm"]["normalize"],
+            "time limits": identity["algorithm"]["time_limits"],
             "torch threads": identity["threads"],
         }
         column = cells.setdefault(label_of(row.algo, row.variant), {})
