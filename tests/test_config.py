@@ -134,6 +134,13 @@ def test_an_algorithms_own_variant_must_be_a_named_variant(config):
     expect_error(config, "algorithms.td3.variants.sb2", "'sb3'", "studies.port.contrast[1]", "'native'")
 
 
+def test_a_class_in_any_override_is_checked(config):
+    config["algorithms"]["sac"]["variants"]["sb3"]["class"] = "drlbench.sb2.SAC3"
+    config["scaling"]["algorithms"]["sac"]["class"] = "stable_baselines3.SAC2"
+    expect_error(config, "algorithms.sac.variants.sb3.class", "'drlbench.sb2.SAC3'",
+                 "scaling.algorithms.sac.class", "'stable_baselines3.SAC2'", "'drlbench.sb2.SAC'")
+
+
 def test_an_algorithms_own_variant_is_merged_last_and_leaves_no_trace(config):
     native = resolve_algorithm(config, "ppo1", "sb3")
     assert native["class"] == "stable_baselines3.PPO" and native["time_limits"] == "bootstrap"

@@ -119,22 +119,29 @@ def selected_studies(config: Mapping[str, Any]) -> dict[str, Any]:
     return {name: config["studies"][name] for name in names}
 
 
+def _entries_with_class(config: Mapping[str, Any]) -> Iterator[tuple[str, Mapping[str, Any]]]:
+    """(key, entry) for every algorithm entry and override, each of which may name a class."""
+    for name, algorithm in config["algorithms"].items():
+        yield f"algorithms.{name}", algorithm
+        for variant, override in algorithm.get("variants", {}).items():
+            yield f"algorithms.{name}.variants.{variant}", override
+    yield from ((f"variants.{name}", override) for name, override in config["variants"].items())
+    for field in ("algorithms", "variants"):
+        yield from ((f"scaling.{field}.{name}", override) for name, override in config["scaling"].get(field, {}).items())
+
+
 def _names_errors(config: Mapping[str, Any]) -> list[str]:
     errors = []
     for index, name in enumerate(config.get("select_studies", [])):
         if name not in config["studies"]:
             errors.append(_unknown(f"select_studies[{index}]", name, config["studies"]))
+    for key, entry in _entries_with_class(config):
+        if "class" in entry and entry["class"] not in ALGORITHM_CLASSES:
+            errors.append(_unknown(f"{key}.class", entry["class"], ALGORITHM_CLASSES))
     for name, algorithm in config["algorithms"].items():
-        if algorithm["class"] not in ALGORITHM_CLASSES:
-            errors.append(_unknown(f"algorithms.{name}.class", algorithm["class"], ALGORITHM_CLASSES))
-        for variant, override in algorithm.get("variants", {}).items():
+        for variant in algorithm.get("variants", {}):
             if variant not in config["variants"]:
                 errors.append(_unknown(f"algorithms.{name}.variants.{variant}", variant, config["variants"]))
-            if "class" in override and override["class"] not in ALGORITHM_CLASSES:
-                errors.append(_unknown(f"algorithms.{name}.variants.{variant}.class", override["class"], ALGORITHM_CLASSES))
-    for name, variant in config["variants"].items():
-        if "class" in variant and variant["class"] not in ALGORITHM_CLASSES:
-            errors.append(_unknown(f"variants.{name}.class", variant["class"], ALGORITHM_CLASSES))
     for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
         for name in config["scaling"].get(field, {}):
             if name not in registry:
