@@ -49,7 +49,8 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
     contrast = None
     if study.get("contrast"):
         first, second = study["contrast"]
-        contrast = {"first": first, "second": second, "table": html_table(tables.contrast_table(aggregate, first, second))}
+        table = tables.contrast_table(aggregate, first, second)
+        contrast = {"first": first, "second": second, "table": html_table(table) if len(table) else None}
     return {
         "name": name,
         "title": study.get("title", name),
