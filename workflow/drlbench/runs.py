@@ -60,6 +60,12 @@ def digest(identity: Mapping[str, Any]) -> str:
     return hashlib.sha256(canonical_json(without_seed).encode()).hexdigest()[:10]
 
 
+def spec_digest(spec: Mapping[str, Any]) -> str:
+    """SHA-256 of what a train job computes (identity and schedule): a checkpoint resumes only
+    the job that wrote it."""
+    return hashlib.sha256(canonical_json({"identity": spec["identity"], "schedule": spec["schedule"]}).encode()).hexdigest()
+
+
 def run_key(identity: Mapping[str, Any]) -> str:
     env = re.sub(r"[^A-Za-z0-9_.\-]", "-", identity["environment"]["id"])
     cls = identity["algorithm"]["class"].rpartition(".")[2]
