@@ -1,0 +1,170 @@
+"""Resume, exactly: a run killed at any moment and started again ends with the rows and
+parameters of a run that was never interrupted, in each library, on- and off-policy, with
+observation normalization on. The kill is a real SIGKILL (or SIGTERM) of a training process."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import torch
+
+from drlbench import checkpoints, runs, training
+from drlbench.registry import algorithm_class
+from conftest import ROOT, identity
+
+EPOCH, TOTAL = 512, 1536
+# The SIGKILL lands this long after the first checkpoint is complete: inside the next epoch.
+KILL_DELAY_S = 0.3
+DRIVER = """
+import json, sys
+sys.path.insert(0, sys.argv[1])
+from pathlib import Path
+from drlbench import training
+spec, out, directory = json.loads(Path(sys.argv[2]).read_text()), json.loads(sys.argv[3]), Path(sys.argv[4])
+training.train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+"""
+
+
+def spec_of(config, environment, algo):
+    config["protocol"].update(eval_steps=1000 if environment.startswith("dmc") else 300)
+    run = identity(config, environment, algo)
+    run["algorithm"]["normalize"] = True
+    hyper = run["algorithm"]["hyperparameters"]
+    if "buffer_size" in hyper:  # small, and still filling at the kill: the filled part is what is saved
+        hyper.update(buffer_size=100_000, learning_starts=100)
+    return runs.run_spec(runs.run_key(run), run, runs.Schedule.of([(EPOCH, TOTAL)]))
+
+
+def outputs(directory):
+    return {name: directory / file for name, file in runs.OUTPUTS.items()}
+
+
+def start(spec, directory, tmp_path):
+    spec_file = tmp_path / "spec.json"
+    spec_file.write_text(json.dumps(spec))
+    out = {k: str(v) for k, v in outputs(directory).items()}
+    command = [sys.executable, "-c", DRIVER, str(ROOT / "workflow"), str(spec_file), json.dumps(out), str(directory / "checkpoints")]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_checkpoint(process, directory, timeout=300):
+    deadline = time.monotonic() + timeout
+    while not checkpoints.finished_checkpoints(directory / "checkpoints"):
+        if process.poll() is not None:
+            raise AssertionError(f"training ended before its first checkpoint: {process.stderr.read()}")
+        if time.monotonic() > deadline:
+            process.kill()
+            raise AssertionError("no checkpoint within the wait")
+        time.sleep(0.02)
+
+
+def assert_same_run(spec, a, b):
+    for name in ("evaluation", "training_episodes"):
+        pd.testing.assert_frame_equal(pd.read_parquet(a[name]), pd.read_parquet(b[name]))
+    cls = algorithm_class(spec["identity"]["algorithm"]["class"])
+    pa, pb = (cls.load(out["final"] / "model.zip").policy.state_dict() for out in (a, b))
+    assert pa.keys() == pb.keys() and all(torch.equal(pa[k], pb[k]) for k in pa)
+    for name in sorted(p.name for p in a["snapshots"].iterdir()):
+        sa, sb = (runs.load_snapshot(out["snapshots"] / name) for out in (a, b))
+        assert all(torch.equal(sa["policy"][k], sb["policy"][k]) for k in sa["policy"])
+
+
+def steps_into_episode(path, spec):
+    """How many steps the first training environment's episode had run at a checkpoint (its
+    Monitor's reward list): more than 0 means the resume continues an episode."""
+    state = checkpoints.read(path, {"run": spec["key"], "spec": runs.spec_digest(spec)})
+    kind, rewards = state["objects"]["env0.wrapper0"]["rewards"]  # make_vec_env's Monitor, outermost
+    return len(rewards)
+
+
+@pytest.mark.parametrize("environment", ["gym/hopper", "pybullet/hopper", "dmc/cheetah"])
+@pytest.mark.parametrize("algo", ["ppo2", "sac"])
+def test_a_run_killed_with_sigkill_resumes_exactly(config, tmp_path, environment, algo):
+    spec = spec_of(config, environment, algo)
+    plain = outputs(tmp_path / "plain")
+    training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
+    assert not (tmp_path / "plain" / "checkpoints").exists()  # removed once the run is complete
+
+    killed = tmp_path / "killed"
+    process = start(spec, killed, tmp_path)
+    wait_for_checkpoint(process, killed)
+    time.sleep(KILL_DELAY_S)
+    process.send_signal(signal.SIGKILL)
+    assert process.wait() == -signal.SIGKILL
+    assert not any(path.exists() for name, path in outputs(killed).items() if name != "snapshots")
+    (_, path), = checkpoints.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
+    assert steps_into_episode(path, spec) > 0
+
+    training.train(spec, outputs(killed), eval_envs=2, keep_snapshots="all", checkpoint_dir=killed / "checkpoints")
+    assert_same_run(spec, plain, outputs(killed))
+    assert not (killed / "checkpoints").exists()
+
+
+def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_path):
+    spec = spec_of(config, "gym/hopper", "sac")
+    stopped = tmp_path / "stopped"
+    process = start(spec, stopped, tmp_path)
+    wait_for_checkpoint(process, stopped)
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=60) != 0
+    assert "TrainingStopped" in process.stderr.read()
+    assert not any(path.exists() for path in outputs(stopped).values())  # no declared output, not even a partial one
+    directory = stopped / "checkpoints"
+    failure = json.loads(checkpoints.failure_path(directory).read_text())
+    (boundary, path), = checkpoints.finished_checkpoints(directory)
+    assert failure["signal"] == "SIGTERM" and failure["timesteps"] == boundary
+    meta = json.loads((path / "meta.json").read_text())
+    # The replay buffer's filled part only: one row per step taken, not the 100000 preallocated.
+    assert np.load(path / "replay" / "observations.npy", mmap_mode="r").shape[0] == boundary == meta["timesteps"]
+    assert os.stat(checkpoints.heartbeat_path(directory)).st_mtime < time.time() - checkpoints.HEARTBEAT_STALE_SECONDS
+
+    training.train(spec, outputs(stopped), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    plain = outputs(tmp_path / "plain")
+    training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
+    assert_same_run(spec, plain, outputs(stopped))
+
+
+def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path, monkeypatch):
+    spec = spec_of(config, "gym/hopper", "ppo2")
+    directory = tmp_path / "damaged" / "checkpoints"
+    calls = {"n": 0}
+    save = checkpoints.save
+
+    def save_then_die(*args, **kwargs):
+        save(*args, **kwargs)
+        calls["n"] += 1
+        raise KeyboardInterrupt("killed after the first checkpoint")
+
+    monkeypatch.setattr(checkpoints, "save", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        training.train(spec, outputs(tmp_path / "damaged"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    monkeypatch.setattr(checkpoints, "save", save)
+    (_, path), = checkpoints.finished_checkpoints(directory)
+    state = path / "state.pkl"
+    size = state.stat().st_size
+    state.write_bytes(state.read_bytes()[: size // 2])  # truncated, as by a full disk
+
+    identification = {"run": spec["key"], "spec": runs.spec_digest(spec)}
+    with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path}: state.pkl is \d+ bytes, \d+ written"):
+        checkpoints.read(path, identification)
+    state.write_bytes(b"\x80garbage" + bytes(size - 8))  # the right size, unreadable
+    with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path} cannot be read"):
+        checkpoints.read(path, identification)
+    other = dict(identification, spec="0" * 64)
+    with pytest.raises(checkpoints.CheckpointError, match="belongs to another run"):
+        checkpoints.read(path, other)
+
+    warnings = []
+    assert checkpoints.latest(directory, identification, discard=warnings.append) is None
+    assert len(warnings) == 1 and str(path) in warnings[0] and not path.exists()
+    training.train(spec, outputs(tmp_path / "damaged"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    plain = outputs(tmp_path / "plain")
+    training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
+    assert_same_run(spec, plain, outputs(tmp_path / "damaged"))
