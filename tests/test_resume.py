@@ -99,12 +99,13 @@ def test_a_run_killed_with_sigkill_resumes_exactly(config, tmp_path, environment
     process.send_signal(signal.SIGKILL)
     assert process.wait() == -signal.SIGKILL
     assert not any(path.exists() for name, path in outputs(killed).items() if name != "snapshots")
-    (_, path), = checkpoints.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
+    (boundary, path), = checkpoints.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
     assert steps_into_episode(path, spec) > 0
 
     training.train(spec, outputs(killed), eval_envs=2, keep_snapshots="all", checkpoint_dir=killed / "checkpoints")
     assert_same_run(spec, plain, outputs(killed))
     assert not (killed / "checkpoints").exists()
+    assert runs.read_manifest(outputs(killed)["manifest"])["execution"]["resumed_at"] == [boundary]
 
 
 def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_path):

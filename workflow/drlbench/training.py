@@ -66,8 +66,10 @@ class EvaluationCallback(BaseCallback):
         self.started = time.perf_counter()
         self.checkpoint = checkpoint
         self.resume_from = resume_from
+        self.resumed_at: list[int] = []  # the checkpoints this run was resumed from, in order
         if resume_from is not None:
             self.set_state(resume_from["extra"])
+            self.resumed_at.append(resume_from["timesteps"])
 
     def state(self) -> dict[str, Any]:
         """What the callback and the evaluator have accumulated: part of a checkpoint."""
@@ -78,6 +80,7 @@ class EvaluationCallback(BaseCallback):
             "snapshot_bytes": self.snapshot_bytes,
             "evaluation_frames": self.evaluator.frames,
             "evaluation_timing": self.evaluator.timing,
+            "resumed_at": self.resumed_at,
         }
 
     def set_state(self, state: Mapping[str, Any]) -> None:
@@ -88,6 +91,7 @@ class EvaluationCallback(BaseCallback):
         self.next, self.timing_rows, self.episode_rows = state["next"], list(state["timing_rows"]), list(state["episode_rows"])
         self.snapshot_bytes = dict(state["snapshot_bytes"])
         self.evaluator.frames, self.evaluator.timing = list(state["evaluation_frames"]), list(state["evaluation_timing"])
+        self.resumed_at = list(state["resumed_at"])
 
     def evaluate(self, train_wall: float = float("nan"), train_cpu: float = float("nan")) -> None:
         timesteps = self.points[self.next]
@@ -293,7 +297,9 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         "key": spec["key"],
         "identity": identity,
         "schedule": spec["schedule"],
-        "execution": {"eval_envs": eval_envs, "keep_snapshots": keep_snapshots},
+        # resumed_at: the checkpoints (steps) the run went on from after a kill; its rows are those
+        # of an uninterrupted run all the same (tests/test_resume.py).
+        "execution": {"eval_envs": eval_envs, "keep_snapshots": keep_snapshots, "resumed_at": callback.resumed_at},
         "snapshot_bytes": {str(t): b for t, b in sorted(callback.snapshot_bytes.items())},
         "final_bytes": sum(path.stat().st_size for path in Path(out["final"]).iterdir()),
         "model": resolved_hyperparameters(model),
