@@ -50,3 +50,50 @@ def test_outputs_get_the_usual_permissions(tmp_path):
         os.umask(mask)
     assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o644
     assert stat.S_IMODE((tmp_path / "d").stat().st_mode) == 0o755
+
+
+RUN = "results/runs/Hopper-v4/SAC-0123456789/3"
+AGAIN = f"delete {RUN}/ and rerun snakemake: it trains that run alone again"
+
+
+def test_truncated_run_table_names_the_run_to_delete(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / RUN / "evaluation.parquet"
+    io.write_table(pd.DataFrame({"x": range(1000)}), path)
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])  # a copy cut off half-way
+    with pytest.raises(io.CorruptOutput) as error:
+        io.read_tables([f"{RUN}/evaluation.parquet"])
+    message = str(error.value)
+    assert message.startswith(f"{RUN}/evaluation.parquet is truncated or corrupt (")
+    assert message.endswith(f"); {AGAIN}")
+
+
+def test_missing_and_other_tables_say_what_to_delete(tmp_path):
+    with pytest.raises(io.CorruptOutput, match=f"^{RUN}/training.parquet is missing; {AGAIN}$"):
+        io.read_table(f"{RUN}/training.parquet")
+    bad = tmp_path / "results/general/aggregate.parquet"
+    bad.parent.mkdir(parents=True)
+    bad.write_bytes(b"garbage")
+    with pytest.raises(io.CorruptOutput, match=f"; delete {bad} and rerun snakemake: it rebuilds that file$"):
+        io.read_table(bad)
+
+
+def test_garbage_snapshot_and_manifest_are_named(tmp_path, monkeypatch):
+    from drlbench import runs
+
+    monkeypatch.chdir(tmp_path)
+    snapshot, manifest = tmp_path / RUN / "snapshots/0000001024.pt", tmp_path / RUN / "manifest.json"
+    snapshot.parent.mkdir(parents=True)
+    snapshot.write_bytes(b"\x80\x02 not a torch file")
+    manifest.write_text('{"key": "Hopper-v4/SAC')  # cut off
+    with pytest.raises(io.CorruptOutput) as error:
+        runs.load_snapshot(f"{RUN}/snapshots/0000001024.pt")
+    assert str(error.value).startswith(f"{RUN}/snapshots/0000001024.pt is truncated or corrupt (") and str(error.value).endswith(AGAIN)
+    with pytest.raises(io.CorruptOutput, match=rf"^{RUN}/manifest.json is truncated or corrupt \(JSONDecodeError\); {AGAIN}$"):
+        runs.read_manifest(f"{RUN}/manifest.json")
+
+
+def test_a_corrupt_checkpoint_file_restarts_its_run():
+    path = "results/checkpoints/Hopper-v4/SAC-0123456789/3/epoch-0000001024/model.zip"
+    assert io.what_to_delete(path) == (
+        "delete results/checkpoints/Hopper-v4/SAC-0123456789/3/ and rerun snakemake: that run restarts from its beginning")

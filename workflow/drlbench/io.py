@@ -5,12 +5,38 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
 import pandas as pd
+
+
+class CorruptOutput(RuntimeError):
+    """An output that cannot be read (truncated, corrupt or missing), named with what to do."""
+
+
+def what_to_delete(path: str | Path) -> str:
+    """What to delete so that `snakemake` rebuilds `path`, and what that rebuilds: a run's whole
+    directory for any file of a run (the `all` target lists every run output, so that run alone is
+    trained again), a run's checkpoint directory (it restarts from its beginning), else the file."""
+    found = re.match(r"(.*?results/(runs|checkpoints)/[^/]+/[^/]+/[^/]+)/", Path(path).as_posix())
+    if found and found.group(2) == "runs":
+        return f"delete {found.group(1)}/ and rerun snakemake: it trains that run alone again"
+    if found:
+        return f"delete {found.group(1)}/ and rerun snakemake: that run restarts from its beginning"
+    return f"delete {path} and rerun snakemake: it rebuilds that file"
+
+
+def corrupt_output(path: str | Path, error: Exception) -> CorruptOutput:
+    """The error for an output `path` that failed to read with `error` (raised from it, so that the
+    reader's own message stays in the traceback)."""
+    if isinstance(error, FileNotFoundError):
+        return CorruptOutput(f"{path} is missing; {what_to_delete(path)}")
+    return CorruptOutput(f"{path} is truncated or corrupt ({type(error).__name__}); {what_to_delete(path)}")
+
 
 def _umask() -> int:
     mask = os.umask(0)
@@ -68,12 +94,14 @@ def with_run_columns(frame: pd.DataFrame, spec: Mapping[str, Any]) -> pd.DataFra
     return frame
 
 
+def read_table(path: str | Path, columns: list[str] | None = None) -> pd.DataFrame:
+    """A Parquet table; CorruptOutput naming the file and what to delete if it cannot be read."""
+    try:
+        return pd.read_parquet(path, columns=columns)
+    except Exception as error:  # pyarrow raises several types for truncated or corrupt files
+        raise corrupt_output(path, error) from error
+
+
 def read_tables(paths: list[str | Path], columns: list[str] | None = None) -> pd.DataFrame:
-    """Concatenate tables, failing with the file's name if one cannot be read."""
-    frames = []
-    for path in paths:
-        try:
-            frames.append(pd.read_parquet(path, columns=columns))
-        except Exception as error:  # pyarrow raises several types for corrupt files
-            raise RuntimeError(f"cannot read table {path}: {error}") from error
-    return pd.concat(frames, ignore_index=True)
+    """Concatenate tables (read_table's error if one cannot be read)."""
+    return pd.concat([read_table(path, columns) for path in paths], ignore_index=True)

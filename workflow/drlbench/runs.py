@@ -167,9 +167,15 @@ def save_snapshot(state: Mapping[str, Any], path: Path) -> int:
 
 
 def load_snapshot(path: Path) -> dict[str, Any]:
+    """A snapshot's state; io.CorruptOutput naming it and what to delete if it cannot be read."""
     import torch
 
-    return torch.load(path, weights_only=True)
+    from drlbench import io
+
+    try:
+        return torch.load(path, weights_only=True)
+    except Exception as error:  # torch raises several types for truncated or garbage files
+        raise io.corrupt_output(path, error) from error
 
 
 def write_manifest(manifest: Mapping[str, Any], path: Path) -> None:
@@ -179,7 +185,13 @@ def write_manifest(manifest: Mapping[str, Any], path: Path) -> None:
 
 
 def read_manifest(path: str | Path) -> dict[str, Any]:
-    return json.loads(Path(path).read_text())
+    """A manifest; io.CorruptOutput naming it and what to delete if it cannot be read."""
+    from drlbench import io
+
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError) as error:
+        raise io.corrupt_output(path, error) from error
 
 
 def load_policies(identity: Mapping[str, Any], snapshots: str | Path) -> Iterator[tuple[int, Any]]:

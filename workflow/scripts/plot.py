@@ -3,15 +3,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the package lives in workflow/)
 
-import pandas as pd  # noqa: E402
-
+from drlbench import io  # noqa: E402
 from drlbench.logs import job_log  # noqa: E402
 from drlbench.plots import study_figure  # noqa: E402
 
 with job_log(snakemake.log[0]):  # noqa: F821
     figure = study_figure(
-        pd.read_parquet(snakemake.input.aggregate),  # noqa: F821
-        pd.read_parquet(snakemake.input.index),  # noqa: F821
+        io.read_table(snakemake.input.aggregate),  # noqa: F821
+        io.read_table(snakemake.input.index),  # noqa: F821
         figure=snakemake.params.figure,  # noqa: F821
         algorithms=snakemake.params.algorithms,  # noqa: F821
         fixed_horizon=snakemake.params.fixed_horizon,  # noqa: F821

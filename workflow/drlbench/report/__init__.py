@@ -12,6 +12,7 @@ from typing import Any, Mapping, Sequence
 import jinja2
 import pandas as pd
 
+from drlbench import io
 from drlbench.config import METRICS, epoch_steps_of, seeds_of
 from drlbench.plots import METRIC_LABELS
 from drlbench.report import tables
@@ -81,12 +82,12 @@ def build_report(
     """Every argument is a path or data the pipeline produced; figures: planning.Figure data with
     their `file`."""
     studies = list(config["studies"])
-    index = {name: pd.read_parquet(path) for name, path in zip(studies, indexes)}
-    aggregate = {name: pd.read_parquet(path) for name, path in zip(studies, aggregates)}
-    timing = {name: pd.read_parquet(path) for name, path in zip(studies, timings)}
+    index = {name: io.read_table(path) for name, path in zip(studies, indexes)}
+    aggregate = {name: io.read_table(path) for name, path in zip(studies, aggregates)}
+    timing = {name: io.read_table(path) for name, path in zip(studies, timings)}
     loaded = [read_manifest(path) for path in manifests]
     all_index = pd.concat(index.values(), ignore_index=True)
-    environment_table = pd.read_parquet(environments)
+    environment_table = io.read_table(environments)
     differing = environment_table[
         (environment_table["obs_dim"] != environment_table["thesis_obs_dim"]) | (environment_table["act_dim"] != environment_table["thesis_act_dim"])
     ]
