@@ -44,16 +44,53 @@ def study_timing(index: pd.DataFrame, timing: pd.DataFrame, epoch_steps: int, ep
     return labelled[[*LABELS, "run", "epoch", *TIMING_COLUMNS]].sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
 
 
-def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], epoch_steps: int, epochs: int) -> dict[str, pd.DataFrame]:
-    """A study's tables from its runs' evaluation files (all of them, or the finished ones) and
-    the timing tables their jobs wrote beside them: its index with a `finished` flag per label,
-    its episodes, their aggregate, and the timing per epoch."""
+def _spans(numbers: list[int]) -> str:
+    """[0, 1, 2, 5] -> '0-2, 5'."""
+    spans: list[list[int]] = []
+    for n in numbers:
+        if spans and n == spans[-1][1] + 1:
+            spans[-1][1] = n
+        else:
+            spans.append([n, n])
+    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in spans)
+
+
+def epochs_done(index: pd.DataFrame, episodes: pd.DataFrame, epochs: int, partial: bool) -> pd.Series:
+    """Per index row: how many of the study's epochs 0..epochs its run has rows at (0 without
+    rows). Unless partial, a run lacking any of them raises ValueError naming the run, its labels
+    and the epochs it lacks: its rows would otherwise silently leave the later epochs' means."""
+    have = episodes.groupby("run")["epoch"].unique().map(set)
+    done = index["run"].map(lambda run: len(have.get(run, set())))
+    lacking = index[done < epochs + 1].drop_duplicates("run")
+    if partial or lacking.empty:
+        return done
+    lines = [
+        f"{row.run} ({row.study}, {row.library}/{row.task}, {row.algo}, {row.variant}, seed {row.seed}): "
+        f"no rows at epochs {_spans(sorted(set(range(epochs + 1)) - have.get(row.run, set())))} of 0-{epochs}"
+        for row in lacking.itertuples()
+    ]
+    more = f"\n  and {len(lines) - 10} more" if len(lines) > 10 else ""
+    raise ValueError(
+        f"{len(lines)} runs lack evaluation rows at some of the study's epoch boundaries:\n  " + "\n  ".join(lines[:10]) + more
+        + "\nDelete each one's results/runs/<run>/ and rerun snakemake (it trains those runs again), or look at the "
+        "rest with --config partial=True."
+    )
+
+
+def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], epoch_steps: int, epochs: int,
+                    partial: bool = False) -> dict[str, pd.DataFrame]:
+    """A study's tables from its runs' evaluation files (all of them, or with partial the finished
+    ones) and the timing tables their jobs wrote beside them: its index with `epochs_done` (of the
+    study's epochs 0..epochs, those its run has rows at) and `finished` (all of them) per label,
+    its episodes, their aggregate, and the timing per epoch. Unless partial, a run lacking any of
+    the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has."""
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     rows = io.read_tables(evaluation) if evaluation else pd.DataFrame(columns=["run", "timesteps", *EPISODE_COLUMNS])
     training = [runs.run_outputs(key)["training"] for key in dict.fromkeys(rows["run"])]
     timing = io.read_tables(training) if training else pd.DataFrame(columns=["run", *TIMING_COLUMNS])
-    index["finished"] = index["run"].isin(set(rows["run"]))
     episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
+    index["epochs_done"] = epochs_done(index, episodes, epochs, partial).astype("int64")
+    index["finished"] = index["epochs_done"] == epochs + 1
     return {
         "index": index,
         "episodes": episodes,

@@ -26,6 +26,8 @@ rule aggregate:
     params:
         index=lambda w: PLAN.index(w.study),
         steps=lambda w: study_steps(config, w.study),
+        # Partial: a run lacking some of the study's epochs is counted; else it fails the step.
+        partial=PARTIAL,
     log:
         f"{OUT}/logs/aggregate/{{study}}.log",
     conda:

@@ -10,6 +10,6 @@ from drlbench.aggregation import aggregate_study  # noqa: E402
 with job_log(snakemake.log[0]):  # noqa: F821
     inputs, outputs, params = snakemake.input, snakemake.output, snakemake.params  # noqa: F821
     epoch_steps, total = params.steps
-    tables = aggregate_study(params.index, list(inputs.evaluation), epoch_steps, total // epoch_steps)
+    tables = aggregate_study(params.index, list(inputs.evaluation), epoch_steps, total // epoch_steps, params.partial)
     for name, table in tables.items():
         io.write_table(table, outputs[name])

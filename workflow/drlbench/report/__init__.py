@@ -97,7 +97,7 @@ def build_report(
         built=f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC",
         partial=partial,
         runs={"asked": len(all_index), "distinct": all_index["run"].nunique(),
-              "finished": all_index.drop_duplicates("run")["finished"].sum()},
+              "finished": int(all_index.groupby("run")["finished"].all().sum())},  # finished for every study
         protocol=config["protocol"],
         versions=html_table(tables.versions()),
         environments=html_table(environment_table[["environment", "id", "kwargs", "obs_dim", "act_dim", "episode_limit", "fixed_horizon",

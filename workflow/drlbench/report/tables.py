@@ -159,10 +159,12 @@ def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
 
 
 def completeness_table(index: pd.DataFrame) -> pd.DataFrame:
-    """Per environment, algorithm and variant: the seeds finished out of those asked for."""
-    grouped = index.groupby(["library", "task", "algo", "variant"], sort=False)
-    table = grouped.agg(finished=("finished", "sum"), asked=("seed", "size")).reset_index()
-    table["missing"] = table["asked"] - table["finished"]
+    """Per environment, algorithm and variant: the seeds finished (every epoch of the study) out
+    of those asked for, the missing ones, and of those the `partly` evaluated (some epochs)."""
+    partly = index.assign(partly=~index["finished"] & (index["epochs_done"] > 0))
+    grouped = partly.groupby(["library", "task", "algo", "variant"], sort=False)
+    table = grouped.agg(finished=("finished", "sum"), asked=("seed", "size"), partly=("partly", "sum")).reset_index()
+    table.insert(len(table.columns) - 1, "missing", table["asked"] - table["finished"])
     return table
 
 

@@ -1,0 +1,66 @@
+"""A study's tables never silently drop a run: one lacking some of the study's epochs fails the
+aggregate, naming it, unless partial, where it is counted."""
+
+import pandas as pd
+import pytest
+
+from drlbench import io, runs
+from drlbench.aggregation import aggregate_study
+from drlbench.report.tables import completeness_table
+
+EPOCH = 100
+RUNS = {0: "Hopper-v4/TD3-0123456789/0", 1: "Hopper-v4/TD3-0123456789/1"}
+
+
+def write_run(seed, epochs, returns=None):
+    """A run's evaluation (two episodes per point, returns 10 x epoch + seed and that + 2) and
+    timing tables at the given epochs."""
+    key = RUNS[seed]
+    rows = [
+        {"timesteps": e * EPOCH, "episode": i, "episode_seed": i, "return": (returns or {}).get((e, i), 10.0 * e + seed + 2 * i),
+         "discounted_return": 1.0, "length": 5, "value_estimate": 0.5, "entropy": None}
+        for e in epochs for i in range(2)
+    ]
+    frame = pd.DataFrame(rows).astype({"entropy": "Float64"})
+    io.write_table(io.with_run_columns(frame, {"key": key}), runs.run_outputs(key)["evaluation"])
+    timing = pd.DataFrame({"timesteps": [e * EPOCH for e in epochs], "train_wall_s": 1.0, "train_cpu_s": 1.0,
+                           "eval_wall_s": 1.0, "eval_cpu_s": 1.0, "episodes": 2})
+    io.write_table(io.with_run_columns(timing, {"key": key}), runs.run_outputs(key)["training"])
+    return runs.run_outputs(key)["evaluation"]
+
+
+def index_records():
+    return [dict(study="s", library="gym", task="hopper", algo="td3", variant="default", seed=seed, run=key) for seed, key in RUNS.items()]
+
+
+@pytest.fixture
+def lacking(tmp_path, monkeypatch):
+    """Seed 0 has epochs 0-2; seed 1 only 0 (its last epochs missing, e.g. trained for a shorter study)."""
+    monkeypatch.chdir(tmp_path)
+    return [write_run(0, [0, 1, 2]), write_run(1, [0])]
+
+
+def test_a_run_lacking_epochs_fails_naming_it(lacking):
+    with pytest.raises(ValueError) as error:
+        aggregate_study(index_records(), lacking, EPOCH, 2)
+    assert "1 runs lack evaluation rows at some of the study's epoch boundaries" in str(error.value)
+    assert f"{RUNS[1]} (s, gym/hopper, td3, default, seed 1): no rows at epochs 1-2 of 0-2" in str(error.value)
+    assert RUNS[0] + " " not in str(error.value)
+
+
+def test_partial_counts_it_and_uses_the_epochs_it_has(lacking):
+    tables = aggregate_study(index_records(), lacking, EPOCH, 2, partial=True)
+    index = tables["index"].set_index("seed")
+    assert index["epochs_done"].tolist() == [3, 1] and index["finished"].tolist() == [True, False]
+    returns = tables["aggregate"][tables["aggregate"]["metric"] == "return"].set_index("epoch")
+    assert returns["n"].tolist() == [2, 1, 1]
+    assert returns.loc[0, "mean"] == pytest.approx(1.5)  # seeds' means 1 and 2
+    assert returns.loc[2, "mean"] == pytest.approx(21.0)  # seed 0 alone
+    table = completeness_table(tables["index"]).iloc[0]
+    assert (table["finished"], table["asked"], table["missing"], table["partly"]) == (1, 2, 1, 1)
+
+
+def test_complete_runs_pass(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    tables = aggregate_study(index_records(), [write_run(0, [0, 1]), write_run(1, [0, 1, 2])], EPOCH, 1)
+    assert tables["index"]["finished"].all() and tables["index"]["epochs_done"].tolist() == [2, 2]
