@@ -64,3 +64,32 @@ def test_complete_runs_pass(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     tables = aggregate_study(index_records(), [write_run(0, [0, 1]), write_run(1, [0, 1, 2])], EPOCH, 1)
     assert tables["index"]["finished"].all() and tables["index"]["epochs_done"].tolist() == [2, 2]
+
+
+def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeypatch):
+    """Seed 0's returns at epoch 1 are inf and 12; seed 1's at epoch 2 are NaN and 23."""
+    from drlbench.plots import study_figure
+    from drlbench.report.tables import nonfinite_table, summary_table
+
+    monkeypatch.chdir(tmp_path)
+    files = [write_run(0, [0, 1, 2], returns={(1, 0): float("inf")}), write_run(1, [0, 1, 2], returns={(2, 0): float("nan")})]
+    tables = aggregate_study(index_records(), files, EPOCH, 2)
+    episodes = tables["episodes"]
+    assert episodes["return"].isin([float("inf")]).sum() == 1 and episodes["return"].isna().sum() == 1  # kept in the raw rows
+    returns = tables["aggregate"][tables["aggregate"]["metric"] == "return"].set_index("epoch")
+    assert returns["mean"].tolist()[1:] == [float("inf"), pytest.approx(float("nan"), nan_ok=True)]
+    assert returns["mean"].iloc[0] == pytest.approx(1.5)  # seeds' means 1 and 2
+    assert returns["nonfinite_episodes"].tolist() == [0, 1, 1] and returns["nonfinite_seeds"].tolist() == [0, 1, 1]
+    assert tables["aggregate"].loc[tables["aggregate"]["metric"] != "return", "nonfinite_episodes"].eq(0).all()
+
+    flagged = nonfinite_table(tables["aggregate"])
+    assert flagged.to_dict("records") == [{"environment": "gym/hopper", "algorithm": "td3", "metric": "R (undiscounted return)",
+                                           "epochs": "1-2", "seeds (most at one epoch)": 1, "episodes": 2}]
+    assert summary_table(tables["aggregate"], "return").iloc[0]["gym/hopper"].startswith("nan ± nan (n=2, epoch 2)")
+
+    figure = {"task": "hopper", "metrics": ["return"], "algorithms": ["td3"]}
+    plot = study_figure(tables["aggregate"], tables["index"], figure, ["td3"], {"gym/hopper": False})
+    texts = [text.get_text() for ax in plot.axes for text in ax.texts]
+    assert texts == ["non-finite mean, not drawn: td3 at epochs 1-2"]
+    plot.savefig(tmp_path / "figure.png")
+    assert (tmp_path / "figure.png").stat().st_size > 1000

@@ -52,7 +52,11 @@ def test_t_interval_by_hand():
 def test_t_interval_small_samples():
     assert t_interval([5.0])[:2] == (1, 5.0) and math.isnan(t_interval([5.0])[3])
     assert t_interval([])[0] == 0
-    assert t_interval([1.0, np.nan, 3.0])[:2] == (2, 2.0)
+    # Non-finite values are kept (never dropped): the mean is non-finite, s and the bounds NaN
+    n, mean, s, low, high = t_interval([1.0, np.nan, 3.0])
+    assert n == 3 and all(math.isnan(v) for v in (mean, s, low, high))
+    assert t_interval([1.0, np.inf])[:2] == (2, np.inf) and math.isnan(t_interval([1.0, np.inf])[3])
+    assert math.isnan(t_interval([np.inf, -np.inf])[1])
 
 
 def _episodes():
@@ -122,3 +126,42 @@ def test_contrast_table_compares_the_last_common_epoch():
     expected = stats.ttest_ind(per_seed["default"] + 1, per_seed["sb3"] + 1, equal_var=False).confidence_interval(0.95)
     assert row["epoch"] == 1 and row["95% interval"].startswith(f"[{expected.low:.2f}, {expected.high:.2f}]")
     assert float(row["default − sb3"]) == pytest.approx(per_seed["default"].mean() - per_seed["sb3"].mean(), abs=0.005)
+
+
+def nonfinite_episodes():
+    """td3 (no entropy) and sac, 3 seeds, epochs 0 and 1, value estimate and return by hand:
+    at epoch 1, td3 seed 0's value estimates are 1 and inf, its seed 1's returns 4 and NaN; sac
+    seed 2's entropy is NaN in one episode. Everything at epoch 0 is finite."""
+    values = {0: [1.0, 1.0], 1: [2.0, 2.0], 2: [3.0]}
+    rows = []
+    for algo in ("td3", "sac"):
+        for epoch in (0, 1):
+            for seed, seed_values in values.items():
+                for episode, value in enumerate(seed_values):
+                    row = dict(study="s", library="gym", task="hopper", algo=algo, variant="default", seed=seed, epoch=epoch,
+                               timesteps=epoch * 10, episode=episode, **{"return": value + 3}, discounted_return=value,
+                               length=5, value_estimate=value, entropy=None if algo == "td3" else 0.5)
+                    if epoch == 1 and algo == "td3" and seed == 0 and episode == 1:
+                        row["value_estimate"] = np.inf
+                    if epoch == 1 and algo == "td3" and seed == 1 and episode == 1:
+                        row["return"] = np.nan
+                    if epoch == 1 and algo == "sac" and seed == 2:
+                        row["entropy"] = np.nan
+                    rows.append(row)
+    return pd.DataFrame(rows).astype({"entropy": "Float64"})
+
+
+def test_nonfinite_values_are_kept_and_counted():
+    table = aggregate(nonfinite_episodes()).set_index(["algo", "epoch", "metric"])
+    value = table.loc[("td3", 1, "value_estimate")]
+    assert (value["n"], value["mean"], value["nonfinite_seeds"], value["nonfinite_episodes"]) == (3, np.inf, 1, 1)
+    assert np.isnan(value["std"]) and np.isnan(value["ci_low"]) and np.isnan(value["ci_high"])
+    returns = table.loc[("td3", 1, "return")]
+    assert returns["n"] == 3 and np.isnan(returns["mean"]) and (returns["nonfinite_seeds"], returns["nonfinite_episodes"]) == (1, 1)
+    entropy = table.loc[("sac", 1, "entropy")]
+    assert entropy["n"] == 3 and np.isnan(entropy["mean"]) and (entropy["nonfinite_seeds"], entropy["nonfinite_episodes"]) == (1, 1)
+    assert ("td3", 1, "entropy") not in table.index  # td3 has none: absent, not non-finite
+    finite = table.loc[("td3", 0, "value_estimate")]
+    assert (finite["mean"], finite["nonfinite_episodes"]) == (pytest.approx(2.0), 0)
+    assert table.loc[("td3", 1, "discounted_return"), "mean"] == pytest.approx(2.0)
+    assert table["nonfinite_episodes"].sum() == 3

@@ -10,7 +10,7 @@ import pandas as pd
 from drlbench import io, runs
 from drlbench.config import LABELS
 from drlbench.evaluation import EPISODE_COLUMNS
-from drlbench.metrics import aggregate
+from drlbench.metrics import aggregate, spans
 
 #: A run's training.parquet after `run`: one row per evaluation point.
 TIMING_COLUMNS = ["timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
@@ -44,17 +44,6 @@ def study_timing(index: pd.DataFrame, timing: pd.DataFrame, epoch_steps: int, ep
     return labelled[[*LABELS, "run", "epoch", *TIMING_COLUMNS]].sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
 
 
-def _spans(numbers: list[int]) -> str:
-    """[0, 1, 2, 5] -> '0-2, 5'."""
-    spans: list[list[int]] = []
-    for n in numbers:
-        if spans and n == spans[-1][1] + 1:
-            spans[-1][1] = n
-        else:
-            spans.append([n, n])
-    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in spans)
-
-
 def epochs_done(index: pd.DataFrame, episodes: pd.DataFrame, epochs: int, partial: bool) -> pd.Series:
     """Per index row: how many of the study's epochs 0..epochs its run has rows at (0 without
     rows). Unless partial, a run lacking any of them raises ValueError naming the run, its labels
@@ -66,7 +55,7 @@ def epochs_done(index: pd.DataFrame, episodes: pd.DataFrame, epochs: int, partia
         return done
     lines = [
         f"{row.run} ({row.study}, {row.library}/{row.task}, {row.algo}, {row.variant}, seed {row.seed}): "
-        f"no rows at epochs {_spans(sorted(set(range(epochs + 1)) - have.get(row.run, set())))} of 0-{epochs}"
+        f"no rows at epochs {spans(sorted(set(range(epochs + 1)) - have.get(row.run, set())))} of 0-{epochs}"
         for row in lacking.itertuples()
     ]
     more = f"\n  and {len(lines) - 10} more" if len(lines) > 10 else ""

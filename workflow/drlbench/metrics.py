@@ -29,19 +29,20 @@ def episodes_within_budget(lengths: Sequence[int], budget: int) -> int:
 def t_interval(values: Sequence[float], confidence: float = 0.95) -> tuple[int, float, float, float, float]:
     """(n, mean, s, low, high) of the Student-t interval x_bar -/+ t_{n-1} s / sqrt(n).
 
-    values: (n,) one number per seed; NaN entries are left out. s is the sample standard
-    deviation (ddof=1) and t_{n-1} the two-sided critical value with n-1 degrees of freedom.
-    With n < 2 the spread and the bounds are NaN.
+    values: (n,) one number per seed, every one counted: a non-finite value (inf or NaN, e.g. an
+    exploding value estimate) is never dropped, so the mean is then inf, -inf or NaN and s and
+    the bounds NaN. s is the sample standard deviation (ddof=1) and t_{n-1} the two-sided
+    critical value with n-1 degrees of freedom. With n < 2 the spread and the bounds are NaN.
     """
     x = np.asarray(values, dtype=np.float64)
-    x = x[~np.isnan(x)]
     n = len(x)
     if n == 0:
         return 0, float("nan"), float("nan"), float("nan"), float("nan")
-    mean = float(x.mean())
-    if n < 2:
-        return n, mean, float("nan"), float("nan"), float("nan")
-    s = float(x.std(ddof=1))
+    with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
+        mean = float(x.mean())
+        if n < 2 or not np.isfinite(x).all():
+            return n, mean, float("nan"), float("nan"), float("nan")
+        s = float(x.std(ddof=1))
     half = float(stats.t.ppf(0.5 + confidence / 2, n - 1)) * s / np.sqrt(n)
     return n, mean, s, mean - half, mean + half
 
@@ -65,34 +66,65 @@ def welch_interval(n_a: int, mean_a: float, s_a: float, n_b: int, mean_b: float,
     return d, d - half, d + half, float(df)
 
 
+def spans(numbers: Sequence[int]) -> str:
+    """Sorted integers as ranges, for messages and captions: [0, 1, 2, 5] -> '0-2, 5'."""
+    runs: list[list[int]] = []
+    for n in numbers:
+        if runs and n == runs[-1][1] + 1:
+            runs[-1][1] = n
+        else:
+            runs.append([n, n])
+    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in runs)
+
+
 GROUP = [*(column for column in LABELS if column != "seed"), "epoch"]
 
 
 def seed_means(episodes: pd.DataFrame) -> pd.DataFrame:
-    """Per (run, epoch): the mean of each metric over the counted episodes. Columns: GROUP +
-    seed + timesteps + episodes + METRICS. Entropy is NaN where the policy has none."""
-    frame = episodes.astype({metric: "float64" for metric in METRICS})
-    grouped = frame.groupby(GROUP + ["seed"], sort=True, observed=True)
-    means = grouped[list(METRICS)].mean()
+    """Per (run, epoch): the mean of each metric over the counted episodes, and in
+    `<metric>_nonfinite` how many of those episodes' values are inf or NaN. Columns: GROUP + seed +
+    timesteps + episodes + METRICS + their `_nonfinite` counts.
+
+    Non-finite values propagate: one makes its seed's mean inf, -inf or NaN. A metric that is NaN
+    (null) in every row of a run is one its policy does not have (entropy of DDPG and TD3): its
+    mean is NaN with a count of 0, and `aggregate` leaves it out."""
+    metrics = list(METRICS)
+    frame = episodes.astype({metric: "float64" for metric in metrics})
+    keys = GROUP + ["seed"]
+    has = frame[metrics].notna().groupby([frame[k] for k in keys if k != "epoch"], observed=True).transform("any")
+    flags = pd.concat([frame[metrics].isna().add_suffix("_nan"), (~np.isfinite(frame[metrics]) & has).add_suffix("_nonfinite")], axis=1)
+    grouped = frame.join(flags).groupby(keys, sort=True, observed=True)
+    size = grouped.size()
+    with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
+        means = grouped[metrics].sum().div(size, axis=0)  # sum skips NaN: masked below
+    means = means.mask(grouped[[f"{m}_nan" for m in metrics]].sum().set_axis(metrics, axis=1).gt(0))
     means["timesteps"] = grouped["timesteps"].first()
-    means["episodes"] = grouped.size()
-    return means.reset_index()
+    means["episodes"] = size
+    return means.join(grouped[[f"{m}_nonfinite" for m in metrics]].sum()).reset_index()
+
+
+#: The aggregate table's columns.
+AGGREGATE_COLUMNS = [*GROUP, "timesteps", "metric", "n", "mean", "std", "ci_low", "ci_high", "nonfinite_seeds", "nonfinite_episodes"]
 
 
 def aggregate(episodes: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
     """One row per (study, library, task, algo, variant, epoch, metric): n (seeds), mean, std,
-    ci_low, ci_high of the per-seed means. A metric a policy does not have (entropy of DDPG and
-    TD3) gets no rows."""
+    ci_low, ci_high of the per-seed means (t_interval), and how many of those means
+    (nonfinite_seeds) and of the episodes' values (nonfinite_episodes) are inf or NaN. A
+    non-finite value is kept: it makes its seed's mean, and so the row's mean, non-finite, and
+    the interval NaN. A metric a policy does not have (entropy of DDPG and TD3) gets no rows."""
     per_seed = seed_means(episodes)
     rows = []
     for key, group in per_seed.groupby(GROUP, sort=True, observed=True):
         for metric in METRICS:
-            n, mean, std, low, high = t_interval(group[metric].to_numpy(), confidence)
+            counts = group[f"{metric}_nonfinite"]
+            present = group[metric].notna() | counts.gt(0)
+            n, mean, std, low, high = t_interval(group.loc[present, metric].to_numpy(), confidence)
             if n == 0:
                 continue
             rows.append(dict(zip(GROUP, key)) | {
                 "timesteps": int(group["timesteps"].iloc[0]),
                 "metric": metric, "n": n, "mean": mean, "std": std, "ci_low": low, "ci_high": high,
+                "nonfinite_seeds": int((~np.isfinite(group.loc[present, metric])).sum()), "nonfinite_episodes": int(counts.sum()),
             })
-    return pd.DataFrame(rows, columns=[*GROUP, "timesteps", "metric", "n", "mean", "std", "ci_low", "ci_high"])
-
+    return pd.DataFrame(rows, columns=AGGREGATE_COLUMNS)

@@ -10,8 +10,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
+
+from drlbench.metrics import spans  # noqa: E402
 
 METRIC_LABELS = {
     "discounted_return": "J (discounted return)",
@@ -81,11 +84,18 @@ def study_figure(
             panel = data[(data["library"] == library) & (data["metric"] == metric)]
             if panel.empty:
                 ax.text(0.5, 0.5, "no finished runs yet", ha="center", va="center", transform=ax.transAxes)
+            flagged = []
             for (algo, variant), line in panel.groupby(["algo", "variant"], sort=False):
                 line = line.sort_values("epoch")
                 style = LINE_STYLES[variants.index(variant) % len(LINE_STYLES)] if by_variant else "-"
-                ax.plot(line["epoch"], line["mean"], style, color=colors[algo], label=labels[(algo, variant)], linewidth=1.8)
+                finite = np.isfinite(line["mean"])  # an inf or NaN mean breaks the line, and is named
+                ax.plot(line["epoch"], line["mean"].where(finite), style, color=colors[algo], label=labels[(algo, variant)], linewidth=1.8)
                 ax.fill_between(line["epoch"], line["ci_low"], line["ci_high"], color=colors[algo], alpha=0.2, linewidth=0)
+                if not finite.all():
+                    flagged.append(f"{labels[(algo, variant)]} at epochs {spans(line.loc[~finite, 'epoch'].tolist())}")
+            if flagged:
+                ax.text(0.02, 0.98, "non-finite mean, not drawn: " + "; ".join(flagged), ha="left", va="top", fontsize=7,
+                        color="firebrick", wrap=True, transform=ax.transAxes)
             ax.xaxis.get_major_locator().set_params(integer=True)
         axes[row][0].set_ylabel(METRIC_LABELS[metric].split(" (")[0])
     for ax in axes[-1]:

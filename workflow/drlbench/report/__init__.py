@@ -47,6 +47,7 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
         for metric in METRICS if (aggregate["metric"] == metric).any()
     ]
     completeness = tables.completeness_table(index)
+    nonfinite = tables.nonfinite_table(aggregate)
     contrast = None
     if study.get("contrast"):
         first, second = study["contrast"]
@@ -64,6 +65,7 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
         "figures": chapter_figures,
         "summaries": summaries,
         "completeness": html_table(completeness[completeness["missing"] > 0]) if (completeness["missing"] > 0).any() else None,
+        "nonfinite": html_table(nonfinite) if len(nonfinite) else None,
         "cost": html_table(tables.cost_table(timing)) if len(timing) else None,
         "contrast": contrast,
     }

@@ -10,7 +10,7 @@ from typing import Any, Mapping, Sequence
 import pandas as pd
 
 from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
-from drlbench.metrics import welch_interval
+from drlbench.metrics import spans, welch_interval
 from drlbench.plots import METRIC_LABELS
 from drlbench.registry import hyperparameter, is_on_policy
 from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
@@ -145,6 +145,20 @@ def summary_table(aggregate: pd.DataFrame, metric: str) -> pd.DataFrame:
     table = table.loc[list(dict.fromkeys(final["row"]))].reset_index().rename(columns={"row": "algorithm"})
     table.columns.name = None  # else to_html prints the pivot's column name as an empty column
     return table
+
+
+def nonfinite_table(aggregate: pd.DataFrame) -> pd.DataFrame:
+    """Per environment, algorithm, variant and metric with inf or NaN values: the epochs where
+    they are, the most seeds with a non-finite mean at one epoch, and the episodes in all."""
+    rows = []
+    flagged = aggregate[aggregate["nonfinite_episodes"] > 0]
+    for (library, task, algo, variant, metric), group in flagged.groupby(["library", "task", "algo", "variant", "metric"], sort=False):
+        rows.append({
+            "environment": f"{library}/{task}", "algorithm": label_of(algo, variant), "metric": METRIC_LABELS[metric],
+            "epochs": spans(sorted(group["epoch"])), "seeds (most at one epoch)": int(group["nonfinite_seeds"].max()),
+            "episodes": int(group["nonfinite_episodes"].sum()),
+        })
+    return pd.DataFrame(rows, columns=["environment", "algorithm", "metric", "epochs", "seeds (most at one epoch)", "episodes"])
 
 
 def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
