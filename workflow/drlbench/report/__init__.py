@@ -12,6 +12,7 @@ from typing import Any, Mapping, Sequence
 import jinja2
 import pandas as pd
 
+from drlbench import io
 from drlbench.config import METRICS, epoch_steps_of, seeds_of
 from drlbench.plots import METRIC_LABELS
 from drlbench.report import tables
@@ -46,6 +47,7 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
         for metric in METRICS if (aggregate["metric"] == metric).any()
     ]
     completeness = tables.completeness_table(index)
+    nonfinite = tables.nonfinite_table(aggregate)
     contrast = None
     if study.get("contrast"):
         first, second = study["contrast"]
@@ -63,6 +65,7 @@ def study_chapter(name: str, config: Mapping[str, Any], index: pd.DataFrame, agg
         "figures": chapter_figures,
         "summaries": summaries,
         "completeness": html_table(completeness[completeness["missing"] > 0]) if (completeness["missing"] > 0).any() else None,
+        "nonfinite": html_table(nonfinite) if len(nonfinite) else None,
         "cost": html_table(tables.cost_table(timing)) if len(timing) else None,
         "contrast": contrast,
     }
@@ -81,12 +84,12 @@ def build_report(
     """Every argument is a path or data the pipeline produced; figures: planning.Figure data with
     their `file`."""
     studies = list(config["studies"])
-    index = {name: pd.read_parquet(path) for name, path in zip(studies, indexes)}
-    aggregate = {name: pd.read_parquet(path) for name, path in zip(studies, aggregates)}
-    timing = {name: pd.read_parquet(path) for name, path in zip(studies, timings)}
+    index = {name: io.read_table(path) for name, path in zip(studies, indexes)}
+    aggregate = {name: io.read_table(path) for name, path in zip(studies, aggregates)}
+    timing = {name: io.read_table(path) for name, path in zip(studies, timings)}
     loaded = [read_manifest(path) for path in manifests]
     all_index = pd.concat(index.values(), ignore_index=True)
-    environment_table = pd.read_parquet(environments)
+    environment_table = io.read_table(environments)
     differing = environment_table[
         (environment_table["obs_dim"] != environment_table["thesis_obs_dim"]) | (environment_table["act_dim"] != environment_table["thesis_act_dim"])
     ]
@@ -96,7 +99,7 @@ def build_report(
         built=f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC",
         partial=partial,
         runs={"asked": len(all_index), "distinct": all_index["run"].nunique(),
-              "finished": all_index.drop_duplicates("run")["finished"].sum()},
+              "finished": int(all_index.groupby("run")["finished"].all().sum())},  # finished for every study
         protocol=config["protocol"],
         versions=html_table(tables.versions()),
         environments=html_table(environment_table[["environment", "id", "kwargs", "obs_dim", "act_dim", "episode_limit", "fixed_horizon",

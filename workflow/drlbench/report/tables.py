@@ -10,7 +10,7 @@ from typing import Any, Mapping, Sequence
 import pandas as pd
 
 from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
-from drlbench.metrics import welch_interval
+from drlbench.metrics import spans, welch_interval
 from drlbench.plots import METRIC_LABELS
 from drlbench.registry import hyperparameter, is_on_policy
 from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
@@ -147,6 +147,20 @@ def summary_table(aggregate: pd.DataFrame, metric: str) -> pd.DataFrame:
     return table
 
 
+def nonfinite_table(aggregate: pd.DataFrame) -> pd.DataFrame:
+    """Per environment, algorithm, variant and metric with inf or NaN values: the epochs where
+    they are, the most seeds with a non-finite mean at one epoch, and the episodes in all."""
+    rows = []
+    flagged = aggregate[aggregate["nonfinite_episodes"] > 0]
+    for (library, task, algo, variant, metric), group in flagged.groupby(["library", "task", "algo", "variant", "metric"], sort=False):
+        rows.append({
+            "environment": f"{library}/{task}", "algorithm": label_of(algo, variant), "metric": METRIC_LABELS[metric],
+            "epochs": spans(sorted(group["epoch"])), "seeds (most at one epoch)": int(group["nonfinite_seeds"].max()),
+            "episodes": int(group["nonfinite_episodes"].sum()),
+        })
+    return pd.DataFrame(rows, columns=["environment", "algorithm", "metric", "epochs", "seeds (most at one epoch)", "episodes"])
+
+
 def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
     columns = ["train_cpu_s", "eval_cpu_s", "train_wall_s", "eval_wall_s"]
     grouped = timing.groupby(["library", "task", "algo", "variant"], sort=False)
@@ -159,10 +173,12 @@ def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
 
 
 def completeness_table(index: pd.DataFrame) -> pd.DataFrame:
-    """Per environment, algorithm and variant: the seeds finished out of those asked for."""
-    grouped = index.groupby(["library", "task", "algo", "variant"], sort=False)
-    table = grouped.agg(finished=("finished", "sum"), asked=("seed", "size")).reset_index()
-    table["missing"] = table["asked"] - table["finished"]
+    """Per environment, algorithm and variant: the seeds finished (every epoch of the study) out
+    of those asked for, the missing ones, and of those the `partly` evaluated (some epochs)."""
+    partly = index.assign(partly=~index["finished"] & (index["epochs_done"] > 0))
+    grouped = partly.groupby(["library", "task", "algo", "variant"], sort=False)
+    table = grouped.agg(finished=("finished", "sum"), asked=("seed", "size"), partly=("partly", "sum")).reset_index()
+    table.insert(len(table.columns) - 1, "missing", table["asked"] - table["finished"])
     return table
 
 
