@@ -88,34 +88,42 @@ def read_throughput(path: Path = THROUGHPUT):
     return pd.read_csv(path).set_index(["environment", "algo", "net"])
 
 
+def first_labels(plan: Plan) -> dict[str, Any]:
+    """Each run key's first label: the environment and algorithm names its costs are looked up by."""
+    first: dict[str, Any] = {}
+    for label, key in plan.labels.items():
+        first.setdefault(key, label)
+    return first
+
+
+def run_cost(key: str, spec: Mapping[str, Any], label: Any, throughput, keep: Any) -> dict[str, Any]:
+    """One run's steps, estimated core-hours (NaN where the table has no row for its environment,
+    algorithm and network) and disk: the planner's row, and the basis of a job's runtime."""
+    schedule = runs.Schedule.from_data(spec["schedule"])
+    points = schedule.points()
+    net = net_of(spec["identity"]["algorithm"])
+    train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]
+    measured = (label.environment, label.algo, net) in throughput.index
+    row = throughput.loc[(label.environment, label.algo, net)] if measured else None
+    return {
+        "run": key, "environment": label.environment, "algo": label.algo, "net": net, "measured": measured,
+        "train_steps": train_steps, "eval_steps": eval_steps,
+        "core_hours": (train_steps / row["train_steps_per_s"] + eval_steps / row["eval_steps_per_s"]) / 3600 if measured else float("nan"),
+        "snapshot_bytes": len(runs.kept_snapshots(points, keep)) * row["snapshot_bytes"] if measured else float("nan"),
+        "all_snapshot_bytes": len(points) * row["snapshot_bytes"] if measured else float("nan"),
+        "final_bytes": row["final_bytes"] if measured else float("nan"),
+        "table_bytes": len(points) * EPISODES_PER_EVALUATION * BYTES_PER_ROW,
+    }
+
+
 def cost_table(config: Mapping[str, Any], plan: Plan, throughput):
     """One row per distinct run: its first label's environment and algorithm, network, training
     and evaluation steps, estimated core-hours, and disk (snapshots kept, final model)."""
     import pandas as pd
 
-    first: dict[str, Any] = {}
-    for label, key in plan.labels.items():
-        first.setdefault(key, label)
+    first = first_labels(plan)
     keep = config["protocol"]["snapshots"]
-    rows = []
-    for key, spec in plan.specs.items():
-        label = first[key]
-        schedule = runs.Schedule.from_data(spec["schedule"])
-        points = schedule.points()
-        net = net_of(spec["identity"]["algorithm"])
-        train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]
-        measured = (label.environment, label.algo, net) in throughput.index
-        row = throughput.loc[(label.environment, label.algo, net)] if measured else None
-        rows.append({
-            "run": key, "environment": label.environment, "algo": label.algo, "net": net, "measured": measured,
-            "train_steps": train_steps, "eval_steps": eval_steps,
-            "core_hours": (train_steps / row["train_steps_per_s"] + eval_steps / row["eval_steps_per_s"]) / 3600 if measured else float("nan"),
-            "snapshot_bytes": len(runs.kept_snapshots(points, keep)) * row["snapshot_bytes"] if measured else float("nan"),
-            "all_snapshot_bytes": len(points) * row["snapshot_bytes"] if measured else float("nan"),
-            "final_bytes": row["final_bytes"] if measured else float("nan"),
-            "table_bytes": len(points) * EPISODES_PER_EVALUATION * BYTES_PER_ROW,
-        })
-    return pd.DataFrame(rows)
+    return pd.DataFrame([run_cost(key, spec, first[key], throughput, keep) for key, spec in plan.specs.items()])
 
 
 def _bytes(value: float) -> str:
