@@ -1,0 +1,108 @@
+"""A training job's cluster requests: threads from its identity, runtime from the planner's
+per-run cost (with the safety factor, growing with the attempt), memory from the replay buffer
+as SB3 allocates it and the measured spaces of every configured environment."""
+
+import math
+
+import numpy as np
+import pytest
+
+from drlbench import resources
+from drlbench.planning import cost_table, first_labels, read_throughput, run_cost
+from drlbench.resources import JobResources, mem_mb, read_spaces, replay_buffer_bytes
+from drlbench.studies import plan_of
+from test_planning import uniform_throughput
+
+
+def key_of(plan, environment, algo):
+    return next(key for label, key in plan.labels.items() if (label.environment, label.algo) == (environment, algo))
+
+
+def test_threads_are_the_runs_torch_threads(config):
+    config["protocol"]["threads"] = 3
+    plan = plan_of(config)
+    jobs = JobResources(config, plan)
+    assert {jobs.threads(key) for key in plan.specs} == {3}
+
+
+def test_runtime_is_the_planners_cost_times_the_safety_factor_and_the_attempt(thesis_config):
+    plan = plan_of(thesis_config)
+    throughput = read_throughput()
+    costs = cost_table(thesis_config, plan, throughput).set_index("run")
+    jobs = JobResources(thesis_config, plan)
+    key = key_of(plan, "gym/ant", "sac")
+    minutes = costs.loc[key, "core_hours"] * 60 * resources.RUNTIME_SAFETY
+    assert jobs.runtime(key) == math.ceil(minutes)
+    assert jobs.runtime(key, attempt=2) == math.ceil(2 * minutes)  # a job killed at its limit asks for twice as long
+    # The planner's table and a job's request are one function of the run.
+    first = first_labels(plan)
+    assert run_cost(key, plan.specs[key], first[key], throughput, thesis_config["protocol"]["snapshots"])["core_hours"] == costs.loc[key, "core_hours"]
+
+
+def test_a_short_run_asks_for_the_minimum(default_config):
+    plan = plan_of(default_config)
+    jobs = JobResources(default_config, plan)
+    jobs._throughput = uniform_throughput(default_config, plan, 1e9, 1e9, 1)
+    assert {jobs.runtime(key) for key in plan.specs} == {resources.MIN_RUNTIME_MINUTES}
+
+
+def test_an_unmeasured_run_is_priced_at_the_slowest_rate_of_its_algorithm(thesis_config):
+    plan = plan_of(thesis_config)
+    throughput = read_throughput()
+    key = key_of(plan, "gym/ant", "sac")
+    label = first_labels(plan)[key]
+    measured = run_cost(key, plan.specs[key], label, throughput, "final")
+    without = throughput.drop(index=[i for i in throughput.index if i[0] == "gym/ant"])
+    cost = run_cost(key, plan.specs[key], label, without, "final")
+    assert not cost["measured"]
+    slowest = without.xs(("sac", measured["net"]), level=("algo", "net"))
+    hours = (cost["train_steps"] / slowest["train_steps_per_s"].min() + cost["eval_steps"] / slowest["eval_steps_per_s"].min()) / 3600
+    assert resources.core_hours(cost, without) == pytest.approx(hours)
+
+
+def test_replay_buffer_bytes_are_what_sb3_allocates():
+    import gymnasium as gym
+    from stable_baselines3.common.buffers import ReplayBuffer
+
+    env = gym.make("Hopper-v4")
+    space = {"obs_dim": env.observation_space.shape[0], "obs_itemsize": env.observation_space.dtype.itemsize,
+             "act_dim": env.action_space.shape[0]}
+    for optimize in (False, True):
+        buffer = ReplayBuffer(1000, env.observation_space, env.action_space, device="cpu", optimize_memory_usage=optimize,
+                              handle_timeout_termination=not optimize)
+        allocated = sum(array.nbytes for array in vars(buffer).values() if isinstance(array, np.ndarray))
+        algorithm = {"hyperparameters": {"buffer_size": 1000, "optimize_memory_usage": optimize}}
+        assert replay_buffer_bytes(algorithm, space) == allocated
+    env.close()
+
+
+def test_memory_is_the_base_and_two_copies_of_the_buffer(thesis_config):
+    space = read_spaces()["gym/ant"]
+    on_policy = thesis_config["algorithms"]["ppo2"]
+    off_policy = thesis_config["algorithms"]["sac"]
+    assert replay_buffer_bytes(on_policy, space) == 0
+    assert mem_mb(on_policy, space) == math.ceil(resources.BASE_MB * resources.MEMORY_MARGIN)
+    buffer_mb = replay_buffer_bytes(off_policy, space) / 2**20
+    assert mem_mb(off_policy, space) == math.ceil((resources.BASE_MB + 2 * buffer_mb) * resources.MEMORY_MARGIN)
+
+
+def test_the_spaces_table_is_every_configured_environment_as_built(default_config):
+    from drlbench.envs import make_env
+
+    spaces = read_spaces()
+    assert set(spaces) == set(default_config["environments"])
+    for name, entry in default_config["environments"].items():
+        env = make_env(entry)
+        assert spaces[name] == {"obs_dim": int(np.prod(env.observation_space.shape)),
+                                "obs_itemsize": env.observation_space.dtype.itemsize,
+                                "act_dim": int(np.prod(env.action_space.shape))}, name
+        env.close()
+
+
+def test_an_environment_without_measured_spaces_is_named(config):
+    config["environments"]["gym/swimmer"] = {"id": "Swimmer-v5", "fixed_horizon": True}
+    config["studies"]["general"]["environments"] = ["gym/swimmer"]
+    plan = plan_of(config)
+    jobs = JobResources(config, plan)
+    with pytest.raises(ValueError, match="environments.gym/swimmer"):
+        jobs.mem_mb(next(iter(plan.specs)))

@@ -1,0 +1,116 @@
+"""What a training job asks a cluster for: CPUs, time and memory, from the run's spec alone.
+
+- threads: the run's torch threads (its identity's `threads`).
+- runtime (minutes): the planner's per-run estimate (planning.run_cost, from the measured
+  single-thread throughput table), times RUNTIME_SAFETY, times the attempt, so that a job killed
+  by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES. More threads are
+  not counted as faster: the table was measured on one.
+- mem_mb: BASE_MB (interpreter, torch, simulators, model and the evaluation environments,
+  measured by workflow/benchmarks/memory.py) plus the replay buffer, counted twice (the buffer
+  and a copy of its filled part, for saving or loading a checkpoint), times MEMORY_MARGIN. The
+  resume code saves the filled part with numpy and loads it with mmap, so the copy may never be
+  made; it is budgeted anyway. Measured for the thesis's SAC on gym/ant (500000 rows, 227 MB):
+  peak 737 MB, request 1055 MB (1.43x; without the copy it would be 1.11x).
+
+Sizes of observations and actions come from workflow/resources/spaces.csv (measured by
+workflow/benchmarks/spaces.py), so that Snakemake never builds an environment to plan.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+#: Measured spaces per configured environment (benchmarks/spaces.py).
+SPACES = Path(__file__).resolve().parent.parent / "resources" / "spaces.csv"
+#: The throughput table is a median on an idle core; a cluster core may be slower or shared.
+RUNTIME_SAFETY = 2.0
+#: Start-up (imports, environments) and a scheduler's minute granularity.
+MIN_RUNTIME_MINUTES = 10
+#: Peak RSS of the thesis's SAC job on gym/ant with a 1000-row buffer and 16 evaluation
+#: environments: 510 MB (benchmarks/memory.py --buffer-size 1000, 14 December 2026), rounded up.
+BASE_MB = 550
+#: Copies of the replay buffer budgeted: the buffer, and its filled part saved or loaded by a checkpoint.
+BUFFER_COPIES = 2
+MEMORY_MARGIN = 1.05
+#: SB3's ReplayBuffer: actions are stored as float32 (float64 is cast down); rewards, dones and
+#: timeouts as float32; observations in the observation space's own dtype.
+ACTION_BYTES = 4
+SCALAR_FIELDS_BYTES = 3 * 4
+
+
+def read_spaces(path: Path = SPACES) -> dict[str, dict[str, int]]:
+    """{environment name: {obs_dim, obs_itemsize, act_dim}} from the measured table."""
+    import csv
+
+    with open(path, newline="") as handle:
+        return {row["environment"]: {k: int(row[k]) for k in ("obs_dim", "obs_itemsize", "act_dim")} for row in csv.DictReader(handle)}
+
+
+def replay_buffer_bytes(algorithm: Mapping[str, Any], space: Mapping[str, int]) -> int:
+    """Bytes of SB3's ReplayBuffer once full; 0 for on-policy algorithms (no `buffer_size`).
+    Its buffer_size is divided among n_envs, so the total is buffer_size rows."""
+    hyper = algorithm["hyperparameters"]
+    if "buffer_size" not in hyper:
+        return 0
+    observation_copies = 1 if hyper.get("optimize_memory_usage", False) else 2  # observations and next_observations
+    row = observation_copies * space["obs_dim"] * space["obs_itemsize"] + space["act_dim"] * ACTION_BYTES + SCALAR_FIELDS_BYTES
+    return int(hyper["buffer_size"]) * row
+
+
+def mem_mb(algorithm: Mapping[str, Any], space: Mapping[str, int]) -> int:
+    return math.ceil((BASE_MB + BUFFER_COPIES * replay_buffer_bytes(algorithm, space) / 2**20) * MEMORY_MARGIN)
+
+
+def core_hours(cost: Mapping[str, Any], throughput) -> float:
+    """planning.run_cost's core_hours; for a run the table has not measured (a task or algorithm
+    added since), the slowest rates measured for its algorithm and network, else the slowest of all."""
+    if cost["measured"]:
+        return float(cost["core_hours"])
+    table = throughput.reset_index()
+    same = table[(table["algo"] == cost["algo"]) & (table["net"] == cost["net"])]
+    rates = same if len(same) else table
+    return (cost["train_steps"] / rates["train_steps_per_s"].min() + cost["eval_steps"] / rates["eval_steps_per_s"].min()) / 3600
+
+
+def runtime_minutes(hours: float, attempt: int = 1) -> int:
+    """Minutes asked for attempt `attempt` (1, 2, ...) of a run estimated at `hours` core-hours."""
+    return max(MIN_RUNTIME_MINUTES, math.ceil(hours * 60 * RUNTIME_SAFETY * attempt))
+
+
+class JobResources:
+    """The train rule's resources per run key, from the plan; tables read once, on first use."""
+
+    def __init__(self, config: Mapping[str, Any], plan: Any):
+        self.config, self.plan = config, plan
+        self._first = None
+        self._throughput = None
+        self._spaces = None
+
+    def _label(self, key: str):
+        if self._first is None:
+            from drlbench.planning import first_labels
+
+            self._first = first_labels(self.plan)
+        return self._first[key]
+
+    def runtime(self, key: str, attempt: int = 1) -> int:
+        from drlbench.planning import read_throughput, run_cost
+
+        if self._throughput is None:
+            self._throughput = read_throughput()
+        cost = run_cost(key, self.plan.specs[key], self._label(key), self._throughput, self.config["protocol"]["snapshots"])
+        return runtime_minutes(core_hours(cost, self._throughput), attempt)
+
+    def mem_mb(self, key: str) -> int:
+        if self._spaces is None:
+            self._spaces = read_spaces()
+        environment = self._label(key).environment
+        if environment not in self._spaces:
+            raise ValueError(f"environments.{environment}: no measured spaces in {SPACES.name}; "
+                             "run python workflow/benchmarks/spaces.py")
+        return mem_mb(self.plan.specs[key]["identity"]["algorithm"], self._spaces[environment])
+
+    def threads(self, key: str) -> int:
+        return int(self.plan.specs[key]["identity"]["threads"])
