@@ -1,0 +1,104 @@
+"""Measure the peak memory (RSS) of a training job beside what drlbench.resources asks for.
+
+The job is the thesis configuration's (config/thesis.yaml) SAC on gym/ant by default: Ant-v4
+with 27 observations and 8 actions, a 500000-step replay buffer and 16 evaluation environments.
+A full buffer would take hours of training, so the buffer's arrays are filled with random data
+directly (every page written, as after 500000 steps) and marked full; then a few hundred
+training steps with gradient updates, and one evaluation over the protocol's budget.
+
+    python workflow/benchmarks/memory.py [--environment gym/ant] [--algorithm sac]
+        [--buffer-size N] [--steps 300]
+
+--buffer-size 1000 measures the base that resources.BASE_MB stands for. The request budgets a
+second copy of the filled buffer (a checkpoint saved or loaded beside it), which this
+measurement does not make: it must cover the measured peak, by no more than 1.5 times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "workflow"))
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+from drlbench import runs  # noqa: E402
+from drlbench.config import load_config  # noqa: E402
+from drlbench.evaluation import Evaluator  # noqa: E402
+from drlbench.models import build_model, make_training_env  # noqa: E402
+from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
+from drlbench.resources import mem_mb, read_spaces, replay_buffer_bytes  # noqa: E402
+from drlbench.studies import Label, identity_of  # noqa: E402
+
+
+def peak_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
+
+
+def prefill(buffer, rng, chunk: int = 10000) -> None:
+    """Random data in every row of SB3's ReplayBuffer, then marked full. In chunks of rows, so
+    that no temporary array as large as the buffer adds to the peak measured."""
+    for start in range(0, buffer.buffer_size, chunk):
+        rows = slice(start, start + chunk)
+        for name in ("observations", "next_observations", "actions", "rewards"):
+            array = getattr(buffer, name, None)
+            if array is not None and array.size:
+                part = array[rows]
+                part[...] = rng.standard_normal(part.shape)
+        buffer.actions[rows].clip(-1, 1, out=buffer.actions[rows])
+        buffer.dones[rows] = 0
+        buffer.timeouts[rows] = 0
+    buffer.pos, buffer.full = 0, True
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--environment", default="gym/ant")
+    parser.add_argument("--algorithm", default="sac")
+    parser.add_argument("--buffer-size", type=int, help="instead of the configuration's")
+    parser.add_argument("--steps", type=int, default=300, help="training steps after the prefill")
+    args = parser.parse_args()
+
+    config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
+    library, task = args.environment.split("/")
+    identity = identity_of(config, Label("general", library, task, args.algorithm, "default", 0))
+    hyper = identity["algorithm"]["hyperparameters"]
+    if args.buffer_size is not None:
+        hyper["buffer_size"] = args.buffer_size
+    torch.set_num_threads(identity["threads"])
+    start = time.perf_counter()
+    print(f"before the model: {peak_mb():.0f} MB")
+    env = make_training_env(identity)
+    model = build_model(identity, env)
+    evaluator = Evaluator(identity, config["protocol"]["eval_envs"])
+    print(f"model and {len(evaluator.envs)} evaluation environments built: {peak_mb():.0f} MB")
+    prefill(model.replay_buffer, np.random.default_rng(0))
+    print(f"buffer of {model.replay_buffer.buffer_size} rows prefilled: {peak_mb():.0f} MB")
+    model.learning_starts = 0  # update from the first step: the buffer is already full
+    model.learn(args.steps)
+    print(f"{args.steps} training steps: {peak_mb():.0f} MB")
+    state = runs.snapshot_state(model)
+    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
+    rows = evaluator(args.steps, policy)
+    print(f"one evaluation ({identity['evaluation']['eval_steps']} steps, {len(rows)} episodes): {peak_mb():.0f} MB")
+    evaluator.close()
+    env.close()
+
+    space = read_spaces()[args.environment]
+    request = mem_mb(identity["algorithm"], space)
+    peak = peak_mb()
+    print(f"\n{args.environment} {args.algorithm}, buffer_size {hyper.get('buffer_size')}, space {space}, "
+          f"{time.perf_counter() - start:.0f} s")
+    print(f"replay buffer by the formula: {replay_buffer_bytes(identity['algorithm'], space) / 2**20:.0f} MB, "
+          f"allocated: {sum(a.nbytes for a in vars(model.replay_buffer).values() if isinstance(a, np.ndarray)) / 2**20:.0f} MB")
+    print(f"measured peak RSS: {peak:.0f} MB; resources.mem_mb requests: {request} MB ({request / peak:.2f}x the peak)")
+
+
+if __name__ == "__main__":
+    main()
