@@ -5,3 +5,6 @@
 cores: 2
 rerun-incomplete: true
 show-failed-logs: true
+# Editing code or a caption, or a new software environment, reruns nothing finished; a changed
+# run spec (params) or input does (README, "On a SLURM cluster").
+rerun-triggers: [mtime, params, input]

@@ -1,5 +1,6 @@
 rule environments:
     """Table 2.1, measured: every registered environment built, its dimensions and limit read off."""
+    localrule: True
     output:
         "results/environments.parquet",
     params:
@@ -15,6 +16,7 @@ rule environments:
 rule aggregate:
     """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries, and
     the 95% Student-t interval of the per-seed means of each metric."""
+    localrule: True
     input:
         # One file per run: its other tables (training.parquet) come from the same job.
         evaluation=lambda w: study_files(w.study, "evaluation"),

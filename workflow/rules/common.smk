@@ -8,6 +8,7 @@ sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 from drlbench import runs  # noqa: E402
 from drlbench.config import check_config, selected_studies  # noqa: E402
 from drlbench.planning import figures_of  # noqa: E402
+from drlbench.resources import JobResources  # noqa: E402
 from drlbench.studies import plan_of, study_steps  # noqa: E402
 
 # Fails before any job starts, naming every bad key and its allowed values.
@@ -22,6 +23,8 @@ PLAN = plan_of(config)
 # results/partial/; the train rule is not even defined, so nothing can be trained.
 PARTIAL = bool(config.get("partial", False))
 OUT = "results/partial" if PARTIAL else "results"
+# Per-run cluster requests; the tables they need are read on first use, not to plan.
+JOB_RESOURCES = JobResources(config, PLAN)
 
 
 wildcard_constraints:
@@ -76,3 +79,16 @@ def figure_of(wildcards):
         if (figure.task, figure.name) == (wildcards.task, wildcards.figure):
             return figure.__dict__
     raise ValueError(f"no figure {wildcards.task}/{wildcards.figure} in study {wildcards.study}")
+
+
+def train_threads(wildcards):
+    return JOB_RESOURCES.threads(wildcards.run)
+
+
+def train_runtime(wildcards, attempt):
+    """Minutes; a retry (after a time limit or a preemption) asks for `attempt` times as long."""
+    return JOB_RESOURCES.runtime(wildcards.run, attempt)
+
+
+def train_mem_mb(wildcards):
+    return JOB_RESOURCES.mem_mb(wildcards.run)

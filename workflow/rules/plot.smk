@@ -1,6 +1,7 @@
 rule plot:
     """One figure of a study: a panel per library for each of its metrics, a line per algorithm
     and variant with its 95% band."""
+    localrule: True
     input:
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         index=f"{OUT}/{{study}}/index.parquet",

@@ -1,6 +1,7 @@
 rule report:
     """The thesis-style report: one self-contained HTML file with the figures embedded, a chapter
     per study. With `--config partial=True`, of the finished runs, every missing one counted."""
+    localrule: True
     input:
         environments="results/environments.parquet",
         index=[f"{OUT}/{study}/index.parquet" for study in config["studies"]],

@@ -7,7 +7,12 @@ rule train:
         **train_outputs(),
     params:
         spec=spec_of,
-    threads: config["protocol"]["threads"]
+    # What a cluster job asks for (drlbench.resources): its torch threads, the planner's time
+    # estimate with a safety factor, doubled on the second attempt, and the replay buffer twice.
+    threads: train_threads
+    resources:
+        runtime=train_runtime,
+        mem_mb=train_mem_mb,
     log:
         f"{runs.LOGS_DIR}/{{run}}.log",
     conda:
