@@ -9,16 +9,20 @@ training steps with gradient updates, and one evaluation over the protocol's bud
     python workflow/benchmarks/memory.py [--environment gym/ant] [--algorithm sac]
         [--buffer-size N] [--steps 300]
 
---buffer-size 1000 measures the base that resources.BASE_MB stands for. The request budgets a
-second copy of the filled buffer (a checkpoint saved or loaded beside it), which this
-measurement does not make: it must cover the measured peak, by no more than 1.5 times.
+Then the checkpoint path: the job writes a checkpoint of the full buffer, and a second, fresh
+process restores it (as a retried job does), trains the same steps and evaluates; its peak is
+measured too. The request must cover the larger peak, by no more than 1.5 times.
+
+--buffer-size 1000 measures the base that resources.BASE_MB stands for.
 """
 
 from __future__ import annotations
 
 import argparse
 import resource
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,7 +32,7 @@ sys.path.insert(0, str(ROOT / "workflow"))
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
-from drlbench import runs  # noqa: E402
+from drlbench import checkpoints, runs  # noqa: E402
 from drlbench.config import load_config  # noqa: E402
 from drlbench.evaluation import Evaluator  # noqa: E402
 from drlbench.models import build_model, make_training_env  # noqa: E402
@@ -38,6 +42,14 @@ from drlbench.studies import Label, identity_of  # noqa: E402
 
 
 def peak_mb() -> float:
+    """This process's peak RSS. VmHWM, not ru_maxrss: a child process's ru_maxrss starts at its
+    parent's peak (Linux keeps it across exec), VmHWM belongs to the process's own memory."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024  # kB
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
 
 
@@ -63,6 +75,7 @@ def main() -> None:
     parser.add_argument("--algorithm", default="sac")
     parser.add_argument("--buffer-size", type=int, help="instead of the configuration's")
     parser.add_argument("--steps", type=int, default=300, help="training steps after the prefill")
+    parser.add_argument("--restore", help=argparse.SUPPRESS)  # the fresh process: restore this checkpoint
     args = parser.parse_args()
 
     config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
@@ -78,26 +91,46 @@ def main() -> None:
     model = build_model(identity, env)
     evaluator = Evaluator(identity, config["protocol"]["eval_envs"])
     print(f"model and {len(evaluator.envs)} evaluation environments built: {peak_mb():.0f} MB")
-    prefill(model.replay_buffer, np.random.default_rng(0))
-    print(f"buffer of {model.replay_buffer.buffer_size} rows prefilled: {peak_mb():.0f} MB")
     model.learning_starts = 0  # update from the first step: the buffer is already full
-    model.learn(args.steps)
+    if args.restore:
+        model._setup_learn(total_timesteps=1)
+        checkpoints.restore(model, checkpoints.read(Path(args.restore), {"run": "memory"}))
+        print(f"checkpoint restored: {peak_mb():.0f} MB")
+        model.learn(args.steps, reset_num_timesteps=False)
+    else:
+        prefill(model.replay_buffer, np.random.default_rng(0))
+        print(f"buffer of {model.replay_buffer.buffer_size} rows prefilled: {peak_mb():.0f} MB")
+        model.learn(args.steps)
     print(f"{args.steps} training steps: {peak_mb():.0f} MB")
     state = runs.snapshot_state(model)
     policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
     rows = evaluator(args.steps, policy)
     print(f"one evaluation ({identity['evaluation']['eval_steps']} steps, {len(rows)} episodes): {peak_mb():.0f} MB")
     evaluator.close()
+    if args.restore:
+        print(f"peak {peak_mb():.0f}")
+        return
+    tmp = tempfile.TemporaryDirectory()
+    path = checkpoints.save(Path(tmp.name), args.steps, {"run": "memory"}, model, None)
+    print(f"checkpoint written ({sum(p.stat().st_size for p in path.rglob('*') if p.is_file()) / 2**20:.0f} MB): {peak_mb():.0f} MB")
     env.close()
+    command = [sys.executable, __file__, "--environment", args.environment, "--algorithm", args.algorithm, "--steps", str(args.steps), "--restore", str(path)]
+    if args.buffer_size is not None:
+        command += ["--buffer-size", str(args.buffer_size)]
+    resumed = subprocess.run(command, capture_output=True, text=True, check=True).stdout.splitlines()
+    print("a fresh process resuming from it:\n  " + "\n  ".join(resumed[:-1]))
+    resumed_peak = float(resumed[-1].split()[1])
+    tmp.cleanup()
 
     space = read_spaces()[args.environment]
     request = mem_mb(identity["algorithm"], space)
-    peak = peak_mb()
+    peak = max(peak_mb(), resumed_peak)
     print(f"\n{args.environment} {args.algorithm}, buffer_size {hyper.get('buffer_size')}, space {space}, "
           f"{time.perf_counter() - start:.0f} s")
     print(f"replay buffer by the formula: {replay_buffer_bytes(identity['algorithm'], space) / 2**20:.0f} MB, "
           f"allocated: {sum(a.nbytes for a in vars(model.replay_buffer).values() if isinstance(a, np.ndarray)) / 2**20:.0f} MB")
-    print(f"measured peak RSS: {peak:.0f} MB; resources.mem_mb requests: {request} MB ({request / peak:.2f}x the peak)")
+    print(f"measured peak RSS: {peak_mb():.0f} MB training and checkpointing, {resumed_peak:.0f} MB resuming; "
+          f"resources.mem_mb requests: {request} MB ({request / peak:.2f}x the peak)")
 
 
 if __name__ == "__main__":

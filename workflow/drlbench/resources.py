@@ -7,10 +7,10 @@
   not counted as faster: the table was measured on one.
 - mem_mb: BASE_MB (interpreter, torch, simulators, model and the evaluation environments,
   measured by workflow/benchmarks/memory.py) plus the replay buffer, counted twice (the buffer
-  and a copy of its filled part, for saving or loading a checkpoint), times MEMORY_MARGIN. The
-  resume code saves the filled part with numpy and loads it with mmap, so the copy may never be
-  made; it is budgeted anyway. Measured for the thesis's SAC on gym/ant (500000 rows, 227 MB):
-  peak 737 MB, request 1055 MB (1.43x; without the copy it would be 1.11x).
+  and a copy of its filled part, for saving or loading a checkpoint), times MEMORY_MARGIN.
+  Measured for the thesis's SAC on gym/ant (500000 rows, 227 MB): peak 736 MB training and
+  writing a checkpoint, 807 MB in a fresh process resuming from it (the memory-mapped checkpoint
+  counts while it is copied in); request 1055 MB, 1.31x the larger.
 
 Sizes of observations and actions come from workflow/resources/spaces.csv (measured by
 workflow/benchmarks/spaces.py), so that Snakemake never builds an environment to plan.
