@@ -117,14 +117,6 @@ def kill_training(job):
     return None
 
 
-def started(log: Path, directory: Path) -> bool:
-    """Half-way: a checkpoint is on disk, or (before the trainer wrote checkpoints) the log has
-    passed its third evaluation point."""
-    if checkpoints.finished_checkpoints(directory):
-        return True
-    return log.exists() and log.read_text().count("steps/s") >= 3
-
-
 def test_slurm_run_survives_a_killed_job(cluster, python, repo):
     config = load_config(*(ROOT / name for name in CONFIGS))
     config["studies"] = selected_studies(config)
@@ -144,7 +136,7 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
         killed = None
         deadline = time.monotonic() + KILL_WAIT_SECONDS
         while process.poll() is None and time.monotonic() < deadline:
-            if started(log, directory):
+            if checkpoints.finished_checkpoints(directory):  # half-way: its first checkpoint is on disk
                 killed = job_of(victim, checkpoints.heartbeat_path(directory))
                 if killed and kill_training(killed):
                     break

@@ -111,6 +111,23 @@ def test_a_fresh_heartbeat_wins_over_an_old_failure(tiny, tmp_path):
     assert run_states(plan, tmp_path)[run].state == "running"
 
 
+def test_a_fresh_heartbeat_of_a_dead_process_on_this_host_is_not_running(tiny, tmp_path):
+    """A job SIGKILLed since its last beat: its heartbeat is fresh for up to two minutes, but its
+    process is gone, which this host can tell."""
+    import socket
+
+    _, plan = tiny
+    run = key(plan, "a2c", 0)
+    checkpoint(tmp_path, run, epochs=[2], heartbeat_age=0)
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, check=True)
+    beat = {"host": socket.gethostname(), "pid": int(dead.stdout), "slurm_job_id": None}
+    checkpoints.heartbeat_path(checkpoints.checkpoint_dir(run, tmp_path)).write_text(json.dumps(beat))
+    assert run_states(plan, tmp_path)[run].state == "resumable"
+    beat["pid"] = os.getpid()  # alive
+    checkpoints.heartbeat_path(checkpoints.checkpoint_dir(run, tmp_path)).write_text(json.dumps(beat))
+    assert run_states(plan, tmp_path)[run].state == "running"
+
+
 def test_command_reads_only(half_finished, tmp_path):
     _, plan, _ = half_finished
     before = sorted(p for p in tmp_path.rglob("*"))

@@ -5,7 +5,8 @@ or SLURM run: nothing here takes Snakemake's lock or writes anything.
 A run's state, first match wins:
 
 - finished: its manifest exists (training writes it last);
-- running: its heartbeat was refreshed less than HEARTBEAT_STALE_SECONDS ago;
+- running: its heartbeat was refreshed less than HEARTBEAT_STALE_SECONDS ago (and, where it
+  names this host, its process is alive);
 - failed: its failure record names an error that is not a signal, or its heartbeat is stale and
   it has no checkpoint and no failure record (killed before its first checkpoint, e.g. out of
   memory);
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+import socket
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -56,6 +58,24 @@ def _where(directory: Path) -> str | None:
         return None
 
 
+def _dead_here(directory: Path) -> bool:
+    """Whether the heartbeat's process ran on this host and is gone (killed since its last beat):
+    then it is not running, fresh heartbeat or not. Other hosts' processes cannot be asked."""
+    try:
+        beat = json.loads(checkpoints.heartbeat_path(directory).read_text())
+    except (OSError, ValueError):
+        return False
+    if beat.get("host") != socket.gethostname() or not isinstance(beat.get("pid"), int):
+        return False
+    try:
+        os.kill(beat["pid"], 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:  # alive, another user's
+        return False
+    return False
+
+
 def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | None = None) -> RunState:
     """The state of one run from its files under `root` (see the module's docstring)."""
     if os.path.exists(Path(root) / runs.run_outputs(key)["manifest"]):
@@ -72,7 +92,7 @@ def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | N
             age = (time.time() if now is None else now) - checkpoints.heartbeat_path(directory).stat().st_mtime
         except FileNotFoundError:  # removed since the listing: the run just finished or stopped
             age = float("inf")
-        if age < checkpoints.HEARTBEAT_STALE_SECONDS:
+        if age < checkpoints.HEARTBEAT_STALE_SECONDS and not _dead_here(directory):
             return RunState(key, "running", timesteps, _where(directory))
     if "failure.json" in names:
         failure = _failure(directory)
