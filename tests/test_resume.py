@@ -24,6 +24,7 @@ KILL_DELAY_S = 0.3
 DRIVER = """
 import json, sys
 sys.path.insert(0, sys.argv[1])
+from pathlib import Path
 from drlbench import training
 spec, out, directory = json.loads(Path(sys.argv[2]).read_text()), json.loads(sys.argv[3]), Path(sys.argv[4])
 training.train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)

@@ -27,6 +27,7 @@ import pytest
 from conftest import ROOT
 from drlbench import checkpoints, runs
 from drlbench.config import load_config, selected_studies
+from drlbench.status import run_states
 from drlbench.studies import plan_of
 
 pytestmark = pytest.mark.skipif(
@@ -157,3 +158,6 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
         assert (repo / runs.run_outputs(key)["manifest"]).exists(), key
     # The retry resumed from the checkpoint rather than starting again (the trainer's resume code).
     assert "resuming from checkpoint at step" in log.read_text(), log.read_text()[-3000:]
+    assert not (repo / checkpoints.CHECKPOINTS_DIR).exists() or not any((repo / checkpoints.CHECKPOINTS_DIR).rglob("epoch-*"))
+    assert {state.state for state in run_states(plan, repo).values()} == {"finished"}
+    assert "Read in" in sh(python, "workflow/status.py", "--configfile", *CONFIGS[1:], cwd=repo)  # the command, on the same files
