@@ -91,9 +91,3 @@ def test_garbage_snapshot_and_manifest_are_named(tmp_path, monkeypatch):
     assert str(error.value).startswith(f"{RUN}/snapshots/0000001024.pt is truncated or corrupt (") and str(error.value).endswith(AGAIN)
     with pytest.raises(io.CorruptOutput, match=rf"^{RUN}/manifest.json is truncated or corrupt \(JSONDecodeError\); {AGAIN}$"):
         runs.read_manifest(f"{RUN}/manifest.json")
-
-
-def test_a_corrupt_checkpoint_file_restarts_its_run():
-    path = "results/checkpoints/Hopper-v4/SAC-0123456789/3/epoch-0000001024/model.zip"
-    assert io.what_to_delete(path) == (
-        "delete results/checkpoints/Hopper-v4/SAC-0123456789/3/ and rerun snakemake: that run restarts from its beginning")

@@ -131,22 +131,25 @@ def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_pat
     assert_same_run(spec, plain, outputs(stopped))
 
 
-def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path, monkeypatch):
-    spec = spec_of(config, "gym/hopper", "ppo2")
-    directory = tmp_path / "damaged" / "checkpoints"
-    calls = {"n": 0}
+def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
     save = checkpoints.save
 
     def save_then_die(*args, **kwargs):
         save(*args, **kwargs)
-        calls["n"] += 1
         raise KeyboardInterrupt("killed after the first checkpoint")
 
     monkeypatch.setattr(checkpoints, "save", save_then_die)
     with pytest.raises(KeyboardInterrupt):
-        training.train(spec, outputs(tmp_path / "damaged"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+        training.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     monkeypatch.setattr(checkpoints, "save", save)
     (_, path), = checkpoints.finished_checkpoints(directory)
+    return path
+
+
+def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path, monkeypatch):
+    spec = spec_of(config, "gym/hopper", "ppo2")
+    directory = tmp_path / "damaged" / "checkpoints"
+    path = die_after_the_first_checkpoint(spec, outputs(tmp_path / "damaged"), directory, monkeypatch)
     state = path / "state.pkl"
     size = state.stat().st_size
     state.write_bytes(state.read_bytes()[: size // 2])  # truncated, as by a full disk
@@ -168,3 +171,20 @@ def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path,
     plain = outputs(tmp_path / "plain")
     training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert_same_run(spec, plain, outputs(tmp_path / "damaged"))
+
+
+def test_a_checkpoint_that_cannot_be_restored_is_removed_so_the_next_attempt_starts_over(config, tmp_path, monkeypatch):
+    spec = spec_of(config, "gym/hopper", "ppo2")
+    out, directory = outputs(tmp_path / "run"), tmp_path / "run" / "checkpoints"
+    path = die_after_the_first_checkpoint(spec, out, directory, monkeypatch)
+
+    def unfit(model, state):
+        raise ValueError("a changed network")
+
+    monkeypatch.setattr(checkpoints, "restore", unfit)
+    with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path} could not be restored \(ValueError: a changed network\); removed"):
+        training.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    assert not path.exists() and not out["manifest"].exists()
+    monkeypatch.undo()
+    training.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    assert runs.read_manifest(out["manifest"])["execution"]["resumed_at"] == []  # started over

@@ -21,12 +21,11 @@ class CorruptOutput(RuntimeError):
 def what_to_delete(path: str | Path) -> str:
     """What to delete so that `snakemake` rebuilds `path`, and what that rebuilds: a run's whole
     directory for any file of a run (the `all` target lists every run output, so that run alone is
-    trained again), a run's checkpoint directory (it restarts from its beginning), else the file."""
-    found = re.match(r"(.*?results/(runs|checkpoints)/[^/]+/[^/]+/[^/]+)/", Path(path).as_posix())
-    if found and found.group(2) == "runs":
-        return f"delete {found.group(1)}/ and rerun snakemake: it trains that run alone again"
+    trained again), else the file. (A damaged checkpoint needs nothing: checkpoints.latest
+    removes it and the run starts over.)"""
+    found = re.match(r"(.*?results/runs/[^/]+/[^/]+/[^/]+)/", Path(path).as_posix())
     if found:
-        return f"delete {found.group(1)}/ and rerun snakemake: that run restarts from its beginning"
+        return f"delete {found.group(1)}/ and rerun snakemake: it trains that run alone again"
     return f"delete {path} and rerun snakemake: it rebuilds that file"
 
 

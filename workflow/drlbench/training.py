@@ -124,7 +124,13 @@ class EvaluationCallback(BaseCallback):
 
     def _on_training_start(self) -> None:
         if self.resume_from is not None:
-            checkpoints.restore(self.model, self.resume_from)
+            path = self.resume_from["path"]
+            try:
+                checkpoints.restore(self.model, self.resume_from)
+            except Exception as error:  # so that the next attempt starts over instead of failing alike
+                shutil.rmtree(path, ignore_errors=True)
+                raise checkpoints.CheckpointError(f"checkpoint {path} could not be restored ({type(error).__name__}: {error}); "
+                                                  "removed, so the next attempt starts the run over") from error
             self.resume_from = None
         self._start_clock()
 
