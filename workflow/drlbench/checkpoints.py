@@ -4,10 +4,10 @@ Snakemake deletes a failed job's declared outputs, so the state a retry resumes 
 results/checkpoints/<run key>/, which no rule declares:
 
 - `epoch-<timesteps:010d>/`: the checkpoint taken at that evaluation point (an epoch boundary).
-  Written as `.epoch-<timesteps>.tmp/` (every file fsynced), then renamed; a directory named
+  Written as `.epoch-<timesteps>.<random>.tmp/` (every file fsynced), then renamed; a directory named
   `epoch-*` is therefore complete. Once it is in place the older ones are removed, so at most
-  one is kept (two for a moment). `meta.json` inside names the run, the schedule's digest and
-  each file's size.
+  one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
+  and schedule) and each file's size.
 - `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
   output is made from it when the run finishes.
 - `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
