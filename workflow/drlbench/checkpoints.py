@@ -48,18 +48,20 @@ def epoch_dir(directory: Path, timesteps: int) -> Path:
     return Path(directory) / f"epoch-{timesteps:010d}"
 
 
+def checkpoint_steps(name: str) -> int | None:
+    """The timesteps of a complete checkpoint's directory name (`epoch-<timesteps>`), else None."""
+    match = _EPOCH.fullmatch(name)
+    return int(match.group(1)) if match else None
+
+
 def finished_checkpoints(directory: Path) -> list[tuple[int, Path]]:
     """(timesteps, path) of the complete checkpoints in a run's checkpoint directory, newest
     first. Reads directory names only."""
-    found = []
     try:
         entries = list(Path(directory).iterdir())
     except FileNotFoundError:
         return []
-    for entry in entries:
-        match = _EPOCH.fullmatch(entry.name)
-        if match:
-            found.append((int(match.group(1)), entry))
+    found = [(steps, entry) for entry in entries if (steps := checkpoint_steps(entry.name)) is not None]
     return sorted(found, reverse=True)
 
 

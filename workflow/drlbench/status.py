@@ -50,21 +50,20 @@ def _failure(directory: Path) -> dict[str, Any]:
         return {"error": f"unreadable failure.json ({error})", "signal": None}
 
 
-def _where(directory: Path) -> str | None:
+def _heartbeat(directory: Path) -> dict[str, Any]:
     try:
-        beat = json.loads(checkpoints.heartbeat_path(directory).read_text())
-        return f"on {beat.get('host')}, pid {beat.get('pid')}, SLURM job {beat.get('slurm_job_id')}"
-    except (OSError, ValueError):  # being rewritten: where it runs is only a note
-        return None
+        return json.loads(checkpoints.heartbeat_path(directory).read_text())
+    except (OSError, ValueError):  # being rewritten: who beats is only a note
+        return {}
 
 
-def _dead_here(directory: Path) -> bool:
+def _where(beat: Mapping[str, Any]) -> str | None:
+    return f"on {beat.get('host')}, pid {beat.get('pid')}, SLURM job {beat.get('slurm_job_id')}" if beat else None
+
+
+def _dead_here(beat: Mapping[str, Any]) -> bool:
     """Whether the heartbeat's process ran on this host and is gone (killed since its last beat):
     then it is not running, fresh heartbeat or not. Other hosts' processes cannot be asked."""
-    try:
-        beat = json.loads(checkpoints.heartbeat_path(directory).read_text())
-    except (OSError, ValueError):
-        return False
     if beat.get("host") != socket.gethostname() or not isinstance(beat.get("pid"), int):
         return False
     try:
@@ -85,15 +84,16 @@ def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | N
         names = set(os.listdir(directory))
     except FileNotFoundError:
         return RunState(key, "not started")
-    newest = checkpoints.finished_checkpoints(directory)
-    timesteps = newest[0][0] if newest else None
+    timesteps = max((steps for name in names if (steps := checkpoints.checkpoint_steps(name)) is not None), default=None)
     if "heartbeat" in names:
         try:
             age = (time.time() if now is None else now) - checkpoints.heartbeat_path(directory).stat().st_mtime
         except FileNotFoundError:  # removed since the listing: the run just finished or stopped
             age = float("inf")
-        if age < checkpoints.HEARTBEAT_STALE_SECONDS and not _dead_here(directory):
-            return RunState(key, "running", timesteps, _where(directory))
+        if age < checkpoints.HEARTBEAT_STALE_SECONDS:
+            beat = _heartbeat(directory)
+            if not _dead_here(beat):
+                return RunState(key, "running", timesteps, _where(beat))
     if "failure.json" in names:
         failure = _failure(directory)
         message = str(failure.get("error") or "").strip().splitlines()
