@@ -19,6 +19,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "workflow"))
+sys.path.insert(0, str(ROOT / "workflow" / "benchmarks"))
 
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
@@ -28,6 +29,7 @@ from drlbench.config import load_config  # noqa: E402
 from drlbench.models import build_model, make_training_env  # noqa: E402
 from drlbench.planning import net_of, read_throughput  # noqa: E402
 from drlbench.studies import Label, identity_of  # noqa: E402
+from memory import prefill  # noqa: E402 (beside this script)
 
 
 def model_at_a_boundary(identity):
@@ -35,12 +37,8 @@ def model_at_a_boundary(identity):
     env = make_training_env(identity)
     model = build_model(identity, env)
     model._setup_learn(total_timesteps=1)
-    buffer = getattr(model, "replay_buffer", None)
-    if buffer is not None:
-        rng = np.random.default_rng(0)
-        for array in checkpoints._buffer_arrays(buffer).values():
-            array[...] = rng.standard_normal(array.shape).astype(array.dtype)
-        buffer.pos, buffer.full = 0, True
+    if getattr(model, "replay_buffer", None) is not None:
+        prefill(model.replay_buffer, np.random.default_rng(0))
     return model
 
 
