@@ -52,8 +52,17 @@ properties:
           minItems: 1
           uniqueItems: true
           items: {type: string, pattern: "^[a-z0-9][a-z0-9_]*$"}
+        variant:
+          enum: [normalized, unnormalized, small, big]
+          description: >-
+            better, worse, best, worst in the normalization or network study (which run two
+            variants of each algorithm): the variant of both sides (e.g. "without normalization,
+            TRPO is best" -> unnormalized). Required there, not allowed elsewhere.
         note: {type: string, description: "how the sentence was read, where that is not obvious"}
       allOf:
+        - if: {properties: {claim: {enum: [better, worse, best, worst]}, study: {enum: [normalization, network]}}}
+          then: {required: [variant]}
+          else: {not: {required: [variant]}}
         - if: {properties: {claim: {enum: [better, worse]}}}
           then: {required: [versus]}
         - if: {properties: {claim: {enum: [normalization_better, normalization_worse]}}}
