@@ -1,0 +1,216 @@
+"""The figures on small hand-made tables (libraries gym and pybullet, algorithms td3 and sac, seeds
+0-2, epochs 0-2, one episode per seed and epoch, so that a seed's mean is its episode's value):
+each draws its panels and lines, where the numbers say, names what it cannot draw, and says so
+when it has nothing to draw."""
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import pytest
+
+from drlbench.metrics import aggregate, seed_means
+from drlbench.plots import (bias_figure, cost_figure, profile_figure, run_band, score_interval_figure,
+                            study_figure)
+
+ALGORITHMS = ["td3", "sac"]
+LIBRARIES = ["pybullet", "gym"]  # drawn in LIBRARY_ORDER: gym first
+SPREAD = [0.0, 3.0, 9.0]  # seed s's return is 10 x epoch + SPREAD[s] (+ 100 for sac)
+EPOCH_STEPS = 1000
+FIGURE = {"task": "hopper", "metrics": ["return"], "algorithms": ALGORITHMS}
+
+
+def episodes(nonfinite=None):
+    """One episode per label and epoch; V - J = epoch + seed; td3 has no entropy.
+    nonfinite: (library, algo, seed, epoch) whose return is inf."""
+    rows = []
+    for library in LIBRARIES:
+        for algo in ALGORITHMS:
+            for seed in range(3):
+                for epoch in range(3):
+                    ret = 10.0 * epoch + SPREAD[seed] + (100.0 if algo == "sac" else 0.0)
+                    if (library, algo, seed, epoch) == nonfinite:
+                        ret = float("inf")
+                    rows.append({"study": "s", "library": library, "task": "hopper", "algo": algo, "variant": "default",
+                                 "epoch": epoch, "seed": seed, "timesteps": epoch * EPOCH_STEPS, "return": ret,
+                                 "discounted_return": 2.0 * seed, "length": 50, "value_estimate": 2.0 * seed + epoch + seed,
+                                 "entropy": None if algo == "td3" else 1.0})
+    return pd.DataFrame(rows).astype({"entropy": "Float64"})
+
+
+def index():
+    return pd.DataFrame([{"study": "s", "library": library, "task": "hopper", "algo": algo, "variant": "default", "seed": seed,
+                          "run": f"{library}-{algo}-{seed}", "epochs_done": 3, "finished": True}
+                         for library in LIBRARIES for algo in ALGORITHMS for seed in range(3)])
+
+
+def timing():
+    """Seed s trains epoch 1 in (1 + s) hours and epoch 2 in 2 hours, on 4 CPUs."""
+    frame = index().drop(columns=["epochs_done", "finished"]).merge(pd.DataFrame({"epoch": range(3)}), how="cross")
+    wall = np.where(frame["epoch"] == 0, np.nan, np.where(frame["epoch"] == 1, 3600.0 * (1 + frame["seed"]), 7200.0))
+    return frame.assign(timesteps=frame["epoch"] * EPOCH_STEPS, train_wall_s=wall, train_cpu_s=4 * wall,
+                        eval_wall_s=1.0, eval_cpu_s=1.0, episodes=1)
+
+
+def profiles():
+    return pd.DataFrame([{"scope": scope, "arm": arm, "tau": tau, "fraction": 1 - tau / 2, "low": 0.9 - tau / 2, "high": 1.0 - tau / 3}
+                         for scope in ["all libraries", "pybullet", "gym"] for arm in ["sac", "td3"] for tau in [0.0, 0.5, 1.0]])
+
+
+def score_intervals():
+    return pd.DataFrame([{"scope": scope, "arm": arm, "statistic": statistic, "value": 0.5 + i / 10, "low": 0.4, "high": 0.7 + i / 10,
+                          "tasks": 1, "runs": 3}
+                         for scope in ["all libraries", "gym"] for i, arm in enumerate(["sac", "td3"])
+                         for statistic in ["mean", "optimality gap", "IQM", "median"]])
+
+
+def study(bands=("confidence", "runs"), nonfinite=None):
+    rows = episodes(nonfinite)
+    return study_figure(aggregate(rows), index(), FIGURE, ALGORITHMS, {}, epoch_steps=EPOCH_STEPS, seeds=seed_means(rows), bands=bands)
+
+
+def mean_lines(ax):
+    return {line.get_label(): line for line in ax.lines if not line.get_label().startswith("_")}
+
+
+def run_lines(ax, bound):
+    return [line for line in ax.lines if line.get_gid() == f"runs-{bound}"]
+
+
+def texts(fig):
+    return [text.get_text() for ax in fig.axes for text in ax.texts]
+
+
+def saved(fig, tmp_path, name):
+    fig.savefig(tmp_path / f"{name}.png", dpi=60)
+    plt.close(fig)
+    return (tmp_path / f"{name}.png").stat().st_size > 1000
+
+
+def test_study_figure_draws_the_mean_its_confidence_band_and_the_runs_percentiles(tmp_path):
+    fig = study()
+    assert [ax.get_title() for ax in fig.axes] == ["gym: R (undiscounted return)", "pybullet: R (undiscounted return)"]
+    for ax in fig.axes:
+        means = mean_lines(ax)
+        assert sorted(means) == ["sac", "td3"] and len(ax.lines) == 2 + 2 * 2 and len(ax.collections) == 2
+        np.testing.assert_allclose(means["td3"].get_ydata(), [4.0, 14.0, 24.0])  # mean of 0, 3, 9 (+ 10 x epoch)
+        for algo, offset in [("td3", 0.0), ("sac", 100.0)]:
+            # the 10th percentile of (0, 3, 9) lies 0.2 of the way from 0 to 3, the 90th 0.8 of the way from 3 to 9
+            low, high = ([line for line in run_lines(ax, bound) if line.get_color() == means[algo].get_color()] for bound in ("low", "high"))
+            assert len(low) == len(high) == 1
+            np.testing.assert_allclose(low[0].get_ydata(), np.array([0.6, 10.6, 20.6]) + offset)
+            np.testing.assert_allclose(high[0].get_ydata(), np.array([7.8, 17.8, 27.8]) + offset)
+    assert fig.axes[0].get_xlabel() == "epoch (× 1,000 training steps)" and fig.axes[0].get_ylabel() == "R (sum of rewards)"
+    assert "band: 95% CI of the mean; dotted: 10th-90th percentile of runs" in fig.get_suptitle()
+    legend = [text.get_text() for text in fig.legends[0].get_texts()]
+    assert legend == ["td3", "sac", "band: 95% CI of the mean", "dotted: 10th-90th\npercentile of runs"]
+    assert texts(fig) == []
+    assert saved(fig, tmp_path, "study")
+
+
+def test_run_band_is_the_percentiles_over_seeds():
+    band = run_band(seed_means(episodes()), "return", (10, 90)).set_index(["library", "algo", "epoch"])
+    assert band.loc[("gym", "td3", 2), ["low", "high"]].tolist() == pytest.approx([20.6, 27.8])
+    assert run_band(seed_means(episodes()), "entropy").set_index("algo").index.unique().tolist() == ["sac"]  # td3 has none
+
+
+def test_study_figure_bands_alone():
+    confidence, runs = study(bands=("confidence",)), study(bands=("runs",))
+    for ax in confidence.axes:
+        assert not run_lines(ax, "low") and not run_lines(ax, "high") and len(ax.collections) == 2 and len(ax.lines) == 2
+    for ax in runs.axes:
+        assert len(run_lines(ax, "low")) == len(run_lines(ax, "high")) == 2 and not ax.collections
+    assert "dotted" not in confidence.get_suptitle() and "CI" not in runs.get_suptitle()
+    assert "dotted" in runs.get_suptitle() and "CI" in confidence.get_suptitle()
+
+
+def test_study_figure_without_seeds_draws_no_runs_band():
+    fig = study_figure(aggregate(episodes()), index(), FIGURE, ALGORITHMS, {"gym/hopper": False}, epoch_steps=EPOCH_STEPS)
+    assert all(not run_lines(ax, "low") for ax in fig.axes) and "percentile" not in fig.get_suptitle()
+
+
+def test_a_nonfinite_seed_leaves_its_epoch_out_and_is_named(tmp_path):
+    fig = study(nonfinite=("gym", "td3", 1, 1))
+    gym, pybullet = fig.axes
+    y = mean_lines(gym)["td3"].get_ydata()
+    assert np.isfinite(y[[0, 2]]).all() and np.isnan(y[1])
+    bands = [np.asarray(line.get_ydata(), float) for line in run_lines(gym, "low") + run_lines(gym, "high")
+             if line.get_color() == mean_lines(gym)["td3"].get_color()]
+    assert len(bands) == 2 and all(np.isnan(b[1]) and np.isfinite(b[[0, 2]]).all() for b in bands)  # not a percentile of 2 seeds
+    assert [t.get_text() for t in gym.texts] == ["non-finite mean, not drawn: td3 at epochs 1"] and not pybullet.texts
+    assert saved(fig, tmp_path, "nonfinite")
+
+
+def test_bias_figure_draws_the_mean_of_v_minus_j(tmp_path):
+    fig = bias_figure(seed_means(episodes()), index(), "hopper", ALGORITHMS, epoch_steps=EPOCH_STEPS)
+    assert len(fig.axes) == 2
+    for ax in fig.axes:
+        means = mean_lines(ax)
+        assert sorted(means) == ["sac", "td3"] and len(ax.collections) == 2
+        np.testing.assert_allclose(means["td3"].get_ydata(), [1.0, 2.0, 3.0])  # epoch + mean of seeds 0, 1, 2
+        assert [line.get_ydata()[0] for line in ax.lines if line.get_gid() == "zero"] == [0.0]
+    assert fig.axes[0].get_ylabel().replace("\n", " ") == "V − J (value estimate minus discounted return)"
+    assert saved(fig, tmp_path, "bias")
+
+
+def test_bias_figure_names_a_nonfinite_value():
+    rows = episodes()
+    rows.loc[(rows["library"] == "pybullet") & (rows["algo"] == "sac") & (rows["epoch"] == 2) & (rows["seed"] == 0), "value_estimate"] = np.inf
+    fig = bias_figure(seed_means(rows), index(), "hopper", ALGORITHMS, epoch_steps=EPOCH_STEPS)
+    assert texts(fig) == ["non-finite mean, not drawn: sac at epochs 2"]
+    assert np.isnan(mean_lines(fig.axes[1])["sac"].get_ydata()[2])
+
+
+def test_cost_figure_puts_the_return_at_the_mean_cumulative_hours(tmp_path):
+    fig = cost_figure(seed_means(episodes()), timing(), index(), "hopper", ALGORITHMS)
+    assert len(fig.axes) == 4  # wall-clock and CPU rows, gym and pybullet
+    (wall_gym, wall_pybullet), (cpu_gym, cpu_pybullet) = np.reshape(fig.axes, (2, 2))
+    for ax, hours in [(wall_gym, [0.0, 2.0, 4.0]), (wall_pybullet, [0.0, 2.0, 4.0]), (cpu_gym, [0.0, 8.0, 16.0])]:
+        means = mean_lines(ax)
+        assert sorted(means) == ["sac", "td3"]
+        np.testing.assert_allclose(means["td3"].get_xdata(), hours)  # seeds' 0, 1 + s, 3 + s hours
+        np.testing.assert_allclose(means["td3"].get_ydata(), [4.0, 14.0, 24.0])
+    assert "wall-clock hours" in wall_gym.get_xlabel() and "CPU-hours" in cpu_gym.get_xlabel()
+    assert saved(fig, tmp_path, "cost")
+
+
+def test_profile_figure_draws_a_panel_per_scope_with_all_libraries_last(tmp_path):
+    fig = profile_figure(profiles(), ALGORITHMS)
+    assert [ax.get_title() for ax in fig.axes] == ["gym", "pybullet", "all libraries"]
+    for ax in fig.axes:
+        means = mean_lines(ax)
+        assert sorted(means) == ["sac", "td3"] and len(ax.collections) == 2
+        np.testing.assert_allclose(means["sac"].get_ydata(), [1.0, 0.75, 0.5])
+    assert fig.axes[0].get_xlabel() == "normalized score τ" and fig.axes[0].get_ylabel() == "fraction of runs with score > τ"
+    assert saved(fig, tmp_path, "profile")
+
+
+def test_score_interval_figure_draws_a_bar_per_arm_and_statistic(tmp_path):
+    fig = score_interval_figure(score_intervals(), ALGORITHMS)
+    assert [ax.get_title() for ax in fig.axes] == [f"{scope}: {s}" for scope in ["gym", "all libraries"]
+                                                   for s in ["IQM", "median", "mean", "optimality gap"]]
+    for ax in fig.axes[::4]:  # the first column names the arms, for its row
+        assert [t.get_text() for t in ax.get_yticklabels()] == ["td3", "sac"]  # algorithm order, top to bottom
+    for ax in fig.axes:
+        bars = {round(bar.get_y() + bar.get_height() / 2): bar for bar in ax.patches}
+        assert (bars[0].get_x(), bars[0].get_width()) == pytest.approx((0.4, 0.4))  # td3: 0.4 to 0.8
+        assert (bars[1].get_x(), bars[1].get_width()) == pytest.approx((0.4, 0.3))  # sac: 0.4 to 0.7
+        assert sorted(line.get_xdata()[0] for line in ax.lines if line.get_gid() == "estimate") == pytest.approx([0.5, 0.6])
+    assert [ax.get_xlabel() for ax in fig.axes[4:]] == ["normalized score"] * 3 + ["optimality gap (lower is better)"]
+    assert saved(fig, tmp_path, "scores")
+
+
+def test_empty_tables_draw_the_placeholder(tmp_path):
+    rows, seeds = episodes().iloc[:0], seed_means(episodes()).iloc[:0]
+    figures = {
+        "study": study_figure(aggregate(rows), index().iloc[:0], FIGURE, ALGORITHMS, {}, epoch_steps=EPOCH_STEPS, seeds=seeds),
+        "study (no runs finished)": study_figure(aggregate(rows), index(), FIGURE, ALGORITHMS, {}, epoch_steps=EPOCH_STEPS, seeds=seeds),
+        "bias": bias_figure(seeds, index().iloc[:0], "hopper", ALGORITHMS, epoch_steps=EPOCH_STEPS),
+        "cost": cost_figure(seeds, timing().iloc[:0], index().iloc[:0], "hopper", ALGORITHMS),
+        "profile": profile_figure(profiles().iloc[:0], ALGORITHMS),
+        "scores": score_interval_figure(score_intervals().iloc[:0], ALGORITHMS),
+    }
+    for name, fig in figures.items():
+        assert texts(fig) and set(texts(fig)) == {"no finished runs yet"}, name
+        fig.canvas.draw()
+        plt.close(fig)
+    assert len(figures["study (no runs finished)"].axes) == 2
