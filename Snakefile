@@ -22,7 +22,9 @@ if not PARTIAL:
 
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/plot.smk"
+include: "workflow/rules/statistics.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/pdf.smk"
 
 
 rule all:

@@ -99,6 +99,37 @@ studies:
       metrics: [discounted_return, return, value_estimate]
       one_per_metric: false
 
+# Beyond the thesis's intervals (drlbench.analysis, drlbench.claims): the report's comparisons,
+# the thesis's claims tested, and the aggregates across tasks. Every comparison is Welch's
+# two-sided t-test over the per-seed values, Holm-corrected within a stated family.
+statistics:
+  alpha: 0.05             # significance after Holm's correction; also the seeds-needed estimate's level
+  power: 0.8              # seeds needed: seeds per arm for the observed difference to be found with this power
+  last_epochs: 2          # k of "the last k epochs": per seed, the mean over the study's last k epochs (thesis scale: 10)
+  bands: [confidence, runs]   # figure bands: the 95% interval of the mean over seeds; the percentile band of the runs
+  run_percentiles: [10, 90]
+  bootstrap: {resamples: 2000, seed: 0}   # stratified bootstrap: each task's runs resampled on their own
+  # Normalized score of a run (the aggregates across tasks): (R - R0) / (R1 - R0), with R its return
+  # at the study's final epoch, R0 the mean return at epoch 0 of every run of the study on that
+  # environment (its untrained policies, measured), R1 the reference score below.
+  reference_scores:
+    # Gym: the best 1M-step result per task in the published results the report compares with
+    # (Tianshou's README, SAC, MuJoCo v3/v4, 10 seeds, maximum average return over training).
+    gym/hopper: {score: 3542.2, source: "Tianshou, SAC, Hopper, 1M steps"}
+    gym/walker: {score: 5007.0, source: "Tianshou, SAC, Walker2d, 1M steps"}
+    gym/cheetah: {score: 12138.8, source: "Tianshou, SAC, HalfCheetah, 1M steps"}
+    gym/ant: {score: 5850.2, source: "Tianshou, SAC, Ant, 1M steps"}
+    # PyBullet: the best 1M-step result in Stable-Baselines3's documentation (PyBullet, last evaluation).
+    pybullet/hopper: {score: 2429.0, source: "SB3 documentation, TD3, HopperBulletEnv-v0, 1M steps"}
+    pybullet/walker: {score: 2184.0, source: "SB3 documentation, SAC, Walker2DBulletEnv-v0, 1M steps"}
+    pybullet/cheetah: {score: 2774.0, source: "SB3 documentation, TD3, HalfCheetahBulletEnv-v0, 1M steps"}
+    pybullet/ant: {score: 3305.0, source: "SB3 documentation, TD3, AntBulletEnv-v0, 1M steps"}
+    # DeepMind Control: rewards lie in [0, 1] over a 1000-step episode, so 1000 is the maximum.
+    dmc/hopper: {score: 1000.0, source: "DMC maximum return"}
+    dmc/walker: {score: 1000.0, source: "DMC maximum return"}
+    dmc/cheetah: {score: 1000.0, source: "DMC maximum return"}
+    dmc/ant: {score: 1000.0, source: "DMC maximum return"}
+
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).
 # `fixed_horizon`: episodes always run to the limit, so the episode-length figure is left out.

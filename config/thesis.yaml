@@ -32,3 +32,5 @@ studies:
     epochs: 100
 scaling:
   enabled: false
+statistics:
+  last_epochs: 10         # k of "the last k epochs" (of 100 in the general study)

@@ -10,7 +10,7 @@ import pandas as pd
 from drlbench import io, runs
 from drlbench.config import LABELS
 from drlbench.evaluation import EPISODE_COLUMNS
-from drlbench.metrics import aggregate, spans
+from drlbench.metrics import aggregate_seeds, seed_means, spans
 
 #: A run's training.parquet after `run`: one row per evaluation point.
 TIMING_COLUMNS = ["timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
@@ -71,7 +71,8 @@ def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], 
     """A study's tables from its runs' evaluation files (all of them, or with partial the finished
     ones) and the timing tables their jobs wrote beside them: its index with `epochs_done` (of the
     study's epochs 0..epochs, those its run has rows at) and `finished` (all of them) per label,
-    its episodes, their aggregate, and the timing per epoch. Unless partial, a run lacking any of
+    its episodes, their per-seed means (metrics.seed_means), their aggregate, and the timing per
+    epoch. Unless partial, a run lacking any of
     the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has."""
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     rows = io.read_tables(evaluation) if evaluation else pd.DataFrame(columns=["run", "timesteps", *EPISODE_COLUMNS])
@@ -80,9 +81,11 @@ def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], 
     episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
     index["epochs_done"] = epochs_done(index, episodes, epochs, partial).astype("int64")
     index["finished"] = index["epochs_done"] == epochs + 1
+    seeds = seed_means(episodes)
     return {
         "index": index,
         "episodes": episodes,
-        "aggregate": aggregate(episodes),
+        "seeds": seeds,
+        "aggregate": aggregate_seeds(seeds),
         "timing": study_timing(index[[*LABELS, "run"]], timing.astype({"timesteps": "int64"}), epoch_steps, epochs),
     }

@@ -132,6 +132,9 @@ def _entries_with_class(config: Mapping[str, Any]) -> Iterator[tuple[str, Mappin
 
 def _names_errors(config: Mapping[str, Any]) -> list[str]:
     errors = []
+    low, high = config["statistics"]["run_percentiles"]
+    if low >= high:
+        errors.append(f"config key 'statistics.run_percentiles': {low} is not below {high}")
     for index, name in enumerate(config.get("select_studies", [])):
         if name not in config["studies"]:
             errors.append(_unknown(f"select_studies[{index}]", name, config["studies"]))
@@ -171,6 +174,10 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
                 for index, variant in enumerate(variants):
                     if variant not in config["variants"]:
                         errors.append(_unknown(f"{prefix}.variants_for.{env}.{algo}[{index}]", variant, config["variants"]))
+        for env in study["environments"]:
+            if env in config["environments"] and env not in config["statistics"]["reference_scores"]:
+                errors.append(f"config key 'statistics.reference_scores': no entry for {env} (study {study_name}), "
+                              "the score that normalizes to 1 in the aggregates across tasks")
         for group, algos in study.get("figures", {}).get("groups", {}).items():
             for index, algo in enumerate(algos):
                 if algo not in config["algorithms"]:  # registered but not studied: left out of the figure

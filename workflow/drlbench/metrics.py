@@ -113,7 +113,11 @@ def aggregate(episodes: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
     (nonfinite_seeds) and of the episodes' values (nonfinite_episodes) are inf or NaN. A
     non-finite value is kept: it makes its seed's mean, and so the row's mean, non-finite, and
     the interval NaN. A metric a policy does not have (entropy of DDPG and TD3) gets no rows."""
-    per_seed = seed_means(episodes)
+    return aggregate_seeds(seed_means(episodes), confidence)
+
+
+def aggregate_seeds(per_seed: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
+    """`aggregate` from the per-seed table (seed_means)."""
     rows = []
     for key, group in per_seed.groupby(GROUP, sort=True, observed=True):
         for metric in METRICS:

@@ -14,8 +14,8 @@ rule environments:
 
 
 rule aggregate:
-    """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries, and
-    the 95% Student-t interval of the per-seed means of each metric."""
+    """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries,
+    their per-seed means, and the 95% Student-t interval of the per-seed means of each metric."""
     localrule: True
     input:
         # One file per run: its other tables (training.parquet) come from the same job.
@@ -23,6 +23,7 @@ rule aggregate:
     output:
         index=f"{OUT}/{{study}}/index.parquet",
         episodes=f"{OUT}/{{study}}/episodes.parquet",
+        seeds=f"{OUT}/{{study}}/seeds.parquet",
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         timing=f"{OUT}/{{study}}/timing.parquet",
     params:

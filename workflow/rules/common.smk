@@ -6,6 +6,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 
 from drlbench import runs  # noqa: E402
+from drlbench.claims import CLAIMS_PATH, check_claims, load_claims  # noqa: E402
 from drlbench.config import check_config, selected_studies  # noqa: E402
 from drlbench.planning import figures_of  # noqa: E402
 from drlbench.resources import JobResources  # noqa: E402
@@ -15,6 +16,11 @@ from drlbench.studies import plan_of, study_steps  # noqa: E402
 check_config(config)
 # `--config select_studies=[normalization]` runs one study alone; from here on, the others are gone.
 config["studies"] = selected_studies(config)
+# The thesis's claims that the statistics rule tests: checked against the registry before any job.
+CLAIMS = str(CLAIMS_PATH)
+check_claims(load_claims(CLAIMS), config)
+PUBLISHED = str(Path(workflow.basedir) / "workflow" / "resources" / "published.yaml")
+STATISTICS_TABLES = ("comparisons", "claims", "scores", "score_intervals", "profiles", "improvement", "rankings", "published")
 
 ENVS = "../../envs/benchmark.yaml"
 # Every label of every study mapped onto the run that computes it; every run with its schedule.
@@ -92,3 +98,18 @@ def train_runtime(wildcards, attempt):
 
 def train_mem_mb(wildcards):
     return JOB_RESOURCES.mem_mb(wildcards.run)
+
+
+def study_tasks(study):
+    return list(dict.fromkeys(env.split("/")[1] for env in config["studies"][study]["environments"]))
+
+
+def analysis_figures(study):
+    """The analysis figures of a study: per task bias and cost, then profiles and scores across tasks."""
+    per_task = [{"study": study, "task": task, "kind": kind, "file": f"{OUT}/{study}/analysis/{task}/{kind}.png"}
+                for task in study_tasks(study) for kind in ("bias", "cost")]
+    return per_task + [{"study": study, "task": None, "kind": kind, "file": f"{OUT}/{study}/analysis/{kind}.png"}
+                       for kind in ("profiles", "scores")]
+
+
+ANALYSIS_FIGURES = [figure for study in config["studies"] for figure in analysis_figures(study)]

@@ -1,10 +1,11 @@
 rule plot:
     """One figure of a study: a panel per library for each of its metrics, a line per algorithm
-    and variant with its 95% band."""
+    and variant with its 95% band and the percentile band of its runs (statistics.bands)."""
     localrule: True
     input:
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         index=f"{OUT}/{{study}}/index.parquet",
+        seeds=f"{OUT}/{{study}}/seeds.parquet",
     output:
         report(
             f"{OUT}/{{study}}/figures/{{task}}/{{figure}}.png",
@@ -17,6 +18,9 @@ rule plot:
         figure=figure_of,
         algorithms=list(config["algorithms"]),
         fixed_horizon={name: entry["fixed_horizon"] for name, entry in config["environments"].items()},
+        epoch_steps=lambda w: study_steps(config, w.study)[0],
+        bands=config["statistics"]["bands"],
+        run_percentiles=config["statistics"]["run_percentiles"],
     log:
         f"{OUT}/logs/plot/{{study}}/{{task}}/{{figure}}.log",
     conda:

@@ -1,6 +1,8 @@
 rule report:
-    """The thesis-style report: one self-contained HTML file with the figures embedded, a chapter
-    per study. With `--config partial=True`, of the finished runs, every missing one counted."""
+    """The thesis-style report: one self-contained HTML file with the figures embedded: the
+    findings first, a chapter per study, the claims tested, the comparisons, the aggregates across
+    tasks, then method and setup. With `--config partial=True`, of the finished runs, every
+    missing one counted."""
     localrule: True
     input:
         environments="results/environments.parquet",
@@ -10,6 +12,8 @@ rule report:
         figures=[f"{OUT}/{figure.path}" for study in config["studies"] for figure in study_figures(study)],
         # The hyperparameter table needs one run per configuration (seeds differ only in the seed).
         manifests=lambda w: first_seed_manifests(),
+        statistics=[f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES],
+        analysis=[figure["file"] for figure in ANALYSIS_FIGURES],
     output:
         report(
             f"{OUT}/report/report.html",
@@ -20,6 +24,8 @@ rule report:
         config=config,
         figures=[figure.__dict__ | {"file": f"{OUT}/{figure.path}"} for study in config["studies"] for figure in study_figures(study)],
         partial=PARTIAL,
+        statistics=dict(zip(STATISTICS_TABLES, (f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES))),
+        analysis=ANALYSIS_FIGURES,
     log:
         f"{OUT}/logs/report.log",
     conda:

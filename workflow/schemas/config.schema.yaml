@@ -4,7 +4,7 @@ description: >-
   variant) and step-count divisibility are checked by drlbench.config.check_config.
 type: object
 additionalProperties: false
-required: [protocol, studies, environments, algorithms, variants, scaling]
+required: [protocol, studies, environments, algorithms, variants, scaling, statistics]
 $defs:
   positive_int: {type: integer, minimum: 1}
   metric: {enum: [discounted_return, return, length, value_estimate, entropy]}
@@ -105,6 +105,42 @@ properties:
   partial:
     description: "build aggregates, figures and report from the finished runs only, under results/partial/, training nothing"
     type: boolean
+  statistics:
+    description: "the report's tests and aggregates beyond the thesis's intervals (drlbench.analysis)"
+    type: object
+    additionalProperties: false
+    required: [alpha, power, last_epochs, bands, run_percentiles, bootstrap, reference_scores]
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      last_epochs: {$ref: "#/$defs/positive_int"}
+      bands:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [confidence, runs]}
+      run_percentiles:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, minimum: 0, maximum: 100}
+      bootstrap:
+        type: object
+        additionalProperties: false
+        required: [resamples, seed]
+        properties:
+          resamples: {type: integer, minimum: 100}
+          seed: {type: integer, minimum: 0}
+      reference_scores:
+        description: "per environment: the score that normalizes to 1, and where it comes from"
+        type: object
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [score, source]
+          properties:
+            score: {type: number}
+            source: {type: string, minLength: 1}
   protocol:
     type: object
     additionalProperties: false

@@ -14,5 +14,9 @@ with job_log(snakemake.log[0]):  # noqa: F821
         figure=snakemake.params.figure,  # noqa: F821
         algorithms=snakemake.params.algorithms,  # noqa: F821
         fixed_horizon=snakemake.params.fixed_horizon,  # noqa: F821
+        epoch_steps=snakemake.params.epoch_steps,  # noqa: F821
+        seeds=io.read_table(snakemake.input.seeds),  # noqa: F821
+        bands=tuple(snakemake.params.bands),  # noqa: F821
+        run_percentiles=tuple(snakemake.params.run_percentiles),  # noqa: F821
     )
     figure.savefig(snakemake.output[0], dpi=110, bbox_inches="tight")  # noqa: F821

@@ -18,5 +18,7 @@ with job_log(snakemake.log[0]):  # noqa: F821
         figures=params.figures,
         manifests=list(inputs.manifests),
         partial=params.partial,
+        statistics=params.statistics,
+        analysis=params.analysis,
     )
     io.write_text(html, snakemake.output[0])  # noqa: F821

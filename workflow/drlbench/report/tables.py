@@ -7,6 +7,7 @@ import platform
 from importlib import metadata
 from typing import Any, Mapping, Sequence
 
+import numpy as np
 import pandas as pd
 
 from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
@@ -228,3 +229,166 @@ def contrast_table(aggregate: pd.DataFrame, first: str, second: str) -> pd.DataF
             f"{first} − {second}": f"{d:.2f}", "95% interval": f"[{low:.2f}, {high:.2f}]" + (" *" if excludes_zero else ""),
         })
     return pd.DataFrame(rows)
+
+
+def half_width(low: float, high: float) -> float:
+    return (high - low) / 2
+
+
+def cell(mean: float, low: float, high: float, n: int) -> str:
+    """'mean ± half-width of the 95% CI (n=...)'."""
+    return f"{mean:.2f} ± {half_width(low, high):.2f} (n={n})"
+
+
+def best_table(aggregate: pd.DataFrame, comparisons: pd.DataFrame, metric: str = "return") -> pd.DataFrame:
+    """Per environment: the arm with the highest mean `metric` at the environment's final epoch,
+    its mean ± 95% CI, and the arms whose Holm-corrected Welch test against it (final epoch) is not
+    significant, i.e. that these seeds cannot tell from the best."""
+    from drlbench.analysis import arm_names
+
+    if aggregate.empty:
+        return pd.DataFrame(columns=["environment", "epoch", "best", f"{metric}: mean ± 95% CI", "not distinguishable from the best"])
+    names = arm_names(aggregate)
+    data = aggregate[aggregate["metric"] == metric]
+    final = data[data["epoch"] == data.groupby(["library", "task"])["epoch"].transform("max")]
+    rows = []
+    for (library, task), group in final.groupby(["library", "task"], sort=False):
+        best = group.loc[group["mean"].idxmax()] if group["mean"].notna().any() else group.iloc[0]
+        name = names[(best["algo"], best["variant"])]
+        tested = comparisons[(comparisons["library"] == library) & (comparisons["task"] == task) & (comparisons["metric"] == metric)
+                             & (comparisons["window"] == "final") & ((comparisons["a"] == name) | (comparisons["b"] == name))]
+        ties = [b if a == name else a for a, b in zip(tested.loc[~tested["significant"], "a"], tested.loc[~tested["significant"], "b"])]
+        rows.append({"environment": f"{library}/{task}", "epoch": int(best["epoch"]), "best": name,
+                     f"{metric}: mean ± 95% CI": cell(best["mean"], best["ci_low"], best["ci_high"], int(best["n"])),
+                     "not distinguishable from the best": ", ".join(ties) if ties else ("none" if len(tested) else "not tested")})
+    return pd.DataFrame(rows)
+
+
+VERDICT_ORDER = ("confirmed", "contradicted", "not significant", "not run here")
+
+
+def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
+    """Claims per verdict, per thesis section and in all."""
+    counts = claims.groupby(["section", "verdict"]).size().unstack(fill_value=0)
+    counts = counts.reindex(columns=[v for v in VERDICT_ORDER], fill_value=0)
+    counts.loc["all"] = counts.sum()
+    counts["claims"] = counts.sum(axis=1)
+    counts.columns.name = None
+    return counts.reset_index().rename(columns={"section": "thesis section"})
+
+
+def number(value: float, digits: int = 3) -> str:
+    if value is None or (isinstance(value, float) and np.isnan(value)):
+        return "–"
+    if isinstance(value, float) and np.isinf(value):
+        return "> 10000"
+    return f"{value:.{digits}g}"
+
+
+def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
+    """Every claim with its reading, test and verdict, for the report."""
+    def comparison(row) -> str:
+        versus = f" than {row['versus']}" if row["versus"] else ""
+        variant = f" ({row['variant']})" if isinstance(row["variant"], str) else ""
+        return f"{row['algorithm']}{variant} {row['claim'].replace('_', ' ')}{versus}"
+
+    return pd.DataFrame({
+        "claim": claims["id"],
+        "where": [f"§{s}" + (f", Fig. {f}" if isinstance(f, str) else "") for s, f in zip(claims["section"], claims["figure"])],
+        "the thesis": claims["quote"],
+        "environment": claims["environment"] + " (" + claims["study"] + ")",
+        "metric": claims["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
+        "comparison": [comparison(row) for _, row in claims.iterrows()],
+        "epochs": claims["window"].fillna("–"),
+        "verdict": claims["verdict"],
+        "n": claims["n"].map(lambda n: "–" if pd.isna(n) else str(int(n))),
+        "difference": claims["difference"].map(lambda v: number(v, 3)),
+        "p": claims["p"].map(number),
+        "p (Holm)": claims["p_holm"].map(number),
+        "seeds needed": claims["seeds_needed"].map(lambda v: number(v, 6)),
+        "test and family": [f"{t}; {f}" if isinstance(t, str) else (r or "") for t, f, r in zip(claims["test"], claims["family"], claims["reason"])],
+    })
+
+
+def comparison_table(comparisons: pd.DataFrame) -> pd.DataFrame:
+    """The comparisons of one study for the report: one row per test."""
+    c = comparisons
+    return pd.DataFrame({
+        "environment": c["library"] + "/" + c["task"], "metric": c["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
+        "window": c["window"] + " (epochs " + c["epochs"] + ")", "a": c["a"], "b": c["b"],
+        "mean a": c["mean_a"].map(lambda v: number(v, 4)), "mean b": c["mean_b"].map(lambda v: number(v, 4)),
+        "a − b [95% CI]": [f"{number(d, 3)} [{number(lo, 3)}, {number(hi, 3)}]" for d, lo, hi in zip(c["difference"], c["ci_low"], c["ci_high"])],
+        "n": c["n_a"].astype(str) + " / " + c["n_b"].astype(str), "t": c["t"].map(number), "df": c["df"].map(number),
+        "p": c["p"].map(number), "p (Holm)": c["p_holm"].map(number), "family size": c["family_size"],
+        "significant": np.where(c["significant"], "yes", "no"), "effect size d": c["effect_size"].map(number),
+        "seeds needed": c["seeds_needed"].map(lambda v: number(v, 6)),
+    })
+
+
+def significance_matrix(comparisons: pd.DataFrame, library: str, metric: str, window: str = "final") -> pd.DataFrame:
+    """Rows and columns: the arms compared on `library`'s tasks; a cell holds one symbol per task
+    (in the header's order): ▲ the row's arm significantly above the column's (Holm-corrected
+    Welch), ▼ below, · no significant difference, blank not compared."""
+    c = comparisons[(comparisons["library"] == library) & (comparisons["metric"] == metric) & (comparisons["window"] == window)
+                    & (comparisons["kind"] == "algorithms")]
+    tasks = list(dict.fromkeys(c["task"]))
+    arms = list(dict.fromkeys([*c["a"], *c["b"]]))
+    symbol: dict[tuple[str, str, str], str] = {}
+    for row in c.itertuples(index=False):
+        up = "▲" if row.difference > 0 else "▼"
+        symbol[(row.task, row.a, row.b)] = up if row.significant else "·"
+        symbol[(row.task, row.b, row.a)] = ({"▲": "▼", "▼": "▲"}[up]) if row.significant else "·"
+    table = pd.DataFrame({"": arms} | {
+        other: [" ".join(symbol.get((task, arm, other), "\u2007") for task in tasks) if arm != other else "" for arm in arms]
+        for other in arms
+    })
+    table.attrs["tasks"] = tasks
+    return table
+
+
+def score_table(score_intervals: pd.DataFrame) -> pd.DataFrame:
+    """Rows: scope and arm; columns: each aggregate as 'value [low, high]'."""
+    frame = score_intervals.assign(text=[f"{number(v)} [{number(lo)}, {number(hi)}]" for v, lo, hi in
+                                         zip(score_intervals["value"], score_intervals["low"], score_intervals["high"])])
+    table = frame.pivot_table(index=["scope", "arm", "tasks", "runs"], columns="statistic", values="text", aggfunc="first", sort=False)
+    table.columns.name = None
+    return table.reset_index()
+
+
+def improvement_table(improvement: pd.DataFrame) -> pd.DataFrame:
+    return pd.DataFrame({
+        "scope": improvement["scope"], "X": improvement["x"], "Y": improvement["y"],
+        "P(X > Y) [95% CI]": [f"{number(p)} [{number(lo)}, {number(hi)}]" for p, lo, hi in
+                               zip(improvement["probability"], improvement["low"], improvement["high"])],
+        "tasks": improvement["tasks"],
+    })
+
+
+def reference_score_table(config: Mapping[str, Any]) -> pd.DataFrame:
+    studied = {env for study in config["studies"].values() for env in study["environments"]}
+    return pd.DataFrame([{"environment": env, "score 1 (R1)": entry["score"], "source": entry["source"]}
+                         for env, entry in config["statistics"]["reference_scores"].items() if env in studied])
+
+
+def published_display(published: pd.DataFrame) -> pd.DataFrame:
+    p = published
+    return pd.DataFrame({
+        "environment": p["environment"], "algorithm": p["algo"] + np.where(p["variant"] != "default", " (" + p["variant"] + ")", ""),
+        "steps": p["steps"].map(lambda s: f"{s / 1e6:g}M"),
+        "this run: R at epoch": [f"{m:.1f} ± {h:.1f} (n={n}, epoch {e}, {s:,} steps)" for m, h, n, e, s in
+                                 zip(p["our_mean"], p["our_half_width"], p["n"], p["epoch"], p["our_steps"])],
+        "published": [f"{v:g} ± {pm:g}" if pd.notna(pm) else f"{v:g}" for v, pm in zip(p["published_value"], p["published_plus_minus"])],
+        "source": p["reference"], "source's protocol": p["source_protocol"], "warning": p["warning"],
+    })
+
+
+def per_algorithm_cost(timing: pd.DataFrame) -> pd.DataFrame:
+    """Per algorithm and variant: the mean over runs of a run's total training and evaluation
+    CPU-hours and wall-clock hours, and the environments it ran on."""
+    per_run = timing.groupby(["library", "task", "algo", "variant", "seed"])[["train_cpu_s", "eval_cpu_s", "train_wall_s", "eval_wall_s"]].sum()
+    per_run = per_run.reset_index()
+    grouped = per_run.groupby(["algo", "variant"], sort=False)
+    table = (grouped[["train_cpu_s", "eval_cpu_s", "train_wall_s", "eval_wall_s"]].mean() / 3600).round(3).reset_index()
+    table.columns = ["algo", "variant", "train CPU-h / run", "eval CPU-h / run", "train wall h / run", "eval wall h / run"]
+    table["runs"] = grouped.size().to_numpy()
+    return table

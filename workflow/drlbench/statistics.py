@@ -1,0 +1,174 @@
+"""Small pure functions over arrays for comparisons that hold up: Welch's test, Holm's correction,
+effect size and the seeds a comparison needs, and the aggregates of normalized scores across tasks
+(interquartile mean, median, mean, optimality gap, performance profiles, probability of
+improvement) with stratified bootstrap intervals (Agarwal et al. 2021, without rliable: its
+`arch<8` pin does not install beside pandas 3).
+
+A "sample" is one value per seed (run) of one arm; "per-task samples" are one such array per task."""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+from scipy import stats
+
+#: The aggregates of normalized scores, in the order `score_aggregates` returns them.
+AGGREGATES = ("IQM", "median", "mean", "optimality gap")
+
+
+def welch_test(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
+    """(t, df, p) of Welch's two-sided t-test of mean(a) = mean(b) (scipy.stats.ttest_ind with
+    equal_var=False): t = (mean_a - mean_b) / sqrt(s_a^2/n_a + s_b^2/n_b), df by
+    Welch-Satterthwaite. a: (n_a,), b: (n_b,), each n >= 2. NaN where undefined (a non-finite
+    value, or no variance in either sample)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(a) < 2 or len(b) < 2 or not (np.isfinite(a).all() and np.isfinite(b).all()):
+        return float("nan"), float("nan"), float("nan")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        result = stats.ttest_ind(a, b, equal_var=False)
+    return float(result.statistic), float(result.df), float(result.pvalue)
+
+
+def one_sample_test(x: Sequence[float]) -> tuple[float, float, float]:
+    """(t, df, p) of the two-sided one-sample t-test of mean(x) = 0 (scipy.stats.ttest_1samp):
+    t = mean / (s / sqrt(n)), df = n - 1. x: (n,), n >= 2."""
+    x = np.asarray(x, dtype=np.float64)
+    if len(x) < 2 or not np.isfinite(x).all():
+        return float("nan"), float("nan"), float("nan")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        result = stats.ttest_1samp(x, 0.0)
+    return float(result.statistic), float(result.df), float(result.pvalue)
+
+
+def holm(p: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjusted p-values of one family: with the m finite p-values sorted,
+    p_(i) becomes max_{j <= i} min(1, (m - j + 1) p_(j)) (i, j = 1..m). Rejecting where the adjusted
+    value is below alpha controls the family-wise error rate at alpha. NaN stays NaN and does not
+    count in m. p: (m,) -> (m,)."""
+    p = np.asarray(p, dtype=np.float64)
+    adjusted = np.full_like(p, np.nan)
+    finite = np.flatnonzero(np.isfinite(p))
+    order = finite[np.argsort(p[finite], kind="stable")]
+    m = len(order)
+    scaled = np.minimum(1.0, (m - np.arange(m)) * p[order])
+    adjusted[order] = np.maximum.accumulate(scaled) if m else scaled
+    return adjusted
+
+
+def effect_size(a: Sequence[float], b: Sequence[float]) -> float:
+    """Cohen's d for unequal variances: (mean_a - mean_b) / sqrt((s_a^2 + s_b^2) / 2), s with
+    ddof=1 (the effect size Colas et al. 2019 pair with Welch's test)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if len(a) < 2 or len(b) < 2:
+        return float("nan")
+    spread = np.sqrt((a.var(ddof=1) + b.var(ddof=1)) / 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float((a.mean() - b.mean()) / spread)
+
+
+def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha: float) -> np.ndarray:
+    """Power of the two-sided t-test at level alpha with n seeds per arm, for a true difference
+    `difference` and standard deviations s_a, s_b (s_b None: the one-sample test of a mean with
+    standard deviation s_a). The statistic is noncentral t with noncentrality
+    |difference| / sqrt(v / n), v = s_a^2 + s_b^2 (or s_a^2), and df = Welch-Satterthwaite's for
+    equal n, (n - 1) v^2 / (s_a^4 + s_b^4) (or n - 1). n: (k,) -> (k,)."""
+    n = np.asarray(n, dtype=np.float64)
+    variance = s_a**2 + (s_b**2 if s_b is not None else 0.0)
+    df = (n - 1) * (variance**2 / (s_a**4 + s_b**4) if s_b is not None else 1.0)
+    noncentrality = abs(difference) / np.sqrt(variance / n)
+    critical = stats.t.ppf(1 - alpha / 2, df)
+    return stats.nct.sf(critical, df, noncentrality) + stats.nct.cdf(-critical, df, noncentrality)
+
+
+def seeds_needed(difference: float, s_a: float, s_b: float | None, alpha: float, target: float,
+                 most: int = 10000) -> float:
+    """The fewest seeds per arm (at least 2) at which the two-sided t-test at level alpha detects
+    `difference` with power >= target, taking the observed standard deviations as the true ones
+    (`power`). inf where no n up to `most` does (e.g. a zero difference), NaN where the inputs
+    are not finite or both spreads are 0."""
+    values = [difference, s_a] + ([s_b] if s_b is not None else [])
+    spread = s_a**2 + (s_b**2 if s_b is not None else 0.0)
+    if not np.isfinite(values).all() or spread == 0:
+        return float("nan")
+    if difference == 0:
+        return float("inf")
+    def enough(n: int) -> bool:
+        return bool(power(difference, s_a, s_b, np.array([n]), alpha)[0] >= target)
+
+    high = 2
+    while not enough(high):  # power grows with n: double, then bisect
+        if high >= most:
+            return float("inf")
+        high = min(2 * high, most)
+    low = max(2, high // 2)
+    if enough(low):
+        return float(low)
+    while high - low > 1:
+        middle = (low + high) // 2
+        low, high = (low, middle) if enough(middle) else (middle, high)
+    return float(high)
+
+
+def iqm(x: np.ndarray, axis: int = -1) -> np.ndarray:
+    """Interquartile mean: the mean of the middle 50% (scipy.stats.trim_mean, 25% cut at each end)."""
+    return stats.trim_mean(x, 0.25, axis=axis)
+
+
+def optimality_gap(x: np.ndarray, axis: int = -1) -> np.ndarray:
+    """mean(max(0, 1 - x)): how far the normalized scores fall short of 1 (lower is better)."""
+    return np.mean(np.maximum(0.0, 1.0 - x), axis=axis)
+
+
+def _pooled(samples: Sequence[np.ndarray]) -> np.ndarray:
+    return np.concatenate(samples, axis=-1)
+
+
+def score_aggregates(*samples: np.ndarray, axis: int = -1) -> np.ndarray:
+    """IQM, median, mean and optimality gap of the pooled per-task samples (each (..., n_task));
+    -> (4, ...). Every run counts once, as in rliable's aggregate functions over a runs x tasks
+    matrix."""
+    x = _pooled(samples)
+    return np.stack([iqm(x), np.median(x, axis=-1), np.mean(x, axis=-1), optimality_gap(x)])
+
+
+def performance_profile(taus: np.ndarray) -> Callable[..., np.ndarray]:
+    """A statistic of per-task samples: for each tau, the mean over tasks of the fraction of that
+    task's runs with a score above tau (the score distribution of Agarwal et al., each task
+    weighted equally); -> (len(taus), ...)."""
+    taus = np.asarray(taus, dtype=np.float64)
+
+    def statistic(*samples: np.ndarray, axis: int = -1) -> np.ndarray:
+        shape = (-1,) + (1,) * samples[0].ndim
+        return np.mean([np.mean(s[None] > taus.reshape(shape), axis=-1) for s in samples], axis=0)
+
+    return statistic
+
+
+def probability_of_improvement(*samples: np.ndarray, axis: int = -1) -> np.ndarray:
+    """P(X > Y), averaged over tasks: samples are T per-task samples of X then T of Y, and per task
+    P = (#{x > y} + #{x = y} / 2) / (n_x n_y) over all pairs of runs (the Mann-Whitney U statistic
+    over n_x n_y)."""
+    tasks = len(samples) // 2
+    per_task = []
+    for x, y in zip(samples[:tasks], samples[tasks:]):
+        greater = x[..., :, None] > y[..., None, :]
+        equal = x[..., :, None] == y[..., None, :]
+        per_task.append(np.mean(greater + 0.5 * equal, axis=(-2, -1)))
+    return np.mean(per_task, axis=0)
+
+
+def stratified_interval(statistic: Callable[..., np.ndarray], samples: Sequence[np.ndarray], resamples: int,
+                        seed: int, confidence: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(value, low, high) of `statistic` over per-task samples, with the percentile interval of
+    the stratified bootstrap: scipy.stats.bootstrap resamples each task's runs on its own
+    (several samples, paired=False), from numpy.random.default_rng(seed). The interval is NaN
+    where a task has fewer than 2 runs (nothing to resample)."""
+    samples = [np.asarray(s, dtype=np.float64) for s in samples]
+    value = np.asarray(statistic(*samples))
+    if min(len(s) for s in samples) < 2 or not all(np.isfinite(s).all() for s in samples):
+        nan = np.full_like(value, np.nan, dtype=np.float64)
+        return value, nan, nan.copy()
+    result = stats.bootstrap(samples, statistic, n_resamples=resamples, vectorized=True, paired=False,
+                             confidence_level=confidence, method="percentile", rng=np.random.default_rng(seed))
+    return value, np.asarray(result.confidence_interval.low), np.asarray(result.confidence_interval.high)
