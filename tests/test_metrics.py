@@ -106,26 +106,26 @@ def test_welch_interval_matches_scipy():
     assert np.isnan(welch_interval(1, 0.0, float("nan"), 3, 0.0, 1.0)[1])  # one seed: no interval
 
 
-def test_contrast_table_compares_the_last_common_epoch():
-    from drlbench.report.tables import contrast_table
+def test_arms_are_compared_at_the_last_common_epoch():
+    from drlbench.analysis import comparisons
 
     rng = np.random.default_rng(7)
     per_seed = {"default": rng.normal(5.0, 1.0, size=4), "sb3": rng.normal(3.0, 2.0, size=5)}
     rows = []
     for variant, values in per_seed.items():
-        for epoch in (0, 1):
-            n, mean, s, low, high = t_interval(values + epoch)
-            rows.append(dict(library="gym", task="hopper", algo="td3", variant=variant, epoch=epoch, metric="return",
-                             n=n, mean=mean, std=s, ci_low=low, ci_high=high))
-            rows.append(dict(library="gym", task="hopper", algo="td3", variant=variant, epoch=epoch, metric="length",
-                             n=n, mean=1000.0, std=0.0, ci_low=1000.0, ci_high=1000.0))
-    rows.append(rows[-1] | {"epoch": 2})  # only one arm has reached epoch 2: not compared there
-    table = contrast_table(pd.DataFrame(rows), "default", "sb3")
-    assert len(table) == 1  # the constant episode length is left out
-    row = table.iloc[0]
-    expected = stats.ttest_ind(per_seed["default"] + 1, per_seed["sb3"] + 1, equal_var=False).confidence_interval(0.95)
-    assert row["epoch"] == 1 and row["95% interval"].startswith(f"[{expected.low:.2f}, {expected.high:.2f}]")
-    assert float(row["default − sb3"]) == pytest.approx(per_seed["default"].mean() - per_seed["sb3"].mean(), abs=0.005)
+        for epoch in (0, 1) if variant == "sb3" else (0, 1, 2):  # only one arm has reached epoch 2: not compared there
+            for seed, value in enumerate(values):
+                rows.append(dict(study="port", library="gym", task="hopper", algo="td3", variant=variant, epoch=epoch, seed=seed,
+                                 **{"return": value + epoch, "length": 1000.0}, discounted_return=0.0, value_estimate=0.0, entropy=np.nan))
+    table = comparisons(pd.DataFrame(rows), ["default", "sb3"], alpha=0.05, power=0.8, last_k=1)
+    final = table[(table["kind"] == "arms") & (table["window"] == "final")]
+    assert list(final["metric"]) == ["return"]  # the same constant length, and J all 0, are left out
+    row = final.iloc[0]
+    test = stats.ttest_ind(per_seed["default"] + 1, per_seed["sb3"] + 1, equal_var=False)
+    expected = test.confidence_interval(0.95)
+    assert row["epochs"] == "1" and (row["a"], row["b"]) == ("td3 (default)", "td3 (sb3)")
+    assert (row["ci_low"], row["ci_high"]) == pytest.approx((expected.low, expected.high))
+    assert row["p"] == pytest.approx(test.pvalue) and row["difference"] == pytest.approx(per_seed["default"].mean() - per_seed["sb3"].mean())
 
 
 def nonfinite_episodes():

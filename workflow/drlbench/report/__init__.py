@@ -25,7 +25,10 @@ TEMPLATE = "template.html.j2"
 
 
 def html_table(frame: pd.DataFrame) -> str:
-    return frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable")
+    html = frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable")
+    for verdict in tables.VERDICT_ORDER:  # a verdict reads at a glance
+        html = html.replace(f"<td>{verdict}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{verdict}</td>')
+    return html
 
 
 def embedded_png(path: str) -> str:
@@ -162,7 +165,7 @@ def claims_chapter(claims: pd.DataFrame, config) -> dict[str, Any]:
                                         "words, how they were read, the test, the deciding p-value before and after Holm's "
                                         "correction, the verdict, and the seeds per arm a conclusive answer would need.") if len(evaluated) else
                 text("No claim can be evaluated on this configuration's finished runs.")),
-        section("Not run here", table(tables.claims_table(rest)[["claim", "where", "the thesis", "environment", "comparison", "test and family"]],
+        section("Not run here", table(tables.claims_table(rest)[["claim", "where", "the thesis", "environment", "comparison", "test, Holm family"]],
                                       "Claims on what this configuration does not run.", collapsed=True) if len(rest) else None),
     ])
 

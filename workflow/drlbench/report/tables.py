@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import platform
+import re
 from importlib import metadata
 from typing import Any, Mapping, Sequence
 
@@ -11,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
-from drlbench.metrics import spans, welch_interval
+from drlbench.metrics import spans
 from drlbench.plots import METRIC_LABELS
 from drlbench.registry import hyperparameter, is_on_policy
 from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
@@ -206,31 +207,6 @@ def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mappin
     return caption + (f" Thesis: Figure {thesis}." if thesis else "")
 
 
-def contrast_table(aggregate: pd.DataFrame, first: str, second: str) -> pd.DataFrame:
-    """Per environment, algorithm and metric: the two variants' means at the last epoch both have
-    reached and their difference (first - second) with Welch's 95% interval over seeds
-    (drlbench.metrics.welch_interval). An interval that excludes 0 is marked."""
-    rows = []
-    arms = aggregate[aggregate["variant"].isin([first, second])]
-    for (library, task, algo, metric), group in arms.groupby(["library", "task", "algo", "metric"], sort=False):
-        epochs = [set(group.loc[group["variant"] == v, "epoch"]) for v in (first, second)]
-        common = epochs[0] & epochs[1]
-        if not common:
-            continue
-        at = group[group["epoch"] == max(common)].set_index("variant")
-        a, b = at.loc[first], at.loc[second]
-        if a["std"] == 0 and b["std"] == 0 and a["mean"] == b["mean"]:
-            continue  # the same constant in both (a fixed horizon's episode length): nothing to compare
-        d, low, high, _ = welch_interval(a["n"], a["mean"], a["std"], b["n"], b["mean"], b["std"])
-        excludes_zero = bool(low > 0 or high < 0)
-        rows.append({
-            "environment": f"{library}/{task}", "algorithm": algo, "metric": METRIC_LABELS[metric],
-            "epoch": int(max(common)), first: f"{a['mean']:.2f} (n={a['n']})", second: f"{b['mean']:.2f} (n={b['n']})",
-            f"{first} − {second}": f"{d:.2f}", "95% interval": f"[{low:.2f}, {high:.2f}]" + (" *" if excludes_zero else ""),
-        })
-    return pd.DataFrame(rows)
-
-
 def half_width(low: float, high: float) -> float:
     return (high - low) / 2
 
@@ -285,6 +261,12 @@ def number(value: float, digits: int = 3) -> str:
     return f"{value:.{digits}g}"
 
 
+def plain(quote: str) -> str:
+    """A quote of the thesis's text without its markup: *emphasis* and $math$ as plain words."""
+    quote = re.sub(r"\$\s*([^$]+?)\s*\$", r"\1", quote)
+    return " ".join(re.sub(r"\*([^*]+)\*", r"\1", quote).split())
+
+
 def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
     """Every claim with its reading, test and verdict, for the report."""
     def comparison(row) -> str:
@@ -295,7 +277,7 @@ def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame({
         "claim": claims["id"],
         "where": [f"§{s}" + (f", Fig. {f}" if isinstance(f, str) else "") for s, f in zip(claims["section"], claims["figure"])],
-        "the thesis": claims["quote"],
+        "the thesis": claims["quote"].map(plain),
         "environment": claims["environment"] + " (" + claims["study"] + ")",
         "metric": claims["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
         "comparison": [comparison(row) for _, row in claims.iterrows()],
@@ -306,7 +288,8 @@ def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
         "p": claims["p"].map(number),
         "p (Holm)": claims["p_holm"].map(number),
         "seeds needed": claims["seeds_needed"].map(lambda v: number(v, 6)),
-        "test and family": [f"{t}; {f}" if isinstance(t, str) else (r or "") for t, f, r in zip(claims["test"], claims["family"], claims["reason"])],
+        "test, Holm family": [f"{t.split(',')[0]}; {f}" if isinstance(t, str) else (r or "") for t, f, r in
+                              zip(claims["test"], claims["family"], claims["reason"])],
     })
 
 
