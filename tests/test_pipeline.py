@@ -15,7 +15,10 @@ from drlbench import runs
 from drlbench.config import load_config
 from drlbench.planning import figures_of
 from drlbench.studies import plan_of
+from browser_checks import check_report, chromium_or_skip
 from conftest import ROOT, distinct_runs
+from drlbench.claims import VERDICTS, load_claims
+from drlbench.statistics import holm
 
 TEST_CONFIG = ROOT / ".test" / "config.yaml"
 
@@ -66,7 +69,15 @@ def key_of(plan, study, environment, algo, variant, seed=0):
 def test_report_has_a_chapter_per_study(workdir, config):
     report = (workdir / "results/report/report.html").read_text()
     figures = [figure for study in config["studies"] for figure in figures_of(config, study)]
-    assert report.count("data:image/png;base64,") == len(figures)
+    tasks = [env.split("/")[1] for study in config["studies"].values() for env in dict.fromkeys(study["environments"])]
+    analysis = 2 * len(tasks) + 2 * len(config["studies"])  # bias and cost per task; profiles and scores per study
+    assert report.count("data:image/png;base64,") == len(figures) + analysis
+    chapters = [report.index(f'<h2 id="{key}"') for key in
+                ["summary", *(f"study-{name}" for name in config["studies"]), "claims", "comparisons", "across", "discussed", "method"]]
+    assert chapters == sorted(chapters)  # the findings first, method and versions last
+    assert report.index('<nav id="contents">') < chapters[0]
+    assert all(f"<td>{claim['id']}</td>" in report for claim in load_claims())  # every claim, evaluated or not run here
+    assert f"Figure {len(figures) + analysis}." in report and "Table 1." in report
     for study in config["studies"].values():
         assert study["title"] in report
     assert "Thesis: Figure 4.20." in report and "Thesis: Figure 4.32." in report  # normalization A2C, network Hopper
@@ -74,9 +85,30 @@ def test_report_has_a_chapter_per_study(workdir, config):
     assert "Hopper-v4" in report and "dm_control/cheetah-run-v0" in report
     assert "Where Stable Baselines 2.10 and Stable-Baselines3 differ" in report
     assert "trpo_mpi/trpo_mpi.py:356" in report and "sb3_contrib/trpo/trpo.py:341-346" in report  # sources, both sides
-    assert "default − sb3, with Welch" in report  # the port study's table of final-epoch differences
+    assert "Final epoch: default − sb3" in report  # the port study's table of final-epoch differences
     assert "critic.optimizer_learning_rate_at_start" in report  # the full hyperparameter table
     assert "Partial report" not in report
+
+
+def test_statistics_tables(workdir, config):
+    comparisons = pd.read_parquet(workdir / "results/statistics/comparisons.parquet")
+    assert set(comparisons["study"]) == set(config["studies"])
+    assert comparisons.loc[comparisons["study"] == "port", "p"].isna().all()  # one seed: rows kept, no test
+    for _, family in comparisons.groupby("family"):
+        assert family["p_holm"].to_numpy() == pytest.approx(holm(family["p"].to_numpy()), nan_ok=True)
+    claims = pd.read_parquet(workdir / "results/statistics/claims.parquet")
+    assert len(claims) == len(load_claims()) and set(claims["verdict"]) <= set(VERDICTS)
+    assert (claims["verdict"] != "not run here").sum() >= 10  # the test config runs gym/hopper's a2c, trpo, ddpg, sac
+    scores = pd.read_parquet(workdir / "results/statistics/scores.parquet")
+    assert set(scores["study"]) == set(config["studies"]) and scores["score"].notna().all()
+
+
+def test_report_in_a_browser(workdir, config, tmp_path):
+    """Headless Chromium renders the report: not blank, its script ran, every image decoded."""
+    chromium_or_skip()
+    report = workdir / "results/report/report.html"
+    problems = check_report(report, tmp_path, expected_images=report.read_text().count("data:image/png;base64,"))
+    assert problems == []
 
 
 def test_tables(workdir, plan):

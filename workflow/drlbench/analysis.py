@@ -141,6 +141,7 @@ def normalized_scores(seeds: pd.DataFrame, reference: Mapping[str, Mapping[str, 
             r0=float(env_rows.loc[env_rows["epoch"] == 0, "return"].mean()), r1=float(reference[f"{library}/{task}"]["score"])))
     columns = ["study", *ENV, *ARM, "seed", "epoch", "return", "r0", "r1"]
     table = pd.concat(frames, ignore_index=True)[columns] if frames else pd.DataFrame(columns=columns)
+    table = table.astype({"return": "float64", "r0": "float64", "r1": "float64"})  # also when empty (partial results)
     table.insert(5, "arm", [names[(a, v)] for a, v in zip(table["algo"], table["variant"])])
     with np.errstate(divide="ignore", invalid="ignore"):
         table["score"] = (table["return"] - table["r0"]) / (table["r1"] - table["r0"])
@@ -209,6 +210,8 @@ def improvement(scores: pd.DataFrame, resamples: int, seed: int) -> pd.DataFrame
         for x, y in combinations(arms, 2):
             tasks = (set(map(tuple, rows_of_scope.loc[rows_of_scope["arm"] == x, ENV].to_numpy()))
                      & set(map(tuple, rows_of_scope.loc[rows_of_scope["arm"] == y, ENV].to_numpy())))
+            if not tasks:  # partial results: nothing to compare them on
+                continue
             shared = rows_of_scope[[tuple(k) in tasks for k in rows_of_scope[ENV].to_numpy()]]
             samples = per_task(shared, x) + per_task(shared, y)
             value, low, high = statistics.stratified_interval(statistics.probability_of_improvement, samples, resamples, seed)

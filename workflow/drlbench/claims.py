@@ -12,6 +12,7 @@ needed are the most that any of its tests needs for power `statistics.power` at 
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -45,7 +46,14 @@ def load_claims(path: str | Path = CLAIMS_PATH) -> list[dict[str, Any]]:
     schema = yaml.safe_load(SCHEMA_PATH.read_text())
     errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(data), key=lambda e: list(e.absolute_path))
     if errors:
-        lines = [f"{'.'.join(map(str, e.absolute_path)) or '(top level)'}: {e.message[:300]}" for e in errors]
+        def where(error: jsonschema.ValidationError) -> str:
+            path = list(error.absolute_path)
+            if len(path) >= 2 and path[0] == "claims" and isinstance(data["claims"][path[1]], Mapping):
+                named = data["claims"][path[1]].get("id", "no id")
+                return f"claims[{path[1]}] ({named})" + "".join(f".{part}" for part in path[2:])
+            return ".".join(map(str, path)) or "(top level)"
+
+        lines = [f"{where(e)}: {e.message[:300]}" for e in errors]
         raise ConfigError(f"invalid claims file {path}:\n  " + "\n  ".join(lines))
     claims = data["claims"]
     seen: set[str] = set()
@@ -87,8 +95,11 @@ def claim_epochs(claim: Mapping[str, Any], epochs: int, last_epoch: int, last_k:
     if window == "last_k":
         return list(range(max(1, last_epoch - last_k + 1), last_epoch + 1))
     scale = epochs / THESIS_STUDIES[claim["study"]]["epochs"]
-    first = min(epochs, max(1, round(window["from"] * scale)))
-    return list(range(first, max(first, min(epochs, round(window["to"] * scale))) + 1))
+    def mapped(epoch: int) -> int:
+        return min(epochs, max(1, math.floor(epoch * scale + 0.5)))  # halves round up
+
+    first = mapped(window["from"])
+    return list(range(first, max(first, mapped(window["to"])) + 1))
 
 
 def directed_tests(claim: Mapping[str, Any], study: Mapping[str, Any]) -> list[tuple[tuple[str, str], tuple[str, str] | None]]:
@@ -160,13 +171,14 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
     for section in dict.fromkeys(section for section, _, _ in tests):
         family = [(row, results) for where, row, results in tests if where == section]
         adjusted = statistics.holm([r["p"] for _, results in family for r in results])
-        level = alpha / max(1, int(np.isfinite(adjusted).sum()))  # Holm's first step: conclusive at any rank
+        m = int(np.isfinite(adjusted).sum())  # Holm's m: the tests with a p-value (NaN ones do not count)
+        level = alpha / max(1, m)  # Holm's first step: conclusive at any rank
         position = 0
         for row, results in family:
             for r in results:
                 r["seeds_needed"] = statistics.seeds_needed(r["difference"], r["s_a"], r["s_b"], level, power)
             row |= decide(results, adjusted[position:position + len(results)], alpha)
-            row |= {"tests": len(results), "family": f"section {section}: {len(adjusted)} tests"}
+            row |= {"tests": len(results), "family": f"section {section}: {m} tests"}
             position += len(results)
     table = pd.DataFrame(rows)
     for column in CLAIM_COLUMNS:

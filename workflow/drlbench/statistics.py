@@ -8,6 +8,7 @@ A "sample" is one value per seed (run) of one arm; "per-task samples" are one su
 
 from __future__ import annotations
 
+import warnings
 from typing import Callable, Sequence
 
 import numpy as np
@@ -20,12 +21,14 @@ AGGREGATES = ("IQM", "median", "mean", "optimality gap")
 def welch_test(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
     """(t, df, p) of Welch's two-sided t-test of mean(a) = mean(b) (scipy.stats.ttest_ind with
     equal_var=False): t = (mean_a - mean_b) / sqrt(s_a^2/n_a + s_b^2/n_b), df by
-    Welch-Satterthwaite. a: (n_a,), b: (n_b,), each n >= 2. NaN where undefined (a non-finite
-    value, or no variance in either sample)."""
+    Welch-Satterthwaite. a: (n_a,), b: (n_b,), each n >= 2. NaN where undefined (n < 2, a
+    non-finite value, or both samples the same constant); two different constants give
+    t = +-inf and p = 0 (scipy's convention, with df 1)."""
     a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
     if len(a) < 2 or len(b) < 2 or not (np.isfinite(a).all() and np.isfinite(b).all()):
         return float("nan"), float("nan"), float("nan")
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # scipy's precision-loss warning on (near-)constant samples
         result = stats.ttest_ind(a, b, equal_var=False)
     return float(result.statistic), float(result.df), float(result.pvalue)
 
@@ -36,7 +39,8 @@ def one_sample_test(x: Sequence[float]) -> tuple[float, float, float]:
     x = np.asarray(x, dtype=np.float64)
     if len(x) < 2 or not np.isfinite(x).all():
         return float("nan"), float("nan"), float("nan")
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         result = stats.ttest_1samp(x, 0.0)
     return float(result.statistic), float(result.df), float(result.pvalue)
 

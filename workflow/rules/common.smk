@@ -16,7 +16,7 @@ from drlbench.studies import plan_of, study_steps  # noqa: E402
 check_config(config)
 # `--config select_studies=[normalization]` runs one study alone; from here on, the others are gone.
 config["studies"] = selected_studies(config)
-# The thesis's claims that the statistics rule tests: checked against the registry before any job.
+# The thesis's claims, which the statistics step tests, checked against the registry before any job.
 CLAIMS = str(CLAIMS_PATH)
 check_claims(load_claims(CLAIMS), config)
 PUBLISHED = str(Path(workflow.basedir) / "workflow" / "resources" / "published.yaml")
@@ -101,7 +101,7 @@ def train_mem_mb(wildcards):
 
 
 def study_tasks(study):
-    return list(dict.fromkeys(env.split("/")[1] for env in config["studies"][study]["environments"]))
+    return list(dict.fromkeys(Path(env).name for env in config["studies"][study]["environments"]))
 
 
 def analysis_figures(study):

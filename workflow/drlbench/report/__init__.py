@@ -100,9 +100,15 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
     intro = [text(f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: {verdicts} "
                   f"({len(evaluated)} could be evaluated here; the others need environments or algorithms this configuration "
                   "does not run). Chapter 'The thesis's claims, tested' gives each one with its test.")]
-    sections.insert(0, section("The thesis's claims", table(tables.verdict_counts(claims), "Claims per verdict and thesis section. "
-                                                              "Confirmed: significant in the claimed direction after Holm's correction; "
-                                                              "contradicted: significant the other way; not significant: neither, at these seeds.")))
+    decided = claims[claims["verdict"].isin(["confirmed", "contradicted"])]
+    sections.insert(0, section(
+        "The thesis's claims",
+        table(tables.verdict_counts(claims), "Claims per verdict and thesis section. Confirmed: significant in the claimed direction "
+                                             "after Holm's correction; contradicted: significant the other way; not significant: "
+                                             "neither, at these seeds."),
+        table(tables.claims_table(decided)[["claim", "where", "the thesis", "environment", "comparison", "epochs", "verdict", "n", "p (Holm)"]],
+              "The claims these results decide, confirmed or contradicted.") if len(decided) else None,
+    ))
     return chapter("summary", "Summary: what was found", intro, sections)
 
 
@@ -128,7 +134,8 @@ def study_chapter(name, config, index, aggregate, timing, comparisons, figures) 
     )]
     for task in dict.fromkeys(f["task"] for f in figures if f["study"] == name):
         sections.append(section(task.capitalize(), *[
-            figure(f["file"], tables.figure_caption(f, index, study, epoch_steps, THESIS_FIGURES.get((name, f["task"], f["name"]))))
+            figure(f["file"], tables.figure_caption(f, index, study, epoch_steps, THESIS_FIGURES.get((name, f["task"], f["name"])),
+                                                    tables.bands_text(config["statistics"])))
             for f in figures if f["study"] == name and f["task"] == task]))
     arms = comparisons[(comparisons["kind"] == "arms") & (comparisons["window"] == "final")]
     if study.get("contrast") and len(arms):

@@ -193,14 +193,22 @@ def variants_text(index: pd.DataFrame, algorithms: Sequence[str]) -> str:
     return "; ".join(parts)
 
 
-def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mapping[str, Any], epoch_steps: int, thesis: str | None) -> str:
+def bands_text(options: Mapping[str, Any]) -> str:
+    """The figures' bands (statistics.bands) in words."""
+    low, high = options["run_percentiles"]
+    words = {"confidence": "its 95% Student-t band", "runs": f"dotted, the {low:g}th and {high:g}th percentiles of the individual runs"}
+    return " and ".join(words[band] for band in options["bands"])
+
+
+def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mapping[str, Any], epoch_steps: int, thesis: str | None,
+                   bands: str = "its 95% Student-t band") -> str:
     """What ran (algorithms, variants, seeds, epochs) and how many runs have finished."""
     shown = index[(index["task"] == figure["task"]) & index["algo"].isin(figure["algorithms"])]
     metrics = " and ".join(METRIC_LABELS[m] for m in figure["metrics"])
     finished, asked = int(shown["finished"].sum()), len(shown)
     caption = (
-        f"{metrics} on {figure['task']} ({', '.join(dict.fromkeys(shown['library']))}): mean over seeds with its 95% "
-        f"Student-t band after each of {study['epochs']} epochs of {epoch_steps} steps. Algorithms: "
+        f"{metrics} on {figure['task']} ({', '.join(dict.fromkeys(shown['library']))}): mean over seeds with {bands} "
+        f"after each of {study['epochs']} epochs of {epoch_steps} steps. Algorithms: "
         f"{', '.join(figure['algorithms'])}; variants: {variants_text(shown, figure['algorithms'])}; "
         f"seeds {', '.join(map(str, seeds_of(study)))}. Finished: {finished} of {asked} runs."
     )
