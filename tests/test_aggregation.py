@@ -90,6 +90,6 @@ def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeyp
     figure = {"task": "hopper", "metrics": ["return"], "algorithms": ["td3"]}
     plot = study_figure(tables["aggregate"], tables["index"], figure, ["td3"], {"gym/hopper": False}, epoch_steps=EPOCH)
     texts = [text.get_text() for ax in plot.axes for text in ax.texts]
-    assert texts == ["non-finite mean, not drawn: td3 at epochs 1-2"]
+    assert [t for t in texts if t.startswith("non-finite")] == ["non-finite mean, not drawn: td3 at epochs 1-2"]
     plot.savefig(tmp_path / "figure.png")
     assert (tmp_path / "figure.png").stat().st_size > 1000

@@ -214,3 +214,26 @@ def test_empty_tables_draw_the_placeholder(tmp_path):
         fig.canvas.draw()
         plt.close(fig)
     assert len(figures["study (no runs finished)"].axes) == 2
+
+
+def test_a_band_far_wider_than_the_runs_is_cut_at_the_axis():
+    """Two seeds: t at 1 degree of freedom makes the 95% band 12.7 standard errors wide; the axis
+    fits the means and run percentiles instead, and the panel says the band is cut."""
+    from drlbench.metrics import aggregate_seeds
+
+    rows = [dict(study="general", library="gym", task="hopper", algo="sac", variant="default", epoch=epoch, seed=seed, timesteps=epoch,
+                 episodes=1, discounted_return=0.0, length=1.0, value_estimate=0.0, entropy=0.0, **{"return": 10.0 * epoch + seed * 4.0})
+            for epoch in range(3) for seed in range(2)]
+    seeds = pd.DataFrame(rows).assign(**{f"{m}_nonfinite": 0 for m in ("discounted_return", "return", "length", "value_estimate", "entropy")})
+    index = seeds[seeds["epoch"] == 0][["study", "library", "task", "algo", "variant", "seed"]].assign(run="r", epochs_done=3, finished=True)
+    figure = {"task": "hopper", "metrics": ["return"], "algorithms": ["sac"]}
+    aggregate = aggregate_seeds(seeds)
+    plot = study_figure(aggregate, index, figure, ["sac"], {"gym/hopper": False}, epoch_steps=1, seeds=seeds)
+    ax = plot.axes[0]
+    low, high = ax.get_ylim()
+    band = aggregate[aggregate["metric"] == "return"]
+    assert band["ci_low"].min() < low and band["ci_high"].max() > high  # the band is wider than the axis
+    assert low <= 0.0 and high >= 24.0  # every mean and run (0 to 24) is inside it
+    assert "95% band cut at the axis" in [t.get_text() for t in ax.texts]
+    wide = study_figure(aggregate, index, figure, ["sac"], {"gym/hopper": False}, epoch_steps=1, seeds=seeds, bands=("runs",))
+    assert "95% band cut at the axis" not in [t.get_text() for t in wide.axes[0].texts]  # no confidence band drawn: nothing cut

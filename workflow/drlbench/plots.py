@@ -151,6 +151,20 @@ def _where(column: str, values: Sequence[float]) -> str:
     return f"at {column} = " + ", ".join(f"{v:g}" for v in values)
 
 
+def _fit_to_lines(ax: plt.Axes, lines: pd.Series, bands: pd.Series) -> None:
+    """With few seeds a 95% band can be many times wider than anything the runs did (t at 1 degree
+    of freedom is 12.7): then the axis fits the lines (means and run percentiles) with a margin,
+    the band is cut at the axis, and the panel says so."""
+    lines, bands = (values[np.isfinite(values.to_numpy(float))] for values in (lines, bands))
+    if lines.empty or bands.empty:
+        return
+    low, high = float(lines.min()), float(lines.max())
+    margin = max(high - low, abs(high), 1e-9) * 0.15
+    if bands.min() < low - 3 * margin or bands.max() > high + 3 * margin:
+        ax.set_ylim(low - margin, high + margin)
+        ax.text(0.99, 0.01, "95% band cut at the axis", ha="right", va="bottom", fontsize=7, color="0.35", transform=ax.transAxes)
+
+
 def _draw_lines(ax: plt.Axes, lines: pd.DataFrame, keys: list[str], style: Style, *, x: str, where: str = "epoch",
                 band: bool = True) -> list[str]:
     """A line per key of `lines` (keys..., x, where, mean, low, high: one row per point) in its
@@ -302,8 +316,11 @@ def study_figure(
             if panel.empty:
                 _placeholder(ax)
             _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x="epoch", band="confidence" in bands))
+            shown = [panel["mean"]]
             if runs:
                 _draw_run_band(ax, band[band["library"] == library], style)
+                shown += [band.loc[band["library"] == library, bound] for bound in ("low", "high")]
+            _fit_to_lines(ax, pd.concat(shown), panel[["low", "high"]].stack() if "confidence" in bands else pd.Series(dtype=float))
         axes[row][0].set_ylabel(AXIS_LABELS[metric])
     for ax in axes[-1]:
         ax.set_xlabel(f"epoch (× {epoch_steps:,} training steps)")
