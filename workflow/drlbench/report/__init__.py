@@ -87,7 +87,7 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
     sections = []
     for name, study in config["studies"].items():
         best = tables.best_table(aggregate[name], by_study(stats["comparisons"], name))
-        rankings = by_study(stats["rankings"], name).drop(columns="study").dropna(axis=1, how="all")
+        rankings = by_study(stats["rankings"], name).drop(columns="study").dropna(axis=1, how="all").round(2)
         sections.append(section(
             study.get("title", name),
             table(best, f"{study.get('title', name)}: per environment, the arm with the highest mean undiscounted return R at the "
