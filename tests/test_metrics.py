@@ -165,3 +165,38 @@ def test_nonfinite_values_are_kept_and_counted():
     assert (finite["mean"], finite["nonfinite_episodes"]) == (pytest.approx(2.0), 0)
     assert table.loc[("td3", 1, "discounted_return"), "mean"] == pytest.approx(2.0)
     assert table["nonfinite_episodes"].sum() == 3
+
+
+def test_aggregate_of_many_groups_equals_t_interval_per_group():
+    """aggregate_seeds works on all groups at once; each row must be t_interval of its group's
+    per-seed values (and scipy's t interval), non-finite values and absent metrics included."""
+    from drlbench.metrics import aggregate_seeds
+
+    rng = np.random.default_rng(3)
+    rows = []
+    for algo in ("sac", "td3"):
+        for epoch in range(4):
+            for seed in range(3 + epoch % 2):
+                values = {"return": rng.normal(100, 30), "discounted_return": rng.normal(10, 3), "length": 1000.0,
+                          "value_estimate": rng.normal(5, 1), "entropy": rng.normal(0, 1) if algo == "sac" else np.nan}
+                rows.append(dict(study="general", library="gym", task="hopper", algo=algo, variant="default", epoch=epoch, seed=seed,
+                                 timesteps=epoch * 10, episodes=2, **values, **{f"{m}_nonfinite": 0 for m in values}))
+    per_seed = pd.DataFrame(rows)
+    per_seed.loc[5, ["value_estimate", "value_estimate_nonfinite"]] = [np.inf, 1]  # sac, epoch 1
+    per_seed.loc[6, ["return", "return_nonfinite"]] = [np.nan, 2]
+    table = aggregate_seeds(per_seed).set_index(["algo", "epoch", "metric"])
+    assert ("td3", 0, "entropy") not in table.index  # a metric the policy lacks gets no row
+    for (algo, epoch), group in per_seed.groupby(["algo", "epoch"]):
+        for metric in ("return", "value_estimate", "entropy"):
+            if algo == "td3" and metric == "entropy":
+                continue
+            n, mean, std, low, high = t_interval(group[metric].to_numpy())
+            row = table.loc[(algo, epoch, metric)]
+            assert row["n"] == n == len(group)
+            assert row[["mean", "std", "ci_low", "ci_high"]].to_numpy(float) == pytest.approx([mean, std, low, high], rel=1e-12, nan_ok=True)
+            if np.isfinite(group[metric]).all():
+                expected = stats.t.interval(0.95, n - 1, loc=group[metric].mean(), scale=stats.sem(group[metric]))
+                assert (row["ci_low"], row["ci_high"]) == pytest.approx(expected, rel=1e-12)
+            assert row["nonfinite_seeds"] == int((~np.isfinite(group[metric])).sum())
+    assert table.loc[("sac", 1, "value_estimate"), "mean"] == np.inf and np.isnan(table.loc[("sac", 1, "value_estimate"), "ci_low"])
+    assert np.isnan(table.loc[("sac", 1, "return"), "mean"]) and table.loc[("sac", 1, "return"), "nonfinite_episodes"] == 2

@@ -117,18 +117,29 @@ def aggregate(episodes: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
 
 
 def aggregate_seeds(per_seed: pd.DataFrame, confidence: float = 0.95) -> pd.DataFrame:
-    """`aggregate` from the per-seed table (seed_means)."""
-    rows = []
-    for key, group in per_seed.groupby(GROUP, sort=True, observed=True):
-        for metric in METRICS:
-            counts = group[f"{metric}_nonfinite"]
-            present = group[metric].notna() | counts.gt(0)
-            n, mean, std, low, high = t_interval(group.loc[present, metric].to_numpy(), confidence)
-            if n == 0:
-                continue
-            rows.append(dict(zip(GROUP, key)) | {
-                "timesteps": int(group["timesteps"].iloc[0]),
-                "metric": metric, "n": n, "mean": mean, "std": std, "ci_low": low, "ci_high": high,
-                "nonfinite_seeds": int((~np.isfinite(group.loc[present, metric])).sum()), "nonfinite_episodes": int(counts.sum()),
-            })
-    return pd.DataFrame(rows, columns=AGGREGATE_COLUMNS)
+    """`aggregate` from the per-seed table (seed_means), t_interval's arithmetic done per
+    column over all groups at once: per group and metric, the seeds where the metric is present
+    (a value, or a non-finite one) count; mean over them (NaN if any is NaN, inf if one is), std
+    with ddof=1 and the t bounds where n >= 2 and all are finite, else NaN."""
+    timesteps = per_seed.groupby(GROUP, sort=True, observed=True)["timesteps"].first()
+    frames = []
+    for order, metric in enumerate(METRICS):
+        values = per_seed[metric].astype("float64")
+        counts = per_seed[f"{metric}_nonfinite"]
+        present = values.notna() | counts.gt(0)
+        x = values[present]
+        rows = per_seed.loc[present, GROUP].assign(value=x, nonfinite=~np.isfinite(x), nan=x.isna(), episodes=counts[present])
+        grouped = rows.groupby(GROUP, sort=True, observed=True)
+        table = grouped.agg(n=("value", "size"), mean=("value", "mean"), std=("value", "std"), nonfinite_seeds=("nonfinite", "sum"),
+                            nans=("nan", "sum"), nonfinite_episodes=("episodes", "sum"))
+        with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
+            table["mean"] = table["mean"].mask(table["nans"] > 0)
+        defined = (table["n"] >= 2) & (table["nonfinite_seeds"] == 0)
+        table["std"] = table["std"].where(defined)
+        half = stats.t.ppf(0.5 + confidence / 2, (table["n"] - 1).clip(lower=1)) * table["std"] / np.sqrt(table["n"])
+        table["ci_low"], table["ci_high"] = table["mean"] - half, table["mean"] + half
+        table["metric"], table["order"] = metric, order
+        frames.append(table.join(timesteps).reset_index())
+    table = pd.concat(frames, ignore_index=True).sort_values([*GROUP, "order"], kind="stable")
+    table = table.astype({"n": "int64", "nonfinite_seeds": "int64", "nonfinite_episodes": "int64", "timesteps": "int64"})
+    return table[AGGREGATE_COLUMNS].reset_index(drop=True)
