@@ -26,7 +26,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import pandas as pd  # noqa: E402
 
-from drlbench import runs  # noqa: E402
 from synthetic import fabricate  # noqa: E402
 
 
