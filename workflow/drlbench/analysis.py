@@ -19,6 +19,8 @@ from drlbench.metrics import AGGREGATE_COLUMNS, welch_interval
 
 ENV = ["library", "task"]
 ARM = ["algo", "variant"]
+#: The scope of the aggregates over every library's tasks.
+ALL_LIBRARIES = "all libraries"
 
 COMPARISON_COLUMNS = [
     "study", "library", "task", "metric", "window", "epochs", "kind", "family", "family_size", "a", "b",
@@ -28,8 +30,9 @@ COMPARISON_COLUMNS = [
 
 
 def arm_names(seeds: pd.DataFrame) -> dict[tuple[str, str], str]:
-    """(algo, variant) -> the arm's name: the algorithm alone where the study runs one variant of
-    each algorithm per environment (the general study), else 'algo (variant)'."""
+    """(algo, variant) -> the arm's name, in tables and legends: the algorithm alone where no
+    environment has two variants of one algorithm (the general study), else 'algo (variant)'.
+    seeds: any table with library, task, algo and variant."""
     several = seeds.groupby([*ENV, "algo"])["variant"].nunique().gt(1).any()
     pairs = seeds[ARM].drop_duplicates().itertuples(index=False)
     return {(a, v): f"{a} ({v})" if several else a for a, v in pairs}
@@ -151,7 +154,7 @@ def normalized_scores(seeds: pd.DataFrame, reference: Mapping[str, Mapping[str, 
 def scopes(scores: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """Each library on its own, then all of them ('all libraries') where there are several."""
     by_library = {library: group for library, group in scores.groupby("library", sort=False)}
-    return by_library | ({"all libraries": scores} if len(by_library) > 1 else {})
+    return by_library | ({ALL_LIBRARIES: scores} if len(by_library) > 1 else {})
 
 
 def per_task(scores: pd.DataFrame, arm: str) -> list[np.ndarray]:

@@ -127,7 +127,7 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
     correction within its section's family."""
     statistics_config = config["statistics"]
     alpha, power, last_k = statistics_config["alpha"], statistics_config["power"], statistics_config["last_epochs"]
-    rows, tests = [], []  # tests: (claim row, sign, dict of compare's output)
+    rows, tests = [], []  # tests: (section, claim row, the results of its tests)
     for claim in claims:
         row = {column: claim.get(column) for column in CLAIM_COLUMNS if column in claim}
         row["versus"] = ", ".join(claim.get("versus", []))

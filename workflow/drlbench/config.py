@@ -23,6 +23,10 @@ SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schem
 METRICS = ("discounted_return", "return", "length", "value_estimate", "entropy")
 #: The columns that name a label (a study's view of a run), first in every study table.
 LABELS = ("study", "library", "task", "algo", "variant", "seed")
+#: The thesis's order of libraries, tasks and algorithm rows, for figures and tables.
+LIBRARY_ORDER = ("gym", "pybullet", "dmc")
+THESIS_TASKS = ("hopper", "walker", "cheetah", "ant")
+THESIS_ALGORITHMS = ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")
 
 
 class ConfigError(ValueError):

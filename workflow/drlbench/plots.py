@@ -24,7 +24,10 @@ import seaborn as sns  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+from drlbench.analysis import ALL_LIBRARIES, arm_names  # noqa: E402
+from drlbench.config import LIBRARY_ORDER, THESIS_ALGORITHMS  # noqa: E402
 from drlbench.metrics import spans, t_interval  # noqa: E402
+from drlbench.statistics import AGGREGATES  # noqa: E402
 
 #: Names of the metrics, as the report's tables and the panels' titles spell them.
 METRIC_LABELS = {
@@ -43,18 +46,11 @@ AXIS_LABELS = {
     "entropy": "entropy (nats)",
 }
 LINE_STYLES = ["-", "--", ":", "-."]
-LIBRARY_ORDER = ("gym", "pybullet", "dmc")
-ALL_LIBRARIES = "all libraries"
-#: The score-interval figure's columns, in this order.
-STATISTICS = ("IQM", "median", "mean", "optimality gap")
 EMPTY = "no finished runs yet"
 BANDS = ("confidence", "runs")
 KEYS = ["study", "library", "task", "algo", "variant", "seed", "epoch"]
 #: The band of the individual runs: thin dotted lines of the line's color at both percentiles.
 RUN_LINE = {"linestyle": (0, (1, 1.5)), "linewidth": 1.0, "alpha": 0.9}
-
-#: The thesis's rows keep their colors whatever else a config registers.
-THESIS_ALGORITHMS = ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")
 
 
 def algorithm_order(algorithms: Sequence[str]) -> list[str]:
@@ -79,14 +75,6 @@ def libraries_of(index: pd.DataFrame, task: str) -> list[str]:
     return ordered_libraries(index.loc[index["task"] == task, "library"])
 
 
-def line_labels(lines: pd.DataFrame) -> dict[tuple[str, str], str]:
-    """(algo, variant) -> legend label: the algorithm alone where no panel shows it with two
-    variants (the general study), else 'algo (variant)'."""
-    several = lines.groupby(["library", "algo"])["variant"].nunique().gt(1).any()
-    pairs = lines[["algo", "variant"]].drop_duplicates().itertuples(index=False)
-    return {(a, v): f"{a} ({v})" if several else a for a, v in pairs}
-
-
 # -- shared pieces -------------------------------------------------------------------------------
 
 Style = Callable[[Any], tuple[str, Any, str]]  # a line's key -> (legend label, color, line style)
@@ -96,7 +84,7 @@ def _label_styles(wanted: pd.DataFrame, algorithms: Sequence[str]) -> Style:
     """Per (algo, variant) of `wanted` (library, algo, variant): its label, its algorithm's color
     and, where variants are labelled, a line style per variant."""
     colors = algorithm_colors(algorithms)
-    labels = line_labels(wanted)
+    labels = arm_names(wanted)
     variants = list(dict.fromkeys(wanted["variant"]))
     by_variant = any(label != algo for (algo, _), label in labels.items())  # else one style for all
 
@@ -453,7 +441,7 @@ def profile_figure(profiles: pd.DataFrame, algorithms: Sequence[str]) -> plt.Fig
 
 def _statistics(frame: pd.DataFrame) -> list[str]:
     present = set(frame["statistic"])
-    return [s for s in STATISTICS if s in present] + sorted(present - set(STATISTICS))
+    return [s for s in AGGREGATES if s in present] + sorted(present - set(AGGREGATES))
 
 
 def _counts(panel: pd.DataFrame, column: str) -> str:

@@ -100,6 +100,10 @@ def train_mem_mb(wildcards):
     return JOB_RESOURCES.mem_mb(wildcards.run)
 
 
+def study_epoch_steps(wildcards):
+    return study_steps(config, wildcards.study)[0]
+
+
 def study_tasks(study):
     return list(dict.fromkeys(Path(env).name for env in config["studies"][study]["environments"]))
 

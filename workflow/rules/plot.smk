@@ -18,7 +18,7 @@ rule plot:
         figure=figure_of,
         algorithms=list(config["algorithms"]),
         fixed_horizon={name: entry["fixed_horizon"] for name, entry in config["environments"].items()},
-        epoch_steps=lambda w: study_steps(config, w.study)[0],
+        epoch_steps=study_epoch_steps,
         bands=config["statistics"]["bands"],
         run_percentiles=config["statistics"]["run_percentiles"],
     log:

@@ -46,7 +46,7 @@ rule analysis_task_figures:
         ),
     params:
         algorithms=list(config["algorithms"]),
-        epoch_steps=lambda w: study_steps(config, w.study)[0],
+        epoch_steps=study_epoch_steps,
     log:
         f"{OUT}/logs/analysis/{{study}}/{{task}}.log",
     conda:

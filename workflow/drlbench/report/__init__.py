@@ -15,6 +15,7 @@ from typing import Any, Mapping, Sequence
 import jinja2
 import pandas as pd
 
+from drlbench import claims as thesis_claims
 from drlbench import io
 from drlbench.config import METRICS, epoch_steps_of, seeds_of
 from drlbench.plots import METRIC_LABELS
@@ -26,7 +27,7 @@ TEMPLATE = "template.html.j2"
 
 def html_table(frame: pd.DataFrame) -> str:
     html = frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable")
-    for verdict in tables.VERDICT_ORDER:  # a verdict reads at a glance
+    for verdict in thesis_claims.VERDICTS:  # a verdict reads at a glance
         html = html.replace(f"<td>{verdict}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{verdict}</td>')
     return html
 
@@ -83,7 +84,7 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
     claims = stats["claims"]
     evaluated = claims[claims["verdict"] != "not run here"]
     counts = claims["verdict"].value_counts()
-    verdicts = ", ".join(f"{counts.get(v, 0)} {v}" for v in tables.VERDICT_ORDER)
+    verdicts = ", ".join(f"{counts.get(v, 0)} {v}" for v in thesis_claims.VERDICTS)
     sections = []
     for name, study in config["studies"].items():
         best = tables.best_table(aggregate[name], by_study(stats["comparisons"], name))

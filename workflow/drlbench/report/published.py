@@ -13,6 +13,8 @@ import jsonschema
 import pandas as pd
 import yaml
 
+from drlbench.config import LIBRARY_ORDER, THESIS_ALGORITHMS, THESIS_TASKS
+
 SCHEMA_PATH = Path(__file__).resolve().parent.parent.parent / "schemas" / "published.schema.yaml"
 
 SOURCE_COLUMNS = [
@@ -47,12 +49,7 @@ EVALUATION_WORDS = {
 STEP_TOLERANCE = 0.05
 #: Fewer seeds than this in a row of ours gets a warning.
 MIN_SEEDS = 5
-# The thesis's order of rows (as drlbench.plots, without importing matplotlib).
-_ORDER = {
-    "library": ("gym", "pybullet", "dmc"),
-    "task": ("hopper", "walker", "cheetah", "ant"),
-    "algo": ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac"),
-}
+_ORDER = {"library": LIBRARY_ORDER, "task": THESIS_TASKS, "algo": THESIS_ALGORITHMS}
 
 
 def _key(path: Any) -> str:

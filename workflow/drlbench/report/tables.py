@@ -12,6 +12,8 @@ import numpy as np
 import pandas as pd
 
 from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
+from drlbench.analysis import arm_names
+from drlbench import claims as thesis_claims  # its VERDICTS, read at call time (claims imports report.reference)
 from drlbench.metrics import spans
 from drlbench.plots import METRIC_LABELS
 from drlbench.registry import hyperparameter, is_on_policy
@@ -141,8 +143,7 @@ def summary_table(aggregate: pd.DataFrame, metric: str) -> pd.DataFrame:
     final = data[data["epoch"] == data.groupby(["library", "task"])["epoch"].transform("max")].copy()
     final["environment"] = final["library"] + "/" + final["task"]
     final["row"] = [label_of(a, v) for a, v in zip(final["algo"], final["variant"])]
-    final["cell"] = [f"{m:.2f} ± {(hi - lo) / 2:.2f} (n={n}, epoch {e})" for m, lo, hi, n, e in
-                     zip(final["mean"], final["ci_low"], final["ci_high"], final["n"], final["epoch"])]
+    final["cell"] = [cell(m, lo, hi, n, e) for m, lo, hi, n, e in zip(final["mean"], final["ci_low"], final["ci_high"], final["n"], final["epoch"])]
     table = final.pivot(index="row", columns="environment", values="cell")
     table = table.loc[list(dict.fromkeys(final["row"]))].reset_index().rename(columns={"row": "algorithm"})
     table.columns.name = None  # else to_html prints the pivot's column name as an empty column
@@ -215,21 +216,15 @@ def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mappin
     return caption + (f" Thesis: Figure {thesis}." if thesis else "")
 
 
-def half_width(low: float, high: float) -> float:
-    return (high - low) / 2
-
-
-def cell(mean: float, low: float, high: float, n: int) -> str:
-    """'mean ± half-width of the 95% CI (n=...)'."""
-    return f"{mean:.2f} ± {half_width(low, high):.2f} (n={n})"
+def cell(mean: float, low: float, high: float, n: int, epoch: int | None = None) -> str:
+    """'mean ± half-width of the 95% CI (n=..., epoch ...)'."""
+    return f"{mean:.2f} ± {(high - low) / 2:.2f} (n={n}" + (f", epoch {epoch})" if epoch is not None else ")")
 
 
 def best_table(aggregate: pd.DataFrame, comparisons: pd.DataFrame, metric: str = "return") -> pd.DataFrame:
     """Per environment: the arm with the highest mean `metric` at the environment's final epoch,
     its mean ± 95% CI, and the arms whose Holm-corrected Welch test against it (final epoch) is not
     significant, i.e. that these seeds cannot tell from the best."""
-    from drlbench.analysis import arm_names
-
     if aggregate.empty:
         return pd.DataFrame(columns=["environment", "epoch", "best", f"{metric}: mean ± 95% CI", "not distinguishable from the best"])
     names = arm_names(aggregate)
@@ -248,13 +243,10 @@ def best_table(aggregate: pd.DataFrame, comparisons: pd.DataFrame, metric: str =
     return pd.DataFrame(rows)
 
 
-VERDICT_ORDER = ("confirmed", "contradicted", "not significant", "not run here")
-
-
 def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
     """Claims per verdict, per thesis section and in all."""
     counts = claims.groupby(["section", "verdict"]).size().unstack(fill_value=0)
-    counts = counts.reindex(columns=[v for v in VERDICT_ORDER], fill_value=0)
+    counts = counts.reindex(columns=list(thesis_claims.VERDICTS), fill_value=0)
     counts.loc["all"] = counts.sum()
     counts["claims"] = counts.sum(axis=1)
     counts.columns.name = None
