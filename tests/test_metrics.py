@@ -200,3 +200,13 @@ def test_aggregate_of_many_groups_equals_t_interval_per_group():
             assert row["nonfinite_seeds"] == int((~np.isfinite(group[metric])).sum())
     assert table.loc[("sac", 1, "value_estimate"), "mean"] == np.inf and np.isnan(table.loc[("sac", 1, "value_estimate"), "ci_low"])
     assert np.isnan(table.loc[("sac", 1, "return"), "mean"]) and table.loc[("sac", 1, "return"), "nonfinite_episodes"] == 2
+
+
+def test_report_numbers_say_what_an_infinity_is():
+    """An infinite t (two different constants) prints as inf; only seeds needed beyond the search
+    print as '> 10000'."""
+    from drlbench.report.tables import number, seeds
+    from drlbench.statistics import MOST_SEEDS
+
+    assert (number(float("inf")), number(float("-inf")), number(float("nan")), number(2.34567)) == ("inf", "-inf", "–", "2.35")
+    assert (seeds(float("inf")), seeds(17.0), seeds(float("nan"))) == (f"> {MOST_SEEDS}", "17", "–")

@@ -85,8 +85,12 @@ def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha
     return stats.nct.sf(critical, df, noncentrality) + stats.nct.cdf(-critical, df, noncentrality)
 
 
+#: seeds_needed searches no further: inf means more than this.
+MOST_SEEDS = 10000
+
+
 def seeds_needed(difference: float, s_a: float, s_b: float | None, alpha: float, target: float,
-                 most: int = 10000) -> float:
+                 most: int = MOST_SEEDS) -> float:
     """The fewest seeds per arm (at least 2) at which the two-sided t-test at level alpha detects
     `difference` with power >= target, taking the observed standard deviations as the true ones
     (`power`). inf where no n up to `most` does (e.g. a zero difference), NaN where the inputs

@@ -21,6 +21,7 @@ from drlbench.config import METRICS, epoch_steps_of, seeds_of
 from drlbench.plots import METRIC_LABELS
 from drlbench.report import tables
 from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, THESIS_FIGURES
+from drlbench.statistics import MOST_SEEDS
 
 TEMPLATE = "template.html.j2"
 
@@ -307,6 +308,7 @@ def build_report(
               "finished": int(all_index.groupby("run")["finished"].all().sum())},  # finished for every study
         protocol=config["protocol"],
         statistics=config["statistics"],
+        most_seeds=MOST_SEEDS,
         mapping=MAPPING,
         differences=DIFFERENCES,
         known_differences=KNOWN_DIFFERENCES,

@@ -15,6 +15,7 @@ from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds
 from drlbench.analysis import arm_names
 from drlbench import claims as thesis_claims  # its VERDICTS, read at call time (claims imports report.reference)
 from drlbench.metrics import spans
+from drlbench.statistics import MOST_SEEDS
 from drlbench.plots import METRIC_LABELS
 from drlbench.registry import hyperparameter, is_on_policy
 from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
@@ -256,9 +257,12 @@ def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
 def number(value: float, digits: int = 3) -> str:
     if value is None or (isinstance(value, float) and np.isnan(value)):
         return "–"
-    if isinstance(value, float) and np.isinf(value):
-        return "> 10000"
     return f"{value:.{digits}g}"
+
+
+def seeds(value: float) -> str:
+    """Seeds needed: inf is more than statistics.seeds_needed searches."""
+    return f"> {MOST_SEEDS}" if value == np.inf else number(value, 6)
 
 
 def plain(quote: str) -> str:
@@ -287,7 +291,7 @@ def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
         "difference": claims["difference"].map(lambda v: number(v, 3)),
         "p": claims["p"].map(number),
         "p (Holm)": claims["p_holm"].map(number),
-        "seeds needed": claims["seeds_needed"].map(lambda v: number(v, 6)),
+        "seeds needed": claims["seeds_needed"].map(seeds),
         "test, Holm family": [f"{t.split(',')[0]}; {f}" if isinstance(t, str) else (r or "") for t, f, r in
                               zip(claims["test"], claims["family"], claims["reason"])],
     })
@@ -304,7 +308,7 @@ def comparison_table(comparisons: pd.DataFrame) -> pd.DataFrame:
         "n": c["n_a"].astype(str) + " / " + c["n_b"].astype(str), "t": c["t"].map(number), "df": c["df"].map(number),
         "p": c["p"].map(number), "p (Holm)": c["p_holm"].map(number), "family size": c["family_size"],
         "significant": np.where(c["significant"], "yes", "no"), "effect size d": c["effect_size"].map(number),
-        "seeds needed": c["seeds_needed"].map(lambda v: number(v, 6)),
+        "seeds needed": c["seeds_needed"].map(seeds),
     })
 
 
