@@ -78,7 +78,7 @@ def numbered(chapters: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def by_study(frame: pd.DataFrame, name: str) -> pd.DataFrame:
-    return frame[frame["study"] == name] if "study" in frame else frame
+    return frame[frame["study"] == name]
 
 
 def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
