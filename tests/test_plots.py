@@ -156,7 +156,7 @@ def test_bias_figure_names_a_nonfinite_value():
     rows = episodes()
     rows.loc[(rows["library"] == "pybullet") & (rows["algo"] == "sac") & (rows["epoch"] == 2) & (rows["seed"] == 0), "value_estimate"] = np.inf
     fig = bias_figure(seed_means(rows), index(), "hopper", ALGORITHMS, epoch_steps=EPOCH_STEPS)
-    assert texts(fig) == ["non-finite mean, not drawn: sac at epochs 2"]
+    assert [t for t in texts(fig) if t != "95% band cut at the axis"] == ["non-finite mean, not drawn: sac at epochs 2"]
     assert np.isnan(mean_lines(fig.axes[1])["sac"].get_ydata()[2])
 
 

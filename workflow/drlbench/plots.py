@@ -154,9 +154,13 @@ def _fit_to_lines(ax: plt.Axes, lines: pd.Series, bands: pd.Series) -> None:
 
 
 def _draw_lines(ax: plt.Axes, lines: pd.DataFrame, keys: list[str], style: Style, *, x: str, where: str = "epoch",
-                band: bool = True) -> list[str]:
+                band: bool = True, keep: Sequence[pd.Series] = ()) -> list[str]:
     """A line per key of `lines` (keys..., x, where, mean, low, high: one row per point) in its
-    style, with its band (low-high) filled unless not band; returns the non-finite points' names."""
+    style, with its band (low-high) filled unless not band, the axis fitted to the means and the
+    values of `keep` where the band is far wider (_fit_to_lines); returns the non-finite points'
+    names."""
+    if band:
+        _fit_to_lines(ax, pd.concat([lines["mean"], *keep]), lines[["low", "high"]].stack())
     flagged = []
     for key, line in lines.groupby(keys if len(keys) > 1 else keys[0], sort=False):
         line = line.sort_values(where)
@@ -303,12 +307,11 @@ def study_figure(
             panel = data[(data["library"] == library) & (data["metric"] == metric)]
             if panel.empty:
                 _placeholder(ax)
-            _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x="epoch", band="confidence" in bands))
-            shown = [panel["mean"]]
+            runs_here = band[band["library"] == library] if runs else None
+            keep = [runs_here["low"], runs_here["high"]] if runs else []
+            _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x="epoch", band="confidence" in bands, keep=keep))
             if runs:
-                _draw_run_band(ax, band[band["library"] == library], style)
-                shown += [band.loc[band["library"] == library, bound] for bound in ("low", "high")]
-            _fit_to_lines(ax, pd.concat(shown), panel[["low", "high"]].stack() if "confidence" in bands else pd.Series(dtype=float))
+                _draw_run_band(ax, runs_here, style)
         axes[row][0].set_ylabel(AXIS_LABELS[metric])
     for ax in axes[-1]:
         ax.set_xlabel(f"epoch (× {epoch_steps:,} training steps)")
