@@ -2,7 +2,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from drlbench.evaluation import episode_rows, episode_seed, evaluate_snapshot, run_episodes
+from drlbench.evaluation import GreedyPolicy, episode_rows, episode_seed, evaluate_snapshot, run_episodes
 from drlbench.metrics import discounted_return, episodes_within_budget
 
 
@@ -27,7 +27,7 @@ class ToyEnv(gym.Env):
         return self.state.copy(), reward, self.t >= self.horizon, False, {}
 
 
-class ToyPolicy:
+class ToyPolicy(GreedyPolicy):
     """Batched and row-independent: each row's outputs depend on that row alone."""
 
     def act(self, observations):

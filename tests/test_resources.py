@@ -76,14 +76,28 @@ def test_replay_buffer_bytes_are_what_sb3_allocates():
     env.close()
 
 
-def test_memory_is_the_base_and_two_copies_of_the_buffer(thesis_config):
+def test_memory_is_the_base_the_environments_and_two_copies_of_the_buffer(thesis_config):
     space = read_spaces()["gym/ant"]
     on_policy = thesis_config["algorithms"]["ppo2"]
     off_policy = thesis_config["algorithms"]["sac"]
+    assert (on_policy["n_envs"], off_policy["n_envs"]) == (8, 1)  # PPO2 trains on 8 environments
+
+    def environments(algorithm):  # 16 evaluation environments and the training ones
+        return space["import_mb"] + (16 + algorithm["n_envs"]) * space["env_mb"]
+
     assert replay_buffer_bytes(on_policy, space) == 0
-    assert mem_mb(on_policy, space) == math.ceil(resources.BASE_MB * resources.MEMORY_MARGIN)
+    assert mem_mb(on_policy, space, 16) == math.ceil((resources.BASE_MB + environments(on_policy)) * resources.MEMORY_MARGIN)
     buffer_mb = replay_buffer_bytes(off_policy, space) / 2**20
-    assert mem_mb(off_policy, space) == math.ceil((resources.BASE_MB + 2 * buffer_mb) * resources.MEMORY_MARGIN)
+    assert mem_mb(off_policy, space, 16) == math.ceil((resources.BASE_MB + environments(off_policy) + 2 * buffer_mb) * resources.MEMORY_MARGIN)
+
+
+def test_memory_counts_every_environment_a_job_builds(thesis_config):
+    """PyBullet's environments hold tens of MB each: 16 of them outweigh the interpreter."""
+    spaces = read_spaces()
+    ppo2 = thesis_config["algorithms"]["ppo2"]
+    assert spaces["pybullet/ant"]["env_mb"] > 10 * spaces["gym/ant"]["env_mb"]
+    assert mem_mb(ppo2, spaces["pybullet/ant"], 16) - mem_mb(ppo2, spaces["pybullet/ant"], 1) == pytest.approx(
+        15 * spaces["pybullet/ant"]["env_mb"] * resources.MEMORY_MARGIN, abs=1)
 
 
 def test_the_spaces_table_is_every_configured_environment_as_built(default_config):
@@ -93,9 +107,11 @@ def test_the_spaces_table_is_every_configured_environment_as_built(default_confi
     assert set(spaces) == set(default_config["environments"])
     for name, entry in default_config["environments"].items():
         env = make_env(entry)
-        assert spaces[name] == {"obs_dim": int(np.prod(env.observation_space.shape)),
-                                "obs_itemsize": env.observation_space.dtype.itemsize,
-                                "act_dim": int(np.prod(env.action_space.shape))}, name
+        measured = {k: spaces[name][k] for k in ("obs_dim", "obs_itemsize", "act_dim")}
+        assert measured == {"obs_dim": int(np.prod(env.observation_space.shape)),
+                            "obs_itemsize": env.observation_space.dtype.itemsize,
+                            "act_dim": int(np.prod(env.action_space.shape))}, name
+        assert spaces[name]["env_mb"] > 0 and spaces[name]["import_mb"] >= 0, name
         env.close()
 
 

@@ -1,4 +1,5 @@
 """Measure the peak memory (RSS) of a training job beside what drlbench.resources asks for.
+Any algorithm; the replay buffer, where there is one, is prefilled.
 
 The job is the thesis configuration's (config/thesis.yaml) SAC on gym/ant by default: Ant-v4
 with 27 observations and 8 actions, a 500000-step replay buffer and 16 evaluation environments.
@@ -19,6 +20,7 @@ measured too. The request must cover the larger peak, by no more than 1.5 times.
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import subprocess
 import sys
@@ -75,6 +77,7 @@ def main() -> None:
     parser.add_argument("--algorithm", default="sac")
     parser.add_argument("--buffer-size", type=int, help="instead of the configuration's")
     parser.add_argument("--steps", type=int, default=300, help="training steps after the prefill")
+    parser.add_argument("--json", action="store_true", help="end with one JSON line: peak_mb, resumed_peak_mb, request_mb")
     parser.add_argument("--restore", help=argparse.SUPPRESS)  # the fresh process: restore this checkpoint
     args = parser.parse_args()
 
@@ -91,6 +94,7 @@ def main() -> None:
     model = build_model(identity, env)
     evaluator = Evaluator(identity, config["protocol"]["eval_envs"])
     print(f"model and {len(evaluator.envs)} evaluation environments built: {peak_mb():.0f} MB")
+    buffer = getattr(model, "replay_buffer", None)  # on-policy algorithms have none: nothing to prefill
     model.learning_starts = 0  # update from the first step: the buffer is already full
     if args.restore:
         model._setup_learn(total_timesteps=1)
@@ -98,8 +102,9 @@ def main() -> None:
         print(f"checkpoint restored: {peak_mb():.0f} MB")
         model.learn(args.steps, reset_num_timesteps=False)
     else:
-        prefill(model.replay_buffer, np.random.default_rng(0))
-        print(f"buffer of {model.replay_buffer.buffer_size} rows prefilled: {peak_mb():.0f} MB")
+        if buffer is not None:
+            prefill(buffer, np.random.default_rng(0))
+            print(f"buffer of {buffer.buffer_size} rows prefilled: {peak_mb():.0f} MB")
         model.learn(args.steps)
     print(f"{args.steps} training steps: {peak_mb():.0f} MB")
     state = runs.snapshot_state(model)
@@ -123,14 +128,16 @@ def main() -> None:
     tmp.cleanup()
 
     space = read_spaces()[args.environment]
-    request = mem_mb(identity["algorithm"], space)
+    request = mem_mb(identity["algorithm"], space, len(evaluator.envs))
     peak = max(peak_mb(), resumed_peak)
     print(f"\n{args.environment} {args.algorithm}, buffer_size {hyper.get('buffer_size')}, space {space}, "
           f"{time.perf_counter() - start:.0f} s")
-    print(f"replay buffer by the formula: {replay_buffer_bytes(identity['algorithm'], space) / 2**20:.0f} MB, "
-          f"allocated: {sum(a.nbytes for a in vars(model.replay_buffer).values() if isinstance(a, np.ndarray)) / 2**20:.0f} MB")
+    allocated = sum(a.nbytes for a in vars(buffer).values() if isinstance(a, np.ndarray)) if buffer is not None else 0
+    print(f"replay buffer by the formula: {replay_buffer_bytes(identity['algorithm'], space) / 2**20:.0f} MB, allocated: {allocated / 2**20:.0f} MB")
     print(f"measured peak RSS: {peak_mb():.0f} MB training and checkpointing, {resumed_peak:.0f} MB resuming; "
           f"resources.mem_mb requests: {request} MB ({request / peak:.2f}x the peak)")
+    if args.json:
+        print(json.dumps({"peak_mb": peak_mb(), "resumed_peak_mb": resumed_peak, "request_mb": request}))
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Protocol, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import gymnasium as gym
 import numpy as np
@@ -36,13 +36,26 @@ def episode_seed(run_seed: int, timesteps: int, episode: int) -> int:
     return int(np.random.SeedSequence(run_seed, spawn_key=(timesteps, episode)).generate_state(1)[0])
 
 
-class GreedyPolicy(Protocol):
+class GreedyPolicy:
+    """A frozen greedy policy, batched: subclasses give `act` and `value`; `step` is the two in
+    one call, which a subclass may override to share the work (one actor pass for both)."""
+
     def act(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         """(K, obs_dim) raw observations -> (K, act_dim) environment actions and (K,) entropies
         of the policy's action distribution at these states (None where it has none)."""
+        raise NotImplementedError
 
     def value(self, observations: np.ndarray) -> np.ndarray:
         """(K, obs_dim) raw observations -> (K,) value estimates."""
+        raise NotImplementedError
+
+    def step(self, observations: np.ndarray, first: np.ndarray) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """`act`, and (K,) value estimates at the rows where the (K,) mask `first` is set (each
+        episode's initial state), NaN elsewhere."""
+        values = np.full(len(observations), np.nan)
+        if first.any():
+            values[first] = self.value(observations[first])
+        return (*self.act(observations), values)
 
 
 @dataclass
@@ -84,18 +97,18 @@ def run_episodes(
         start(slot)
     while any(episode is not None for episode in slots):
         active = [slot for slot, episode in enumerate(slots) if episode is not None]
-        new = [slot for slot in active if not slots[slot].rewards]
-        if new:  # V at each new episode's initial state, batched
-            for slot, value in zip(new, policy.value(np.stack([observations[s] for s in new]))):
-                slots[slot].value_estimate = float(value)
-        actions, entropies = policy.act(np.stack([observations[s] for s in active]))
+        first = np.array([not slots[slot].rewards for slot in active])  # V at each new episode's initial state
+        actions, entropies, values = policy.step(np.stack([observations[s] for s in active]), first)
+        entropies = entropies.tolist() if entropies is not None else None
         for row, slot in enumerate(active):
             episode = slots[slot]
+            if first[row]:
+                episode.value_estimate = float(values[row])
             observations[slot], reward, terminated, truncated, _ = envs[slot].step(actions[row])
             episode.rewards.append(float(reward))
             steps[episode.index] += 1
             if entropies is not None:
-                episode.entropies.append(float(entropies[row]))
+                episode.entropies.append(entropies[row])
             if terminated or truncated:
                 episode.done = True
                 slots[slot] = None

@@ -26,7 +26,11 @@ import numpy as np
 import torch
 from stable_baselines3 import SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.distributions import DiagGaussianDistribution
 from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+
+from drlbench.evaluation import GreedyPolicy
+from stable_baselines3.common.policies import BaseModel
 
 
 class ObservationNormalizer:
@@ -49,7 +53,7 @@ class ObservationNormalizer:
         return np.clip(normalized, -self.clip_obs, self.clip_obs).astype(np.float32)
 
 
-class FrozenPolicy:
+class FrozenPolicy(GreedyPolicy):
     def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None):
         self.model = model
         self.policy = model.policy
@@ -62,20 +66,28 @@ class FrozenPolicy:
         return torch.as_tensor(np.asarray(observations, dtype=np.float32))
 
     def act(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-        with torch.no_grad():
+        with torch.inference_mode():
             return self._act(self._tensor(observations))
 
     def value(self, observations: np.ndarray) -> np.ndarray:
-        with torch.no_grad():
+        with torch.inference_mode():
             return self._value(self._tensor(observations)).reshape(-1).numpy()
 
 
 class OnPolicyGreedy(FrozenPolicy):
     def _act(self, obs):
-        distribution = self.policy.get_distribution(obs)
-        actions = distribution.mode().numpy()
         space = self.model.action_space
-        return np.clip(actions, space.low, space.high), distribution.entropy().numpy()
+        if isinstance(self.policy.action_dist, DiagGaussianDistribution):
+            # get_distribution's mode and entropy, bit for bit, without building the
+            # torch.distributions object, which cost more than the (32, 32) network.
+            policy = self.policy
+            latent = policy.mlp_extractor.forward_actor(BaseModel.extract_features(policy, obs, policy.pi_features_extractor))
+            actions = policy.action_net(latent).numpy()
+            entropy = (0.5 + 0.5 * math.log(2 * math.pi) + torch.log(policy.log_std.exp())).expand(len(actions), -1).sum(dim=1)
+        else:
+            distribution = self.policy.get_distribution(obs)
+            actions, entropy = distribution.mode().numpy(), distribution.entropy()
+        return np.clip(actions, space.low, space.high), entropy.numpy()
 
     def _value(self, obs):
         return self.policy.predict_values(obs)
@@ -88,11 +100,28 @@ class DeterministicActorGreedy(FrozenPolicy):
         return self.policy.unscale_action(self.policy.actor(obs).numpy()), None
 
     def _value(self, obs):
-        q_values = self.policy.critic(obs, self.policy.actor(obs))
-        return torch.min(torch.cat(q_values, dim=1), dim=1).values
+        return self._q(obs, self.policy.actor(obs))
+
+    def _q(self, obs, actions):
+        return torch.min(torch.cat(self.policy.critic(obs, actions), dim=1), dim=1).values
+
+    def step(self, observations, first):
+        with torch.inference_mode():
+            obs = self._tensor(observations)
+            actions = self.policy.actor(obs)
+            return self.policy.unscale_action(actions.numpy()), None, self._first_values(obs, actions, first)
+
+    def _first_values(self, obs, actions, first):
+        """Q at the greedy action of the rows where `first`, NaN elsewhere: the actor's pass for
+        the actions serves the value estimates too."""
+        values = np.full(len(obs), np.nan)
+        if first.any():
+            rows = torch.as_tensor(first)
+            values[first] = self._q(obs[rows], actions[rows]).numpy()
+        return values
 
 
-class SACGreedy(FrozenPolicy):
+class SACGreedy(DeterministicActorGreedy):
     def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]):
         super().__init__(model, normalizer)
         self.noise = None  # None: the Gaussian's entropy before the tanh
@@ -100,19 +129,25 @@ class SACGreedy(FrozenPolicy):
             generator = torch.Generator().manual_seed(evaluation["entropy_seed"])
             self.noise = torch.randn((evaluation["entropy_samples"], 1, model.action_space.shape[0]), generator=generator)
 
-    def _act(self, obs):
+    def _greedy(self, obs):
+        """The greedy action tanh(mean) in the policy's scale, and the entropy."""
         mean, log_std, _ = self.policy.actor.get_action_dist_params(obs)
-        actions = torch.tanh(mean).numpy()
-        if self.noise is None:
-            entropy = gaussian_entropy(log_std)
-        else:
-            entropy = squashed_gaussian_entropy(mean, log_std, self.noise)
-        return self.policy.unscale_action(actions), entropy.numpy()
+        entropy = gaussian_entropy(log_std) if self.noise is None else squashed_gaussian_entropy(mean, log_std, self.noise)
+        return torch.tanh(mean), entropy
+
+    def _act(self, obs):
+        actions, entropy = self._greedy(obs)
+        return self.policy.unscale_action(actions.numpy()), entropy.numpy()
 
     def _value(self, obs):
         mean, _, _ = self.policy.actor.get_action_dist_params(obs)
-        q_values = self.policy.critic(obs, torch.tanh(mean))
-        return torch.min(torch.cat(q_values, dim=1), dim=1).values
+        return self._q(obs, torch.tanh(mean))
+
+    def step(self, observations, first):
+        with torch.inference_mode():
+            obs = self._tensor(observations)
+            actions, entropy = self._greedy(obs)
+            return self.policy.unscale_action(actions.numpy()), entropy.numpy(), self._first_values(obs, actions, first)
 
 
 def gaussian_entropy(log_std: torch.Tensor) -> torch.Tensor:

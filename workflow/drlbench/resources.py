@@ -5,15 +5,17 @@
   single-thread throughput table), times RUNTIME_SAFETY, times the attempt, so that a job killed
   by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES. More threads are
   not counted as faster: the table was measured on one.
-- mem_mb: BASE_MB (interpreter, torch, simulators, model and the evaluation environments,
-  measured by workflow/benchmarks/memory.py) plus the replay buffer, counted twice (the buffer
-  and a copy of its filled part, for saving or loading a checkpoint), times MEMORY_MARGIN.
-  Measured for the thesis's SAC on gym/ant (500000 rows, 227 MB): peak 736 MB training and
-  writing a checkpoint, 807 MB in a fresh process resuming from it (the memory-mapped checkpoint
-  counts while it is copied in); request 1055 MB, 1.31x the larger.
+- mem_mb: BASE_MB (interpreter, torch, Stable-Baselines3 and the model), the environment
+  library's imports (import_mb) and each of the job's environments (env_mb: a PyBullet
+  environment holds 29 MB, a DeepMind Control one 14 MB, a Gymnasium MuJoCo one 1 MB; a job has
+  protocol.eval_envs of them and n_envs for training), plus the replay buffer counted twice (the
+  buffer and a copy of its filled part, for saving or loading a checkpoint), times MEMORY_MARGIN.
+  `python workflow/benchmarks/performance.py --only memory` measures every algorithm's job on its
+  largest task against this.
 
-Sizes of observations and actions come from workflow/resources/spaces.csv (measured by
-workflow/benchmarks/spaces.py), so that Snakemake never builds an environment to plan.
+Sizes of observations and actions, and the environments' memory, come from
+workflow/resources/spaces.csv (measured by workflow/benchmarks/spaces.py), so that Snakemake
+never builds an environment to plan.
 """
 
 from __future__ import annotations
@@ -28,9 +30,11 @@ SPACES = Path(__file__).resolve().parent.parent / "resources" / "spaces.csv"
 RUNTIME_SAFETY = 2.0
 #: Start-up (imports, environments) and a scheduler's minute granularity.
 MIN_RUNTIME_MINUTES = 10
-#: Peak RSS of the thesis's SAC job on gym/ant with a 1000-row buffer and 16 evaluation
-#: environments: 510 MB (benchmarks/memory.py --buffer-size 1000, 14 December 2026), rounded up.
-BASE_MB = 550
+#: Peak RSS of the thesis's SAC job on gym/ant with a 1000-row buffer, 511 MB (benchmarks/memory.py
+#: --buffer-size 1000, 17 December 2026), less its 17 environments and their imports (42 MB by
+#: spaces.csv), rounded up. Before the environments were counted apart, PyBullet's on-policy jobs
+#: peaked at 970 MB against a request of 578 MB.
+BASE_MB = 470
 #: Copies of the replay buffer budgeted: the buffer, and its filled part saved or loaded by a checkpoint.
 BUFFER_COPIES = 2
 MEMORY_MARGIN = 1.05
@@ -40,12 +44,13 @@ ACTION_BYTES = 4
 SCALAR_FIELDS_BYTES = 3 * 4
 
 
-def read_spaces(path: Path = SPACES) -> dict[str, dict[str, int]]:
-    """{environment name: {obs_dim, obs_itemsize, act_dim}} from the measured table."""
+def read_spaces(path: Path = SPACES) -> dict[str, dict[str, float]]:
+    """{environment name: {obs_dim, obs_itemsize, act_dim (int), import_mb, env_mb}} from the measured table."""
     import csv
 
     with open(path, newline="") as handle:
-        return {row["environment"]: {k: int(row[k]) for k in ("obs_dim", "obs_itemsize", "act_dim")} for row in csv.DictReader(handle)}
+        return {row["environment"]: {k: int(row[k]) for k in ("obs_dim", "obs_itemsize", "act_dim")}
+                | {k: float(row[k]) for k in ("import_mb", "env_mb")} for row in csv.DictReader(handle)}
 
 
 def replay_buffer_bytes(algorithm: Mapping[str, Any], space: Mapping[str, int]) -> int:
@@ -59,8 +64,11 @@ def replay_buffer_bytes(algorithm: Mapping[str, Any], space: Mapping[str, int]) 
     return int(hyper["buffer_size"]) * row
 
 
-def mem_mb(algorithm: Mapping[str, Any], space: Mapping[str, int]) -> int:
-    return math.ceil((BASE_MB + BUFFER_COPIES * replay_buffer_bytes(algorithm, space) / 2**20) * MEMORY_MARGIN)
+def mem_mb(algorithm: Mapping[str, Any], space: Mapping[str, float], eval_envs: int) -> int:
+    """A job's request: its base, environments (eval_envs for evaluation, n_envs for training)
+    and two copies of its replay buffer, with the margin."""
+    environments = space["import_mb"] + (eval_envs + algorithm.get("n_envs", 1)) * space["env_mb"]
+    return math.ceil((BASE_MB + environments + BUFFER_COPIES * replay_buffer_bytes(algorithm, space) / 2**20) * MEMORY_MARGIN)
 
 
 def core_hours(cost: Mapping[str, Any], throughput) -> float:
@@ -110,7 +118,7 @@ class JobResources:
         if environment not in self._spaces:
             raise ValueError(f"environments.{environment}: no measured spaces in {SPACES.name}; "
                              "run python workflow/benchmarks/spaces.py")
-        return mem_mb(self.plan.specs[key]["identity"]["algorithm"], self._spaces[environment])
+        return mem_mb(self.plan.specs[key]["identity"]["algorithm"], self._spaces[environment], self.config["protocol"]["eval_envs"])
 
     def threads(self, key: str) -> int:
         return int(self.plan.specs[key]["identity"]["threads"])

@@ -1,0 +1,406 @@
+"""Performance, measured side by side: each item is a ratio of two commands run in this one
+invocation, so that a noisy, shared machine drifts both alike. Prints one table (and a line of
+detail per item) to quote with the machine it ran on.
+
+    python workflow/benchmarks/performance.py [--only evaluation,job,scaling,planning,reporting,memory]
+        [--repeats 3] [--job-epochs 2] [--synthetic DIR]
+
+Items (the goals are issue 9's):
+  evaluation  one evaluation (16384 steps, 16 environments, the thesis's protocol) on gym/hopper,
+              per policy, against stepping the same environments through the same episodes with the
+              actions precomputed; and a sequential loop over SB3's `predict` against the same.
+  job         one train-and-evaluate job of the pipeline (`snakemake` on one run: 2 epochs at thesis
+              scale on gym/hopper) against a plain script: the same model's `learn` for the same
+              steps, evaluated by a sequential `predict` loop at the same points. The two run at the
+              same time, one core each. The job's fixed cost (start-up, imports, writing: its wall
+              time less its own training and evaluation clocks) is set against a thesis-scale job.
+  scaling     the embedded default (`snakemake --cores 2`) against `--cores 1`, each from nothing.
+  planning    the thesis dry run against a bare Snakefile with as many train jobs and outputs; the
+              status command on a half-finished thesis tree against walking that tree.
+  reporting   aggregate + statistics + figures + report on a synthetic thesis-size result set
+              against reading its Parquet files once; the largest resident memory of one job.
+  memory      each algorithm's job at thesis scale on its largest task (replay buffer prefilled),
+              peak resident memory against the mem_mb the SLURM profile requests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+BENCHMARKS = Path(__file__).resolve().parent
+sys.path.insert(0, str(ROOT / "workflow"))
+sys.path.insert(0, str(BENCHMARKS))
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from drlbench.config import load_config  # noqa: E402
+
+THESIS = [ROOT / "config.yaml", ROOT / "config" / "thesis.yaml"]
+ITEMS = ("evaluation", "job", "scaling", "planning", "reporting", "memory")
+# (algorithm, what its row measures) for the evaluation item: the thesis's networks.
+EVALUATED = (("ppo1", "ppo1 (32,32)"), ("td3", "td3 (400,300)"), ("sac", "sac (400,300), Gaussian entropy"),
+             ("sac:squashed", "sac (400,300), squashed entropy, 64 samples"))
+
+
+class Row:
+    """One line of the table: `measured` against `baseline` (seconds, or MB for memory)."""
+
+    def __init__(self, item: str, what: str, measured: float, baseline: float, goal: float | None, unit: str = "s", detail: str = ""):
+        self.item, self.what, self.measured, self.baseline, self.goal, self.unit, self.detail = item, what, measured, baseline, goal, unit, detail
+
+    @property
+    def ratio(self) -> float:
+        return self.measured / self.baseline
+
+    def line(self) -> str:
+        goal = f"<= {self.goal:.2f}" if self.goal is not None else ""
+        met = "" if self.goal is None else ("yes" if self.ratio <= self.goal else "NO")
+        return f"| {self.item} | {self.what} | {self.measured:.1f} {self.unit} | {self.baseline:.1f} {self.unit} | {self.ratio:.2f} | {goal} | {met} |"
+
+
+def alternate(commands: dict[str, callable], repeats: int) -> dict[str, float]:
+    """The median seconds of each callable, run in turn `repeats` times (A B A B ...)."""
+    times: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(repeats):
+        for name, command in commands.items():
+            times[name].append(command())
+    return {name: statistics.median(values) for name, values in times.items()}
+
+
+# --- 1. evaluation -------------------------------------------------------------------------------
+
+class Recorder:
+    """Records what an evaluation asks of one environment: its resets (seeds) and actions."""
+
+    def __init__(self, env):
+        self.env, self.calls = env, []
+
+    def reset(self, **kwargs):
+        self.calls.append(("reset", kwargs.get("seed")))
+        return self.env.reset(**kwargs)
+
+    def step(self, action):
+        self.calls[-1] = self.calls[-1] + (np.array(action),)
+        return self.env.step(action)
+
+
+def replay(envs, calls) -> float:
+    """Seconds to step `envs` through the recorded resets and actions, with no policy."""
+    started = time.perf_counter()
+    for env, recorded in zip(envs, calls):
+        for reset, seed, *actions in recorded:
+            env.reset(seed=seed)
+            for action in actions:
+                env.step(action)
+    return time.perf_counter() - started
+
+
+def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
+    import torch
+
+    from drlbench import runs
+    from drlbench.envs import make_env
+    from drlbench.evaluation import episode_seed, evaluate_snapshot
+    from drlbench.models import build_model, make_training_env
+    from drlbench.policies import ObservationNormalizer, greedy_policy
+    from drlbench.studies import Label, identity_of
+
+    torch.set_num_threads(1)
+    rows = []
+    for name, what in policies:
+        algorithm, _, entropy = name.partition(":")
+        config = load_config(*THESIS)
+        if entropy:
+            config["protocol"]["sac_entropy"] = entropy
+        identity = identity_of(config, Label("general", "gym", "hopper", algorithm, "default", 0))
+        evaluation, seed = identity["evaluation"], identity["seed"]
+        budget, n_envs = evaluation["eval_steps"], config["protocol"]["eval_envs"]
+        gamma = identity["algorithm"]["hyperparameters"].get("gamma", 0.99)
+        model = build_model(identity, make_training_env(identity))
+        normalizer = ObservationNormalizer.from_state(runs.snapshot_state(model)["observation_normalization"])
+        policy = greedy_policy(model, normalizer, evaluation)
+        envs = [make_env(identity["environment"]) for _ in range(n_envs)]
+        recorders = [Recorder(env) for env in envs]
+        evaluate_snapshot(recorders, policy, seed, 0, budget, gamma)  # what the bare simulator replays
+        calls = [recorder.calls for recorder in recorders]
+        steps = sum(len(call) - 2 for recorded in calls for call in recorded)
+
+        def pipeline():
+            started = time.perf_counter()
+            evaluate_snapshot(envs, policy, seed, 0, budget, gamma)
+            return time.perf_counter() - started
+
+        def predict_loop():
+            env = envs[0]
+            started = time.perf_counter()
+            done_steps, episode = 0, 0
+            while done_steps < budget:
+                obs, _ = env.reset(seed=episode_seed(seed, 0, episode))
+                done = False
+                while not done and done_steps < budget:
+                    action, _ = model.predict(obs, deterministic=True)
+                    obs, _, terminated, truncated, _ = env.step(action)
+                    done, done_steps = terminated or truncated, done_steps + 1
+                episode += 1
+            return time.perf_counter() - started
+
+        times = alternate({"bare": lambda: replay(envs, calls), "pipeline": pipeline, "predict": predict_loop}, repeats)
+        detail = f"{steps} simulator steps; untrained policy (short episodes, many resets)"
+        rows.append(Row("evaluation", f"{what}: drlbench evaluation / bare simulator", times["pipeline"], times["bare"], 1.15, detail=detail))
+        rows.append(Row("evaluation", f"{what}: sequential SB3 predict / bare simulator", times["predict"], times["bare"], None))
+        for env in envs:
+            env.close()
+    return rows
+
+
+# --- 2. a job against bare Stable-Baselines3 ----------------------------------------------------
+
+def job_config(directory: Path, algorithm: str, epochs: int, epoch_steps: int) -> list[Path]:
+    """The thesis's configuration with its general study cut to one run: gym/hopper, seed 0."""
+    override = directory / "job.yaml"
+    override.write_text(yaml.safe_dump({
+        "select_studies": ["general"], "protocol": {"epoch_steps": epoch_steps},
+        "studies": {"general": {"environments": ["gym/hopper"], "algorithms": [algorithm], "seeds": 1, "epochs": epochs}},
+    }))
+    return [*THESIS, override]
+
+
+def plain_job(algorithm: str, epochs: int, epoch_steps: int, output: Path) -> None:
+    """The plain script: SB3's `learn` on the same model, and at each epoch boundary a
+    sequential `predict` loop over the evaluation budget (the sequential protocol)."""
+    started = time.perf_counter()
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from drlbench.envs import make_env
+    from drlbench.models import build_model, make_training_env
+    from drlbench.studies import Label, identity_of
+
+    config = load_config(*THESIS)
+    identity = identity_of(config, Label("general", "gym", "hopper", algorithm, "default", 0))
+    torch.set_num_threads(identity["threads"])
+    budget = config["protocol"]["eval_steps"]
+    env = make_env(identity["environment"])
+    returns = []
+
+    def evaluate(model):
+        obs, _ = env.reset(seed=len(returns))
+        total, steps = 0.0, 0
+        while steps < budget:
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total, steps = total + reward, steps + 1
+            if terminated or truncated:
+                returns.append(total)
+                obs, _ = env.reset()
+                total = 0.0
+
+    class Evaluate(BaseCallback):
+        def _on_step(self):
+            return True
+
+        def _on_rollout_start(self):
+            if self.num_timesteps and self.num_timesteps % epoch_steps == 0:
+                evaluate(self.model)
+
+    model = build_model(identity, make_training_env(identity))
+    evaluate(model)
+    model.learn(epoch_steps * epochs, callback=Evaluate())
+    evaluate(model)
+    output.write_text(json.dumps({"wall_s": time.perf_counter() - started, "episodes": len(returns)}))
+
+
+def job_item(epochs: int, epoch_steps: int) -> list[Row]:
+    from drlbench import runs
+    from drlbench.planning import read_throughput, run_cost
+    from drlbench.studies import Label, plan_of
+
+    rows = []
+    thesis = plan_of(load_config(*THESIS))
+    throughput = read_throughput()
+    for algorithm, goal in (("ppo1", 0.9), ("sac", 1.0)):
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = Path(tmp)
+            configs = job_config(tmp, algorithm, epochs, epoch_steps)
+            (key,) = plan_of(load_config(*configs)).specs
+            manifest = runs.run_outputs(key)["manifest"]
+            job = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp / "job"), "--cores", "1",
+                   "--quiet", "all", "--configfile", *map(str, configs), "--", manifest]
+            plain = [sys.executable, __file__, "--plain-job", algorithm, str(epochs), str(epoch_steps), str(tmp / "plain.json")]
+            started = time.perf_counter()
+            processes = {"job": subprocess.Popen(job, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), "plain": subprocess.Popen(plain)}
+            ended = {}
+            while len(ended) < 2:
+                for name, process in processes.items():
+                    if name not in ended and process.poll() is not None:
+                        ended[name] = time.perf_counter() - started
+                        if process.returncode:
+                            raise SystemExit(f"{name} failed: {process.stdout.read().decode()[-3000:] if process.stdout else ''}")
+                time.sleep(0.2)
+            timing = pd.read_parquet(tmp / "job" / runs.run_outputs(key)["training"])
+            own = float(timing[["train_wall_s", "eval_wall_s"]].fillna(0).to_numpy().sum())
+            plain_s = json.loads((tmp / "plain.json").read_text())["wall_s"]
+            # The plain script's own start-up (imports) is inside its wall time too, as the job's is.
+            rows.append(Row("job", f"{algorithm}: snakemake job / plain SB3 learn + predict loop", ended["job"], ended["plain"], goal,
+                            detail=f"{epochs} epochs of {epoch_steps} steps; the plain script's clock from its imports on: {plain_s:.1f} s"))
+            label = Label("general", "gym", "hopper", algorithm, "default", 0)
+            thesis_key = thesis.labels[label]
+            thesis_s = run_cost(thesis_key, thesis.specs[thesis_key], label, throughput, "final")["core_hours"] * 3600
+            rows.append(Row("job", f"{algorithm}: job's fixed cost / a thesis-scale job (planner)", ended["job"] - own, thesis_s, 0.02,
+                            detail=f"fixed cost = job wall {ended['job']:.1f} s - its training and evaluation clocks {own:.1f} s"))
+    return rows
+
+
+# --- 3. parallel scaling -------------------------------------------------------------------------
+
+def scaling_item() -> list[Row]:
+    times = {}
+    for cores in (2, 1):
+        with tempfile.TemporaryDirectory() as tmp:
+            command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", tmp, "--cores", str(cores), "--quiet", "all"]
+            started = time.perf_counter()
+            subprocess.run(command, check=True, capture_output=True)
+            times[cores] = time.perf_counter() - started
+    return [Row("scaling", "embedded default: --cores 2 / --cores 1", times[2], times[1], 0.55)]
+
+
+# --- 4. planning and reporting -------------------------------------------------------------------
+
+def planning_item(repeats: int) -> list[Row]:
+    import status_speed
+    from dry_run import bare_snakefile, dry_run
+
+    from drlbench.config import selected_studies
+    from drlbench.studies import plan_of
+
+    config = load_config(*THESIS)
+    config["studies"] = selected_studies(config)
+    keys = list(plan_of(config).specs)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        (tmp / "pipeline").mkdir()
+        (tmp / "bare").mkdir()
+        snakefile = bare_snakefile(tmp / "bare", keys)
+        times = alternate({"bare": lambda: dry_run(tmp / "bare", [], snakefile)[0], "pipeline": lambda: dry_run(tmp / "pipeline", THESIS)[0]}, repeats)
+        rows.append(Row("planning", f"thesis dry run ({len(keys)} runs) / bare Snakefile, same jobs", times["pipeline"], times["bare"], None))
+        rows.append(Row("planning", "thesis dry run / the goal of 10 s", times["pipeline"], 10.0, 1.0))
+        tree = tmp / "status"
+        status_speed.fabricate(tree, keys)
+        status = [sys.executable, str(ROOT / "workflow" / "status.py"), "--configfile", str(ROOT / "config" / "thesis.yaml"), "--directory", str(tree)]
+        walk = [sys.executable, "-c", "import os, sys; print(sum(len(f) for _, _, f in os.walk(sys.argv[1])))", str(tree)]
+        times = alternate({"walk": lambda: timed(walk), "status": lambda: timed(status)}, repeats)
+        rows.append(Row("planning", "status, half-finished thesis tree / a Python process walking it", times["status"], times["walk"], None))
+    return rows
+
+
+def timed(command: list[str]) -> float:
+    started = time.perf_counter()
+    subprocess.run(command, check=True, capture_output=True)
+    return time.perf_counter() - started
+
+
+def reporting_item(directory: Path | None) -> list[Row]:
+    import resource
+
+    from reporting_speed import downstream, read_once
+    from synthetic import fabricate
+
+    with tempfile.TemporaryDirectory() as tmp:
+        where = directory or Path(tmp)
+        if directory is None or not (where / "results" / "runs").exists():
+            fabricate(where, THESIS, 1.0)
+        read_s, episodes = read_once(where)
+        pipeline_s = downstream(where, THESIS[1], os.cpu_count() or 1)
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    detail = f"{episodes:,} episode rows; largest resident memory of one job {peak:.0f} MB (goal < 4096)"
+    return [Row("reporting", "aggregate + statistics + figures + report / reading the Parquet once", pipeline_s, read_s, None, detail=detail),
+            Row("reporting", "aggregate + statistics + figures + report / the goal of 60 s", pipeline_s, 60.0, 1.0),
+            Row("reporting", "largest resident memory of one job / the goal of 4 GB", peak, 4096.0, 1.0, unit="MB")]
+
+
+# --- 5. memory per job ---------------------------------------------------------------------------
+
+def memory_item() -> list[Row]:
+    from drlbench.resources import mem_mb, read_spaces
+    from drlbench.studies import Label, identity_of
+
+    config = load_config(*THESIS)
+    spaces = read_spaces()
+    rows = []
+    for algorithm in config["studies"]["general"]["algorithms"]:
+        environments = config["studies"]["general"]["environments"]
+
+        def request(environment):
+            library, task = environment.split("/")
+            identity = identity_of(config, Label("general", library, task, algorithm, "default", 0))
+            return mem_mb(identity["algorithm"], spaces[environment], config["protocol"]["eval_envs"])
+
+        largest = max(environments, key=request)
+        result = subprocess.run([sys.executable, str(BENCHMARKS / "memory.py"), "--environment", largest, "--algorithm", algorithm, "--json"],
+                                check=True, capture_output=True, text=True)
+        measured = json.loads(result.stdout.splitlines()[-1])
+        peak = max(measured["peak_mb"], measured["resumed_peak_mb"])
+        rows.append(Row("memory", f"{algorithm} on {largest}: peak RSS / mem_mb requested", peak, measured["request_mb"], 1.0, unit="MB",
+                        detail=f"{measured['peak_mb']:.0f} MB training and checkpointing, {measured['resumed_peak_mb']:.0f} MB resuming; "
+                               f"the request is {measured['request_mb'] / peak:.2f}x the peak"))
+    return rows
+
+
+def machine() -> str:
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("model name")), platform.processor())
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True).stdout.strip():
+        commit += " with uncommitted changes"
+    return f"{cpu}, {os.cpu_count()} cores, {os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30:.0f} GiB; Python {platform.python_version()}; commit {commit}; {time.strftime('%Y-%m-%d')}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--only", default=",".join(ITEMS), help="comma-separated items to run")
+    parser.add_argument("--repeats", type=int, default=3, help="repeats of the short measurements (medians)")
+    parser.add_argument("--job-epochs", type=int, default=2)
+    parser.add_argument("--job-epoch-steps", type=int, help="default: the thesis's (32768); fewer for a quick check")
+    parser.add_argument("--synthetic", type=Path, help="an existing (or to be written) synthetic result set to reuse")
+    parser.add_argument("--plain-job", nargs=4, help=argparse.SUPPRESS)  # the job item's plain script
+    args = parser.parse_args()
+    if args.plain_job:
+        algorithm, epochs, epoch_steps, output = args.plain_job
+        return plain_job(algorithm, int(epochs), int(epoch_steps), Path(output))
+    chosen = args.only.split(",")
+    unknown = sorted(set(chosen) - set(ITEMS))
+    if unknown:
+        parser.error(f"--only: unknown item(s) {', '.join(unknown)}; choose from {', '.join(ITEMS)}")
+    if "job" in chosen and shutil.which("snakemake") is None and not (Path(sys.executable).parent / "snakemake").exists():
+        parser.error("the job item runs snakemake: install envs/requirements.txt first")
+    print(f"machine: {machine()}", flush=True)
+    measure = {"evaluation": lambda: evaluation_item(args.repeats), "job": lambda: job_item(args.job_epochs, args.job_epoch_steps or load_config(*THESIS)["protocol"]["epoch_steps"]), "scaling": scaling_item,
+               "planning": lambda: planning_item(args.repeats), "reporting": lambda: reporting_item(args.synthetic), "memory": memory_item}
+    rows = []
+    for item in ITEMS:
+        if item in chosen:
+            started = time.perf_counter()
+            new = measure[item]()
+            print(f"{item}: measured in {time.perf_counter() - started:.0f} s", flush=True)
+            for row in new:
+                print(f"  {row.what}: {row.measured:.2f} / {row.baseline:.2f} {row.unit} = {row.ratio:.2f}" + (f" ({row.detail})" if row.detail else ""), flush=True)
+            rows += new
+    print("\n| item | what | measured | baseline | ratio | goal | met |\n|---|---|---|---|---|---|---|")
+    print("\n".join(row.line() for row in rows))
+
+
+if __name__ == "__main__":
+    main()
