@@ -12,6 +12,7 @@ score_interval_figure: IQM, median, mean and optimality gap with bootstrap inter
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
 import matplotlib
@@ -51,6 +52,13 @@ BANDS = ("confidence", "runs")
 KEYS = ["study", "library", "task", "algo", "variant", "seed", "epoch"]
 #: The band of the individual runs: thin dotted lines of the line's color at both percentiles.
 RUN_LINE = {"linestyle": (0, (1, 1.5)), "linewidth": 1.0, "alpha": 0.9}
+
+
+def save(fig: plt.Figure, path: str | Path) -> None:
+    """Write a figure as the pipeline's PNG and free it: one job draws a study's figures."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
 
 
 def algorithm_order(algorithms: Sequence[str]) -> list[str]:

@@ -110,7 +110,7 @@ def study_tasks(study):
 
 def analysis_figures(study):
     """The analysis figures of a study: per task bias and cost, then profiles and scores across tasks."""
-    per_task = [{"study": study, "task": task, "kind": kind, "file": f"{OUT}/{study}/analysis/{task}/{kind}.png"}
+    per_task = [{"study": study, "task": task, "kind": kind, "file": f"{OUT}/{study}/analysis/{kind}/{task}.png"}
                 for task in study_tasks(study) for kind in ("bias", "cost")]
     return per_task + [{"study": study, "task": None, "kind": kind, "file": f"{OUT}/{study}/analysis/{kind}.png"}
                        for kind in ("profiles", "scores")]

@@ -1,29 +1,51 @@
-rule plot:
-    """One figure of a study: a panel per library for each of its metrics, a line per algorithm
-    and variant with its 95% band and the percentile band of its runs (statistics.bands)."""
+rule figures:
+    """A study's figures, in one job (imports and reads would cost each figure more than drawing it):
+    per task, each figure of the study (a panel per library for each of its metrics, a line per
+    algorithm and variant with its 95% band and the percentile band of its runs, statistics.bands),
+    the value-estimate bias V - J over epochs, and the return against the training time spent
+    (wall-clock and CPU hours)."""
     localrule: True
     input:
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         index=f"{OUT}/{{study}}/index.parquet",
         seeds=f"{OUT}/{{study}}/seeds.parquet",
+        timing=f"{OUT}/{{study}}/timing.parquet",
     output:
-        report(
-            f"{OUT}/{{study}}/figures/{{task}}/{{figure}}.png",
+        figures=report(
+            directory(f"{OUT}/{{study}}/figures"),
+            patterns=["{task}/{figure}.png"],
             caption="../../report/captions/figure.rst",
             category="{study}",
             subcategory="{task}",
             labels={"task": "{task}", "figure": "{figure}"},
         ),
+        bias=report(
+            directory(f"{OUT}/{{study}}/analysis/bias"),
+            patterns=["{task}.png"],
+            caption="../../report/captions/bias.rst",
+            category="{study}",
+            subcategory="{task}",
+            labels={"task": "{task}", "figure": "value-estimate bias"},
+        ),
+        cost=report(
+            directory(f"{OUT}/{{study}}/analysis/cost"),
+            patterns=["{task}.png"],
+            caption="../../report/captions/cost.rst",
+            category="{study}",
+            subcategory="{task}",
+            labels={"task": "{task}", "figure": "return against training time"},
+        ),
     params:
-        figure=figure_of,
+        figures=lambda w: [figure.__dict__ for figure in study_figures(w.study)],
+        tasks=lambda w: study_tasks(w.study),
         algorithms=list(config["algorithms"]),
         fixed_horizon={name: entry["fixed_horizon"] for name, entry in config["environments"].items()},
         epoch_steps=study_epoch_steps,
         bands=config["statistics"]["bands"],
         run_percentiles=config["statistics"]["run_percentiles"],
     log:
-        f"{OUT}/logs/plot/{{study}}/{{task}}/{{figure}}.log",
+        f"{OUT}/logs/figures/{{study}}.log",
     conda:
         ENVS
     script:
-        "../scripts/plot.py"
+        "../scripts/figures.py"

@@ -9,11 +9,12 @@ rule report:
         index=[f"{OUT}/{study}/index.parquet" for study in config["studies"]],
         aggregate=[f"{OUT}/{study}/aggregate.parquet" for study in config["studies"]],
         timing=[f"{OUT}/{study}/timing.parquet" for study in config["studies"]],
-        figures=[f"{OUT}/{figure.path}" for study in config["studies"] for figure in study_figures(study)],
+        # The figures rule writes a study's figures as directories: the files are listed in params.
+        figures=[f"{OUT}/{study}/{kind}" for study in config["studies"] for kind in ("figures", "analysis/bias", "analysis/cost")],
         # The hyperparameter table needs one run per configuration (seeds differ only in the seed).
         manifests=lambda w: first_seed_manifests(),
         statistics=[f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES],
-        analysis=[figure["file"] for figure in ANALYSIS_FIGURES],
+        analysis=[figure["file"] for figure in ANALYSIS_FIGURES if figure["task"] is None],
     output:
         report(
             f"{OUT}/report/report.html",

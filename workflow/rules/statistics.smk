@@ -21,40 +21,6 @@ rule statistics:
         "../scripts/statistics.py"
 
 
-rule analysis_task_figures:
-    """Per study and task: the value-estimate bias V - J over epochs, and the return against the
-    training time spent (wall-clock and CPU hours)."""
-    localrule: True
-    input:
-        seeds=f"{OUT}/{{study}}/seeds.parquet",
-        timing=f"{OUT}/{{study}}/timing.parquet",
-        index=f"{OUT}/{{study}}/index.parquet",
-    output:
-        bias=report(
-            f"{OUT}/{{study}}/analysis/{{task}}/bias.png",
-            caption="../../report/captions/bias.rst",
-            category="{study}",
-            subcategory="{task}",
-            labels={"task": "{task}", "figure": "value-estimate bias"},
-        ),
-        cost=report(
-            f"{OUT}/{{study}}/analysis/{{task}}/cost.png",
-            caption="../../report/captions/cost.rst",
-            category="{study}",
-            subcategory="{task}",
-            labels={"task": "{task}", "figure": "return against training time"},
-        ),
-    params:
-        algorithms=list(config["algorithms"]),
-        epoch_steps=study_epoch_steps,
-    log:
-        f"{OUT}/logs/analysis/{{study}}/{{task}}.log",
-    conda:
-        ENVS
-    script:
-        "../scripts/analysis_figures.py"
-
-
 rule analysis_study_figures:
     """Per study: performance profiles and the aggregates of normalized scores across tasks with
     their stratified bootstrap intervals."""
