@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from drlbench import runs
+from drlbench.aggregation import plain
 from drlbench.config import load_config
 from drlbench.planning import figures_of
 from drlbench.studies import plan_of
@@ -131,8 +132,9 @@ def test_a_prefix_shared_run_is_read_not_retrained(workdir, plan):
     normalization study's (6 epochs of 64): one run, read at every other point."""
     key = key_of(plan, "general", "gym/hopper", "trpo", "normalized")
     assert key == key_of(plan, "normalization", "gym/hopper", "trpo", "normalized")
-    general = pd.read_parquet(workdir / "results/general/episodes.parquet")
-    normalization = pd.read_parquet(workdir / "results/normalization/episodes.parquet")
+    # Each study's episodes have categorical labels of its own categories: compared as strings.
+    general = plain(pd.read_parquet(workdir / "results/general/episodes.parquet"))
+    normalization = plain(pd.read_parquet(workdir / "results/normalization/episodes.parquet"))
     ours = general[general["run"] == key].drop(columns=["study", "epoch"]).reset_index(drop=True)
     theirs = normalization[(normalization["run"] == key) & normalization["timesteps"].isin([0, 128, 256])]
     pd.testing.assert_frame_equal(ours, theirs.drop(columns=["study", "epoch"]).reset_index(drop=True))

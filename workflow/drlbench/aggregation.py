@@ -21,12 +21,21 @@ def study_rows(index: pd.DataFrame, rows: pd.DataFrame, epoch_steps: int, epochs
     (timesteps = epoch x epoch_steps, epoch 0..epochs), labelled through its index.
 
     index: (labels..., run); rows: (run, timesteps, ...). Returns labels, run, epoch, timesteps,
-    then the rows' other columns; labels whose run has no rows are absent."""
+    then the rows' other columns, labels and run categorical; labels whose run has no rows are absent."""
     at_boundary = (rows["timesteps"] % epoch_steps == 0) & (rows["timesteps"] <= epochs * epoch_steps)
     rows = rows[at_boundary]
+    # Millions of rows: a label or run key costs each one a code, not a copy of the string (the
+    # categories sort as the strings do, so the order below is theirs).
+    rows = rows.astype({"run": "category"})
+    index = index.astype({column: "category" for column in index.columns if column != "seed"})
     labelled = index.merge(rows, on="run", how="inner", validate="many_to_many")
     labelled.insert(len(index.columns), "epoch", (labelled["timesteps"] // epoch_steps).astype("int64"))
     return labelled.sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
+
+
+def plain(frame: pd.DataFrame) -> pd.DataFrame:
+    """Categorical columns back to strings: the tables the other steps read keep their dtypes."""
+    return frame.astype({column: "str" for column in frame.columns if isinstance(frame[column].dtype, pd.CategoricalDtype)})
 
 
 def study_timing(index: pd.DataFrame, timing: pd.DataFrame, epoch_steps: int, epochs: int) -> pd.DataFrame:
@@ -81,7 +90,7 @@ def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], 
     episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
     index["epochs_done"] = epochs_done(index, episodes, epochs, partial).astype("int64")
     index["finished"] = index["epochs_done"] == epochs + 1
-    seeds = seed_means(episodes)
+    seeds = plain(seed_means(episodes))
     return {
         "index": index,
         "episodes": episodes,
