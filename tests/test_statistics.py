@@ -88,7 +88,7 @@ def test_effect_size_by_hand():
 def test_compare_interval_is_welchs():
     # analysis.compare: its interval is metrics.welch_interval's, which is scipy's Welch interval
     # of mean_a - mean_b, and it contains the difference; t, df, p are welch_test's.
-    result = compare(A, B, alpha=0.05, power=0.8)
+    result = compare(A, B)
     d, low, high, _ = welch_interval(len(A), A.mean(), A.std(ddof=1), len(B), B.mean(), B.std(ddof=1))
     scipy_interval = stats.ttest_ind(A, B, equal_var=False).confidence_interval(0.95)
     assert result["difference"] == pytest.approx(A.mean() - B.mean()) == pytest.approx(d)
@@ -98,13 +98,12 @@ def test_compare_interval_is_welchs():
     assert (result["t"], result["df"], result["p"]) == tuple(pytest.approx(v) for v in statistics.welch_test(A, B))
     assert (result["n_a"], result["n_b"], result["s_a"]) == (5, 4, pytest.approx(math.sqrt(1.777)))
     assert result["effect_size"] == pytest.approx(statistics.effect_size(A, B))
-    assert result["seeds_needed"] == statistics.seeds_needed(A.mean() - B.mean(), A.std(ddof=1), B.std(ddof=1), 0.05, 0.8)
 
 
 def test_compare_with_one_seed_has_no_interval():
-    result = compare(np.array([1.0]), B, alpha=0.05, power=0.8)
+    result = compare(np.array([1.0]), B)
     assert result["difference"] == pytest.approx(1.0 - 1.35)
-    assert all(math.isnan(result[k]) for k in ("ci_low", "ci_high", "t", "p", "seeds_needed"))
+    assert all(math.isnan(result[k]) for k in ("ci_low", "ci_high", "t", "p"))
 
 
 # --- Holm's correction -----------------------------------------------------------------------
@@ -201,6 +200,40 @@ def test_seeds_needed_edge_cases():
     assert math.isnan(statistics.seeds_needed(np.nan, 1.0, 1.0, 0.05, 0.8))
     assert math.isnan(statistics.seeds_needed(1.0, 1.0, np.inf, 0.05, 0.8))
     assert statistics.seeds_needed(100.0, 1.0, 1.0, 0.05, 0.8) == 2  # at least 2 seeds
+
+
+def _scalar_search(difference, s_a, s_b, alpha, target, most=statistics.MOST_SEEDS):
+    """The smallest n in [2, most] with power >= target, by a plain scan (inf if none): the
+    reference the vectorized search must equal."""
+    for n in range(2, most + 1):
+        if statistics.power(difference, s_a, s_b, np.array([n]), alpha)[0] >= target:
+            return float(n)
+    return math.inf
+
+
+def test_power_has_no_nan_where_scipys_lower_tail_has():
+    # nct.cdf(-c, df, nc) is NaN at these (n = 16); the power is then all but 1, and the seeds
+    # needed are 9 (a plain scan), not the 58 that a NaN-blind search found.
+    args = (-2.3179678804715795, 1.3029965313705383, 0.34527107763455045)
+    power = statistics.power(*args, np.arange(2, 65), 0.01)
+    assert np.isfinite(power).all() and (np.diff(power) >= 0).all()
+    assert statistics.seeds_needed(*args, 0.01, 0.9) == _scalar_search(*args, 0.01, 0.9, most=64) == 9
+
+
+def test_seeds_needed_of_an_array_is_each_rows_own():
+    rng = np.random.default_rng(3)
+    difference = np.concatenate([rng.uniform(-3, 3, 40), [0.0, np.nan, 1.0, 1.0, 0.02]])
+    s_a = np.concatenate([rng.uniform(0.2, 3, 40), [1.0, 1.0, 0.0, 1.0, 1.0]])
+    s_b = np.concatenate([rng.uniform(0.2, 3, 40), [1.0, 1.0, 0.0, np.inf, 1.0]])
+    vector = statistics.seeds_needed(difference, s_a, s_b, 0.01, 0.9, most=500)
+    assert vector.shape == difference.shape
+    rows = [statistics.seeds_needed(d, a, b, 0.01, 0.9, most=500) for d, a, b in zip(difference, s_a, s_b)]
+    np.testing.assert_array_equal(vector, rows)
+    assert vector[40] == math.inf and np.isnan(vector[41:44]).all() and vector[44] == math.inf  # 0.02 needs > 500
+    for d, a, b, n in list(zip(difference, s_a, s_b, vector))[:12]:
+        assert n == _scalar_search(d, a, b, 0.01, 0.9, most=500)
+    one_sample = statistics.seeds_needed(difference[:12], s_a[:12], None, 0.05, 0.8)
+    np.testing.assert_array_equal(one_sample, [statistics.seeds_needed(d, a, None, 0.05, 0.8) for d, a in zip(difference[:12], s_a[:12])])
 
 
 # --- aggregates of normalized scores ---------------------------------------------------------

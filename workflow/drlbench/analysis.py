@@ -61,9 +61,9 @@ def windows(epoch: int, last_k: int) -> dict[str, list[int]]:
     return {"final": [epoch], f"last {last_k}": list(range(max(1, epoch - last_k + 1), epoch + 1))}
 
 
-def compare(a: np.ndarray, b: np.ndarray, alpha: float, power: float) -> dict[str, Any]:
-    """Welch's test of two arms' per-seed values, with its 95% interval of the difference,
-    effect size and the seeds per arm that the observed difference needs (statistics)."""
+def compare(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
+    """Welch's test of two arms' per-seed values, with its 95% interval of the difference and
+    effect size (the seeds needed are computed for a whole table at once: statistics.seeds_needed)."""
     sa, sb = (float(np.std(x, ddof=1)) if len(x) > 1 else float("nan") for x in (a, b))
     with np.errstate(invalid="ignore"):
         mean_a, mean_b = float(np.mean(a)), float(np.mean(b))
@@ -72,7 +72,6 @@ def compare(a: np.ndarray, b: np.ndarray, alpha: float, power: float) -> dict[st
     return {
         "n_a": len(a), "n_b": len(b), "mean_a": mean_a, "mean_b": mean_b, "s_a": sa, "s_b": sb, "difference": difference,
         "ci_low": low, "ci_high": high, "t": t, "df": df, "p": p, "effect_size": statistics.effect_size(a, b),
-        "seeds_needed": statistics.seeds_needed(difference, sa, sb, alpha, power),
     }
 
 
@@ -122,8 +121,10 @@ def comparisons(seeds: pd.DataFrame, contrast: Sequence[str] | None, alpha: floa
                         "study": study, "library": library, "task": task, "metric": metric, "window": window,
                         "epochs": f"{epochs[0]}-{epochs[-1]}" if len(epochs) > 1 else str(epochs[0]),
                         "kind": kind, "family": family, "a": names[first], "b": names[second],
-                    } | compare(a, b, alpha, power))
-    table = pd.DataFrame(rows, columns=[c for c in COMPARISON_COLUMNS if c not in ("family_size", "p_holm", "significant")])
+                    } | compare(a, b))
+    computed = ("seeds_needed", "family_size", "p_holm", "significant")
+    table = pd.DataFrame(rows, columns=[c for c in COMPARISON_COLUMNS if c not in computed] + ["s_a", "s_b"])
+    table["seeds_needed"] = statistics.seeds_needed(*(table[c].to_numpy(np.float64) for c in ("difference", "s_a", "s_b")), alpha, power)
     table["p_holm"] = table.groupby("family")["p"].transform(lambda p: statistics.holm(p.to_numpy()))
     table["family_size"] = table.groupby("family")["p"].transform(lambda p: int(np.isfinite(p).sum())).astype("int64")
     table["significant"] = table["p_holm"] < alpha

@@ -121,6 +121,18 @@ def directed_tests(claim: Mapping[str, Any], study: Mapping[str, Any]) -> list[t
     return [(arm(other), arm(algo)) for other in others]  # worse, worst
 
 
+def with_seeds_needed(results: list[dict[str, Any]], level: float, power: float) -> None:
+    """Set each test result's seeds_needed at `level`: Welch's tests and one-sample tests (s_b
+    None) each in one vectorized search."""
+    for one_sample in (False, True):
+        chosen = [r for r in results if (r["s_b"] is None) == one_sample]
+        if chosen:
+            column = {name: np.array([r[name] for r in chosen], dtype=np.float64) for name in ("difference", "s_a", "s_b") if not one_sample or name != "s_b"}
+            needed = statistics.seeds_needed(column["difference"], column["s_a"], column.get("s_b"), level, power)
+            for r, n in zip(chosen, needed):
+                r["seeds_needed"] = float(n)
+
+
 def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], seeds: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """Every claim's verdict on the per-seed tables at hand (seeds: study -> metrics.seed_means
     table). Columns: CLAIM_COLUMNS; p is the deciding test's p-value before and p_holm after Holm's
@@ -165,7 +177,7 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
             continue
         values = window_values(here, claim["metric"], epochs)
         by_arm = {arm: group["value"].to_numpy() for arm, group in values.groupby(["algo", "variant"])}
-        results = [compare(by_arm.get(high, np.array([])), by_arm.get(low, np.array([])), alpha, power) for high, low in pairs]
+        results = [compare(by_arm.get(high, np.array([])), by_arm.get(low, np.array([]))) for high, low in pairs]
         row["test"] = "Welch's t-test, " + "; ".join(f"{h[0]} ({h[1]}) > {lo[0]} ({lo[1]})" for h, lo in pairs)
         tests.append((claim["section"], row, results))
     for section in dict.fromkeys(section for section, _, _ in tests):
@@ -174,9 +186,8 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
         m = int(np.isfinite(adjusted).sum())  # Holm's m: the tests with a p-value (NaN ones do not count)
         level = alpha / max(1, m)  # Holm's first step: conclusive at any rank
         position = 0
+        with_seeds_needed([r for _, results in family for r in results], level, power)
         for row, results in family:
-            for r in results:
-                r["seeds_needed"] = statistics.seeds_needed(r["difference"], r["s_a"], r["s_b"], level, power)
             row |= decide(results, adjusted[position:position + len(results)], alpha)
             row |= {"tests": len(results), "family": f"section {section}: {m} tests"}
             position += len(results)

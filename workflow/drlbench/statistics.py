@@ -82,40 +82,57 @@ def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha
     df = (n - 1) * (variance**2 / (s_a**4 + s_b**4) if s_b is not None else 1.0)
     noncentrality = abs(difference) / np.sqrt(variance / n)
     critical = stats.t.ppf(1 - alpha / 2, df)
-    return stats.nct.sf(critical, df, noncentrality) + stats.nct.cdf(-critical, df, noncentrality)
+    # P(T > c) + P(T < -c); the lower tail as P(-T > c), -T ~ nct(df, -noncentrality): scipy's
+    # nct.cdf far in the lower tail is NaN at some df (seeds_needed then searched past the answer).
+    return stats.nct.sf(critical, df, noncentrality) + stats.nct.sf(critical, df, -noncentrality)
 
 
 #: seeds_needed searches no further: inf means more than this.
 MOST_SEEDS = 10000
 
 
-def seeds_needed(difference: float, s_a: float, s_b: float | None, alpha: float, target: float,
-                 most: int = MOST_SEEDS) -> float:
+def seeds_needed(difference, s_a, s_b, alpha: float, target: float, most: int = MOST_SEEDS):
     """The fewest seeds per arm (at least 2) at which the two-sided t-test at level alpha detects
     `difference` with power >= target, taking the observed standard deviations as the true ones
     (`power`). inf where no n up to `most` does (e.g. a zero difference), NaN where the inputs
-    are not finite or both spreads are 0."""
-    values = [difference, s_a] + ([s_b] if s_b is not None else [])
-    spread = s_a**2 + (s_b**2 if s_b is not None else 0.0)
-    if not np.isfinite(values).all() or spread == 0:
-        return float("nan")
-    if difference == 0:
-        return float("inf")
-    def enough(n: int) -> bool:
-        return bool(power(difference, s_a, s_b, np.array([n]), alpha)[0] >= target)
+    are not finite or both spreads are 0.
 
-    high = 2
-    while not enough(high):  # power grows with n: double, then bisect
-        if high >= most:
-            return float("inf")
-        high = min(2 * high, most)
-    low = max(2, high // 2)
-    if enough(low):
-        return float(low)
-    while high - low > 1:
-        middle = (low + high) // 2
-        low, high = (low, middle) if enough(middle) else (middle, high)
-    return float(high)
+    difference, s_a, s_b: scalars or (k,) arrays (s_b None: the one-sample test) -> a float or
+    (k,). All rows are searched at once, one vectorized power evaluation per step: power grows
+    with n, so doubling and then bisecting finds each row's smallest n."""
+    scalar = np.ndim(difference) == 0 and np.ndim(s_a) == 0 and np.ndim(s_b) == 0
+    d, sa = np.broadcast_arrays(np.atleast_1d(np.asarray(difference, dtype=np.float64)), np.atleast_1d(np.asarray(s_a, dtype=np.float64)))
+    sb = None if s_b is None else np.broadcast_to(np.asarray(s_b, dtype=np.float64), d.shape)
+    spread = sa**2 + (sb**2 if sb is not None else 0.0)
+    with np.errstate(invalid="ignore"):
+        valid = np.isfinite(d) & np.isfinite(sa) & (np.isfinite(sb) if sb is not None else True) & (spread > 0)
+    needed = np.where(valid & (d == 0), np.inf, np.nan)
+    rows = np.flatnonzero(valid & (d != 0))
+    if len(rows):
+        d, sa, sb = d[rows], sa[rows], (sb[rows] if sb is not None else None)
+
+        def enough(n: np.ndarray, where: np.ndarray) -> np.ndarray:
+            return power(d[where], sa[where], sb[where] if sb is not None else None, n, alpha) >= target
+
+        # Double n until it is enough (the scalar search's steps: scipy's nct is NaN far beyond
+        # the n needed, so n is never taken larger than that), then bisect below it.
+        high = np.full(len(rows), 2)
+        met = enough(high, np.ones(len(rows), dtype=bool))
+        growing = ~met & (high < most)
+        while growing.any():
+            high[growing] = np.minimum(2 * high[growing], most)
+            met[growing] = enough(high[growing], growing)
+            growing = ~met & (high < most)
+        low = np.maximum(2, high // 2)
+        at_low = met & enough(low, np.ones(len(rows), dtype=bool))
+        searching = met & ~at_low  # invariant: power(low) < target <= power(high)
+        while (searching & (high - low > 1)).any():
+            where = searching & (high - low > 1)
+            middle = (low[where] + high[where]) // 2
+            fits = enough(middle, where)
+            high[where], low[where] = np.where(fits, middle, high[where]), np.where(fits, low[where], middle)
+        needed[rows] = np.where(at_low, low, np.where(met, high, np.inf))
+    return float(needed[0]) if scalar else needed
 
 
 def iqm(x: np.ndarray, axis: int = -1) -> np.ndarray:
