@@ -53,7 +53,7 @@ def memory_row(name: str) -> dict:
     """In this (fresh) process: the environment's import_mb and env_mb, rounded up to 0.1 MB."""
     import gc
 
-    import stable_baselines3  # noqa: F401  (a job's imports before its environments)
+    import stable_baselines3  # noqa: F401 (a job's imports before its environments)
     import torch  # noqa: F401
 
     entry = load_config(ROOT / "config.yaml")["environments"][name]

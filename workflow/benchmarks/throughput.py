@@ -38,7 +38,24 @@ from drlbench.planning import THROUGHPUT, net_of  # noqa: E402
 from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
 from drlbench.registry import hyperparameter, is_on_policy  # noqa: E402
 from drlbench.studies import Label, identity_of  # noqa: E402
-from evaluation_speed import CountingEnv  # noqa: E402 (beside this script)
+
+
+class CountingEnv:
+    """Counts the simulator steps an evaluation really takes (cut episodes included)."""
+
+    def __init__(self, env):
+        self.env, self.steps = env, 0
+
+    def reset(self, **kwargs):
+        return self.env.reset(**kwargs)
+
+    def step(self, action):
+        self.steps += 1
+        return self.env.step(action)
+
+    def close(self):
+        self.env.close()
+
 
 #: (algorithm, variant) pairs measured: the thesis's rows and the network study's SmallNet.
 MEASURED = [(a, "default") for a in ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")] + [(a, "small") for a in ("ddpg", "td3", "sac")]
