@@ -102,9 +102,16 @@ def plan_of(config: Mapping[str, Any]) -> Plan:
     plan = Plan()
     identities: dict[str, dict[str, Any]] = {}
     requests: dict[str, set[tuple[int, int]]] = {}
+    # The seeds of a study's environment, algorithm and variant differ only in the seed: their
+    # identity is resolved and hashed once (the seed is not in the digest), not per label.
+    first: dict[tuple[str, ...], tuple[dict[str, Any], str]] = {}
     for label in labels_of(config):
-        identity = identity_of(config, label)
-        key = runs.run_key(identity)
+        group = (label.study, label.environment, label.algo, label.variant)
+        if group not in first:
+            identity = identity_of(config, label)
+            first[group] = identity, runs.configuration_of(runs.run_key(identity))
+        identity, configuration = first[group]
+        identity, key = identity | {"seed": label.seed}, f"{configuration}/{label.seed}"
         plan.labels[label] = key
         identities.setdefault(key, identity)
         requests.setdefault(key, set()).add(study_steps(config, label.study))
