@@ -14,17 +14,18 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import jsonschema
-import numpy as np
-import pandas as pd
 import yaml
 
-from drlbench import statistics
-from drlbench.analysis import compare, window_values
 from drlbench.config import ConfigError, variants_of
-from drlbench.report.reference import THESIS_STUDIES
+
+# Snakemake imports this module to check the claims before any job: what tests them (numpy,
+# pandas, scipy, and the report's package with matplotlib) is imported where they are tested.
+if TYPE_CHECKING:
+    import numpy as np
+    import pandas as pd
 
 WORKFLOW = Path(__file__).resolve().parent.parent
 CLAIMS_PATH = WORKFLOW / "resources" / "thesis_claims.yaml"
@@ -94,6 +95,8 @@ def claim_epochs(claim: Mapping[str, Any], epochs: int, last_epoch: int, last_k:
         return [last_epoch]
     if window == "last_k":
         return list(range(max(1, last_epoch - last_k + 1), last_epoch + 1))
+    from drlbench.report.reference import THESIS_STUDIES
+
     scale = epochs / THESIS_STUDIES[claim["study"]]["epochs"]
     def mapped(epoch: int) -> int:
         return min(epochs, max(1, math.floor(epoch * scale + 0.5)))  # halves round up
@@ -125,6 +128,12 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
     """Every claim's verdict on the per-seed tables at hand (seeds: study -> metrics.seed_means
     table). Columns: CLAIM_COLUMNS; p is the deciding test's p-value before and p_holm after Holm's
     correction within its section's family."""
+    import numpy as np
+    import pandas as pd
+
+    from drlbench import statistics
+    from drlbench.analysis import compare, window_values
+
     statistics_config = config["statistics"]
     alpha, power, last_k = statistics_config["alpha"], statistics_config["power"], statistics_config["last_epochs"]
     rows, tests = [], []  # tests: (section, claim row, the results of its tests)
@@ -193,6 +202,8 @@ def decide(results: Sequence[Mapping[str, Any]], p_holm: np.ndarray, alpha: floa
     negative difference (the deciding one: the smallest such p), confirmed if every test is
     significant with a positive one (deciding: the largest p), else not significant (deciding:
     the largest p of the tests not yet significant). n is the fewest seeds on any side."""
+    import numpy as np
+
     difference = np.array([r["difference"] for r in results], dtype=np.float64)
     p = np.array([r["p"] for r in results], dtype=np.float64)
     significant = p_holm < alpha
