@@ -36,7 +36,7 @@ def test_runtime_is_the_planners_cost_times_the_safety_factor_and_the_attempt(th
     assert jobs.runtime(key, attempt=2) == math.ceil(2 * minutes)  # a job killed at its limit asks for twice as long
     # The planner's table and a job's request are one function of the run.
     first = first_labels(plan)
-    assert run_cost(key, plan.specs[key], first[key], throughput, thesis_config["protocol"]["snapshots"])["core_hours"] == costs.loc[key, "core_hours"]
+    assert run_cost(key, plan.specs[key], first[key], throughput.to_dict("index"), thesis_config["protocol"]["snapshots"])["core_hours"] == costs.loc[key, "core_hours"]
 
 
 def test_a_short_run_asks_for_the_minimum(default_config):
@@ -51,9 +51,9 @@ def test_an_unmeasured_run_is_priced_at_the_slowest_rate_of_its_algorithm(thesis
     throughput = read_throughput()
     key = key_of(plan, "gym/ant", "sac")
     label = first_labels(plan)[key]
-    measured = run_cost(key, plan.specs[key], label, throughput, "final")
+    measured = run_cost(key, plan.specs[key], label, throughput.to_dict("index"), "final")
     without = throughput.drop(index=[i for i in throughput.index if i[0] == "gym/ant"])
-    cost = run_cost(key, plan.specs[key], label, without, "final")
+    cost = run_cost(key, plan.specs[key], label, without.to_dict("index"), "final")
     assert not cost["measured"]
     slowest = without.xs(("sac", measured["net"]), level=("algo", "net"))
     hours = (cost["train_steps"] / slowest["train_steps_per_s"].min() + cost["eval_steps"] / slowest["eval_steps_per_s"].min()) / 3600

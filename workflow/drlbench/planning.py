@@ -96,15 +96,17 @@ def first_labels(plan: Plan) -> dict[str, Any]:
     return first
 
 
-def run_cost(key: str, spec: Mapping[str, Any], label: Any, throughput, keep: Any) -> dict[str, Any]:
+def run_cost(key: str, spec: Mapping[str, Any], label: Any, rows: Mapping[tuple, Mapping[str, Any]], keep: Any) -> dict[str, Any]:
     """One run's steps, estimated core-hours (NaN where the table has no row for its environment,
-    algorithm and network) and disk: the planner's row, and the basis of a job's runtime."""
+    algorithm and network) and disk: the planner's row, and the basis of a job's runtime. rows:
+    the throughput table's, by (environment, algo, net): `throughput.to_dict("index")`, once, since
+    a pandas .loc per run was most of the cost of pricing thousands."""
     schedule = runs.Schedule.from_data(spec["schedule"])
     points = schedule.points()
     net = net_of(spec["identity"]["algorithm"])
     train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]
-    measured = (label.environment, label.algo, net) in throughput.index
-    row = throughput.loc[(label.environment, label.algo, net)] if measured else None
+    row = rows.get((label.environment, label.algo, net))
+    measured = row is not None
     return {
         "run": key, "environment": label.environment, "algo": label.algo, "net": net, "measured": measured,
         "train_steps": train_steps, "eval_steps": eval_steps,
@@ -123,7 +125,8 @@ def cost_table(config: Mapping[str, Any], plan: Plan, throughput):
 
     first = first_labels(plan)
     keep = config["protocol"]["snapshots"]
-    return pd.DataFrame([run_cost(key, spec, first[key], throughput, keep) for key, spec in plan.specs.items()])
+    rows = throughput.to_dict("index")
+    return pd.DataFrame([run_cost(key, spec, first[key], rows, keep) for key, spec in plan.specs.items()])
 
 
 def _bytes(value: float) -> str:

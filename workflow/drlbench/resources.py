@@ -86,6 +86,7 @@ class JobResources:
         self.config, self.plan = config, plan
         self._first = None
         self._throughput = None
+        self._rows = None
         self._spaces = None
 
     def _label(self, key: str):
@@ -100,7 +101,9 @@ class JobResources:
 
         if self._throughput is None:
             self._throughput = read_throughput()
-        cost = run_cost(key, self.plan.specs[key], self._label(key), self._throughput, self.config["protocol"]["snapshots"])
+        if self._rows is None:
+            self._rows = self._throughput.to_dict("index")
+        cost = run_cost(key, self.plan.specs[key], self._label(key), self._rows, self.config["protocol"]["snapshots"])
         return runtime_minutes(core_hours(cost, self._throughput), attempt)
 
     def mem_mb(self, key: str) -> int:
