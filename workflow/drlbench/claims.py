@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 import jsonschema
 import yaml
 
-from drlbench.config import ConfigError, variants_of
+from drlbench.config import YAML_LOADER, ConfigError, variants_of
 
 # Snakemake imports this module to check the claims before any job: what tests them (numpy,
 # pandas, scipy, and the report's package with matplotlib) is imported where they are tested.
@@ -43,8 +43,8 @@ VERDICTS = ("confirmed", "contradicted", "not significant", "not run here")
 
 def load_claims(path: str | Path = CLAIMS_PATH) -> list[dict[str, Any]]:
     """The claims file, validated against its schema; a bad entry raises ConfigError naming it."""
-    data = yaml.safe_load(Path(path).read_text())
-    schema = yaml.safe_load(SCHEMA_PATH.read_text())
+    data = yaml.load(Path(path).read_text(), Loader=YAML_LOADER)
+    schema = yaml.load(SCHEMA_PATH.read_text(), Loader=YAML_LOADER)
     errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(data), key=lambda e: list(e.absolute_path))
     if errors:
         def where(error: jsonschema.ValidationError) -> str:

@@ -18,6 +18,9 @@ import yaml
 from drlbench.registry import ALGORITHM_CLASSES, hyperparameter, is_on_policy
 
 SCHEMA_PATH = Path(__file__).resolve().parent.parent / "schemas" / "config.schema.yaml"
+#: libyaml's safe loader where PyYAML was built with it: the same data, parsed about 10x faster
+#: (every dry run reads the claims file and the schemas).
+YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 #: The five per-episode metrics of Section 3.1, as columns of the evaluation table.
 METRICS = ("discounted_return", "return", "length", "value_estimate", "entropy")
@@ -49,7 +52,7 @@ def load_config(*paths: str | Path) -> dict[str, Any]:
     config: dict[str, Any] = {}
     for path in paths:
         with open(path) as handle:
-            config = deep_merge(config, yaml.safe_load(handle) or {})
+            config = deep_merge(config, yaml.load(handle, Loader=YAML_LOADER) or {})
     return config
 
 
@@ -62,7 +65,7 @@ def _key(path: Iterator[Any]) -> str:
 
 def _schema_errors(config: Mapping[str, Any]) -> list[str]:
     with open(SCHEMA_PATH) as handle:
-        schema = yaml.safe_load(handle)
+        schema = yaml.load(handle, Loader=YAML_LOADER)
     validator = jsonschema.Draft202012Validator(schema)
     messages = []
     for error in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
