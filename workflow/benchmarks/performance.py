@@ -258,7 +258,7 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
                             detail=f"{epochs} epochs of {epoch_steps} steps; the plain script's clock from its imports on: {plain_s:.1f} s"))
             label = Label("general", "gym", "hopper", algorithm, "default", 0)
             thesis_key = thesis.labels[label]
-            thesis_s = run_cost(thesis_key, thesis.specs[thesis_key], label, throughput, "final")["core_hours"] * 3600
+            thesis_s = run_cost(thesis_key, thesis.specs[thesis_key], label, throughput.to_dict("index"), "final")["core_hours"] * 3600
             rows.append(Row("job", f"{algorithm}: job's fixed cost / a thesis-scale job (planner)", ended["job"] - own, thesis_s, 0.02,
                             detail=f"fixed cost = job wall {ended['job']:.1f} s - its training and evaluation clocks {own:.1f} s"))
     return rows
