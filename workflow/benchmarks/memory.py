@@ -40,7 +40,7 @@ from drlbench.evaluation import Evaluator  # noqa: E402
 from drlbench.models import build_model, make_training_env  # noqa: E402
 from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
 from drlbench.resources import mem_mb, read_spaces, replay_buffer_bytes  # noqa: E402
-from drlbench.studies import Label, identity_of  # noqa: E402
+from drlbench.studies import identity_of, labels_of  # noqa: E402
 
 
 def peak_mb() -> float:
@@ -83,7 +83,9 @@ def main() -> None:
 
     config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
     library, task = args.environment.split("/")
-    identity = identity_of(config, Label("general", library, task, args.algorithm, "default", 0))
+    # The general study's label there: its variant is the study's (the captions' normalization).
+    label = next(label for label in labels_of(config, "general") if (label.library, label.task, label.algo, label.seed) == (library, task, args.algorithm, 0))
+    identity = identity_of(config, label)
     hyper = identity["algorithm"]["hyperparameters"]
     if args.buffer_size is not None:
         hyper["buffer_size"] = args.buffer_size

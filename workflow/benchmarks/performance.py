@@ -55,6 +55,15 @@ EVALUATED = (("ppo1", "ppo1 (32,32)"), ("td3", "td3 (400,300)"), ("sac", "sac (4
              ("sac:squashed", "sac (400,300), squashed entropy, 64 samples"))
 
 
+def general_label(config, environment: str, algorithm: str):
+    """The general study's label of `algorithm` on `environment`, seed 0: its variant is the one
+    the study runs there (the captions' normalization per task)."""
+    from drlbench.studies import labels_of
+
+    library, task = environment.split("/")
+    return next(label for label in labels_of(config, "general") if (label.library, label.task, label.algo, label.seed) == (library, task, algorithm, 0))
+
+
 class Row:
     """One line of the table: `measured` against `baseline` (seconds, or MB for memory)."""
 
@@ -68,7 +77,11 @@ class Row:
     def line(self) -> str:
         goal = f"<= {self.goal:.2f}" if self.goal is not None else ""
         met = "" if self.goal is None else ("yes" if self.ratio <= self.goal else "NO")
-        return f"| {self.item} | {self.what} | {self.measured:.1f} {self.unit} | {self.baseline:.1f} {self.unit} | {self.ratio:.2f} | {goal} | {met} |"
+        return f"| {self.item} | {self.what} | {self.measured:.1f} {self.unit} | {self.baseline:.1f} {self.unit} | {ratio(self.ratio)} | {goal} | {met} |"
+
+
+def ratio(value: float) -> str:
+    return f"{value:.2f}" if value >= 0.1 else f"{value:.4f}"
 
 
 def alternate(commands: dict[str, callable], repeats: int) -> dict[str, float]:
@@ -116,7 +129,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
     from drlbench.evaluation import episode_seed, evaluate_snapshot
     from drlbench.models import build_model, make_training_env
     from drlbench.policies import ObservationNormalizer, greedy_policy
-    from drlbench.studies import Label, identity_of
+    from drlbench.studies import identity_of
 
     torch.set_num_threads(1)
     rows = []
@@ -125,7 +138,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
         config = load_config(*THESIS)
         if entropy:
             config["protocol"]["sac_entropy"] = entropy
-        identity = identity_of(config, Label("general", "gym", "hopper", algorithm, "default", 0))
+        identity = identity_of(config, general_label(config, "gym/hopper", algorithm))
         evaluation, seed = identity["evaluation"], identity["seed"]
         budget, n_envs = evaluation["eval_steps"], config["protocol"]["eval_envs"]
         gamma = identity["algorithm"]["hyperparameters"].get("gamma", 0.99)
@@ -187,10 +200,10 @@ def plain_job(algorithm: str, epochs: int, epoch_steps: int, output: Path) -> No
 
     from drlbench.envs import make_env
     from drlbench.models import build_model, make_training_env
-    from drlbench.studies import Label, identity_of
+    from drlbench.studies import identity_of
 
     config = load_config(*THESIS)
-    identity = identity_of(config, Label("general", "gym", "hopper", algorithm, "default", 0))
+    identity = identity_of(config, general_label(config, "gym/hopper", algorithm))
     torch.set_num_threads(identity["threads"])
     budget = config["protocol"]["eval_steps"]
     env = make_env(identity["environment"])
@@ -225,8 +238,9 @@ def plain_job(algorithm: str, epochs: int, epoch_steps: int, output: Path) -> No
 
 def job_item(epochs: int, epoch_steps: int) -> list[Row]:
     from drlbench import runs
+    from drlbench.config import selected_studies
     from drlbench.planning import read_throughput, run_cost
-    from drlbench.studies import Label, plan_of
+    from drlbench.studies import plan_of
 
     rows = []
     thesis = plan_of(load_config(*THESIS))
@@ -235,7 +249,9 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
         with tempfile.TemporaryDirectory() as tmp:
             tmp = Path(tmp)
             configs = job_config(tmp, algorithm, epochs, epoch_steps)
-            (key,) = plan_of(load_config(*configs)).specs
+            config = load_config(*configs)
+            config["studies"] = selected_studies(config)
+            (key,) = plan_of(config).specs
             manifest = runs.run_outputs(key)["manifest"]
             job = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp / "job"), "--cores", "1",
                    "--quiet", "all", "--configfile", *map(str, configs), "--", manifest]
@@ -256,7 +272,7 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
             # The plain script's own start-up (imports) is inside its wall time too, as the job's is.
             rows.append(Row("job", f"{algorithm}: snakemake job / plain SB3 learn + predict loop", ended["job"], ended["plain"], goal,
                             detail=f"{epochs} epochs of {epoch_steps} steps; the plain script's clock from its imports on: {plain_s:.1f} s"))
-            label = Label("general", "gym", "hopper", algorithm, "default", 0)
+            label = general_label(load_config(*THESIS), "gym/hopper", algorithm)
             thesis_key = thesis.labels[label]
             thesis_s = run_cost(thesis_key, thesis.specs[thesis_key], label, throughput.to_dict("index"), "final")["core_hours"] * 3600
             rows.append(Row("job", f"{algorithm}: job's fixed cost / a thesis-scale job (planner)", ended["job"] - own, thesis_s, 0.02,
@@ -336,7 +352,7 @@ def reporting_item(directory: Path | None) -> list[Row]:
 
 def memory_item() -> list[Row]:
     from drlbench.resources import mem_mb, read_spaces
-    from drlbench.studies import Label, identity_of
+    from drlbench.studies import identity_of
 
     config = load_config(*THESIS)
     spaces = read_spaces()
@@ -345,8 +361,7 @@ def memory_item() -> list[Row]:
         environments = config["studies"]["general"]["environments"]
 
         def request(environment):
-            library, task = environment.split("/")
-            identity = identity_of(config, Label("general", library, task, algorithm, "default", 0))
+            identity = identity_of(config, general_label(config, environment, algorithm))
             return mem_mb(identity["algorithm"], spaces[environment], config["protocol"]["eval_envs"])
 
         largest = max(environments, key=request)
@@ -396,7 +411,7 @@ def main() -> None:
             new = measure[item]()
             print(f"{item}: measured in {time.perf_counter() - started:.0f} s", flush=True)
             for row in new:
-                print(f"  {row.what}: {row.measured:.2f} / {row.baseline:.2f} {row.unit} = {row.ratio:.2f}" + (f" ({row.detail})" if row.detail else ""), flush=True)
+                print(f"  {row.what}: {row.measured:.2f} / {row.baseline:.2f} {row.unit} = {ratio(row.ratio)}" + (f" ({row.detail})" if row.detail else ""), flush=True)
             rows += new
     print("\n| item | what | measured | baseline | ratio | goal | met |\n|---|---|---|---|---|---|---|")
     print("\n".join(row.line() for row in rows))
