@@ -57,7 +57,7 @@ RUN_LINE = {"linestyle": (0, (1, 1.5)), "linewidth": 1.0, "alpha": 0.9}
 def save(fig: plt.Figure, path: str | Path) -> None:
     """Write a figure as the pipeline's PNG and free it: one job draws a study's figures."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, dpi=110)  # constrained layout already fits legend and titles: "tight" would draw it all twice
     plt.close(fig)
 
 

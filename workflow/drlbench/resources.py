@@ -37,7 +37,9 @@ MIN_RUNTIME_MINUTES = 10
 BASE_MB = 470
 #: Copies of the replay buffer budgeted: the buffer, and its filled part saved or loaded by a checkpoint.
 BUFFER_COPIES = 2
-MEMORY_MARGIN = 1.05
+#: Measured on-policy peaks are 0.95 of the request at 1.05 (PyBullet, 16 evaluation environments):
+#: a library version or allocator that takes a few percent more must not kill the job.
+MEMORY_MARGIN = 1.15
 #: SB3's ReplayBuffer: actions are stored as float32 (float64 is cast down); rewards, dones and
 #: timeouts as float32; observations in the observation space's own dtype.
 ACTION_BYTES = 4
