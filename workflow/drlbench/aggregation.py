@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from drlbench import io, runs
@@ -28,9 +29,14 @@ def study_rows(index: pd.DataFrame, rows: pd.DataFrame, epoch_steps: int, epochs
     # categories sort as the strings do, so the order below is theirs).
     rows = rows.astype({"run": "category"})
     index = index.astype({column: "category" for column in index.columns if column != "seed"})
-    labelled = index.merge(rows, on="run", how="inner", validate="many_to_many")
+    # The order is (labels, epoch), stable: each label's rank in label order and the epoch are
+    # integers, whose lexsort is many times faster than sorting millions of rows by six columns.
+    rank = np.empty(len(index), dtype=np.int64)
+    rank[np.lexsort([index[column].to_numpy() for column in reversed(LABELS)])] = np.arange(len(index))
+    labelled = index.assign(_rank=rank).merge(rows, on="run", how="inner", validate="many_to_many")
     labelled.insert(len(index.columns), "epoch", (labelled["timesteps"] // epoch_steps).astype("int64"))
-    return labelled.sort_values([*LABELS, "epoch"], kind="stable").reset_index(drop=True)
+    order = np.lexsort([labelled["epoch"].to_numpy(), labelled.pop("_rank").to_numpy()])
+    return labelled.take(order).reset_index(drop=True)
 
 
 def plain(frame: pd.DataFrame) -> pd.DataFrame:
@@ -85,7 +91,7 @@ def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], 
     the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has."""
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     rows = io.read_tables(evaluation) if evaluation else pd.DataFrame(columns=["run", "timesteps", *EPISODE_COLUMNS])
-    training = [runs.run_outputs(key)["training"] for key in dict.fromkeys(rows["run"])]
+    training = [runs.run_outputs(key)["training"] for key in rows["run"].unique()]  # in order of appearance
     timing = io.read_tables(training) if training else pd.DataFrame(columns=["run", *TIMING_COLUMNS])
     episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
     index["epochs_done"] = epochs_done(index, episodes, epochs, partial).astype("int64")
