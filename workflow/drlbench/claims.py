@@ -127,6 +127,10 @@ def directed_tests(claim: Mapping[str, Any], study: Mapping[str, Any]) -> list[t
 def with_seeds_needed(results: list[dict[str, Any]], level: float, power: float) -> None:
     """Set each test result's seeds_needed at `level`: Welch's tests and one-sample tests (s_b
     None) each in one vectorized search."""
+    import numpy as np
+
+    from drlbench import statistics
+
     for one_sample in (False, True):
         chosen = [r for r in results if (r["s_b"] is None) == one_sample]
         if chosen:
