@@ -25,6 +25,7 @@ networks, no optimizer state) and the observation-normalization statistics.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import re
@@ -115,10 +116,17 @@ class Schedule:
 
     def points(self) -> list[int]:
         """Every evaluation point, in steps, ascending (0 first)."""
-        return sorted({t for every, until in self.evaluate for t in range(0, until + 1, every)})
+        return list(_points(self.evaluate))
 
     def as_data(self) -> dict[str, Any]:
         return {"total_steps": self.total_steps, "evaluate": [list(pair) for pair in self.evaluate]}
+
+
+@functools.lru_cache(maxsize=None)
+def _points(evaluate: tuple[tuple[int, int], ...]) -> tuple[int, ...]:
+    # Thousands of runs share a few schedules: the planner, the status command and each job's
+    # runtime request would otherwise build the same few hundred points again for every run.
+    return tuple(sorted({t for every, until in evaluate for t in range(0, until + 1, every)}))
 
 
 def run_spec(key: str, identity: Mapping[str, Any], schedule: Schedule) -> dict[str, Any]:
