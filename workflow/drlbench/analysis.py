@@ -15,7 +15,7 @@ import pandas as pd
 
 from drlbench import statistics
 from drlbench.config import METRICS, epoch_steps_of, seeds_of
-from drlbench.metrics import AGGREGATE_COLUMNS, welch_interval
+from drlbench.metrics import AGGREGATE_COLUMNS, welch_intervals
 
 ENV = ["library", "task"]
 ARM = ["algo", "variant"]
@@ -61,18 +61,29 @@ def windows(epoch: int, last_k: int) -> dict[str, list[int]]:
     return {"final": [epoch], f"last {last_k}": list(range(max(1, epoch - last_k + 1), epoch + 1))}
 
 
-def compare(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
-    """Welch's test of two arms' per-seed values, with its 95% interval of the difference and
-    effect size (the seeds needed are computed for a whole table at once: statistics.seeds_needed)."""
+def summary(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
+    """Each arm's seed count, mean and standard deviation (ddof=1; NaN with one seed)."""
     sa, sb = (float(np.std(x, ddof=1)) if len(x) > 1 else float("nan") for x in (a, b))
     with np.errstate(invalid="ignore"):
         mean_a, mean_b = float(np.mean(a)), float(np.mean(b))
-    t, df, p = statistics.welch_test(a, b)
-    difference, low, high, _ = welch_interval(len(a), mean_a, sa, len(b), mean_b, sb)
-    return {
-        "n_a": len(a), "n_b": len(b), "mean_a": mean_a, "mean_b": mean_b, "s_a": sa, "s_b": sb, "difference": difference,
-        "ci_low": low, "ci_high": high, "t": t, "df": df, "p": p, "effect_size": statistics.effect_size(a, b),
-    }
+    return {"n_a": len(a), "n_b": len(b), "mean_a": mean_a, "mean_b": mean_b, "s_a": sa, "s_b": sb}
+
+
+def welch_columns(summaries: pd.DataFrame) -> dict[str, np.ndarray]:
+    """From `summary` columns, every row at once: Welch's test (statistics.welch_from_summaries),
+    the 95% interval of the difference (metrics.welch_intervals) and the effect size."""
+    columns = [summaries[c].to_numpy(np.float64) for c in ("n_a", "mean_a", "s_a", "n_b", "mean_b", "s_b")]
+    t, df, p = statistics.welch_from_summaries(*columns)
+    difference, low, high, _ = welch_intervals(*columns)
+    return {"difference": difference, "ci_low": low, "ci_high": high, "t": t, "df": df, "p": p, "effect_size": statistics.effect_sizes(*columns)}
+
+
+def compare(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
+    """Welch's test of two arms' per-seed values, with its 95% interval of the difference and
+    effect size (a table's rows are computed at once: `welch_columns`; the seeds needed, too:
+    statistics.seeds_needed)."""
+    row = summary(a, b)
+    return row | {name: float(values[0]) for name, values in welch_columns(pd.DataFrame([row])).items()}
 
 
 def _constant_and_equal(a: np.ndarray, b: np.ndarray) -> bool:
@@ -121,9 +132,10 @@ def comparisons(seeds: pd.DataFrame, contrast: Sequence[str] | None, alpha: floa
                         "study": study, "library": library, "task": task, "metric": metric, "window": window,
                         "epochs": f"{epochs[0]}-{epochs[-1]}" if len(epochs) > 1 else str(epochs[0]),
                         "kind": kind, "family": family, "a": names[first], "b": names[second],
-                    } | compare(a, b))
-    computed = ("seeds_needed", "family_size", "p_holm", "significant")
-    table = pd.DataFrame(rows, columns=[c for c in COMPARISON_COLUMNS if c not in computed] + ["s_a", "s_b"])
+                    } | summary(a, b))
+    table = pd.DataFrame(rows, columns=[*COMPARISON_COLUMNS[:COMPARISON_COLUMNS.index("difference")], "s_a", "s_b"])
+    for name, values in welch_columns(table).items():
+        table[name] = values
     table["seeds_needed"] = statistics.seeds_needed(*(table[c].to_numpy(np.float64) for c in ("difference", "s_a", "s_b")), alpha, power)
     table["p_holm"] = table.groupby("family")["p"].transform(lambda p: statistics.holm(p.to_numpy()))
     table["family_size"] = table.groupby("family")["p"].transform(lambda p: int(np.isfinite(p).sum())).astype("int64")

@@ -54,16 +54,22 @@ def welch_interval(n_a: int, mean_a: float, s_a: float, n_b: int, mean_b: float,
     degrees of freedom df = (v_a + v_b)^2 / (v_a^2 / (n_a - 1) + v_b^2 / (n_b - 1)), v = s^2 / n.
 
     From each group's seed count, mean and sample standard deviation (ddof=1), as `aggregate`
-    rows hold them. With fewer than 2 seeds in a group the bounds are NaN."""
+    rows hold them. With fewer than 2 seeds in a group the bounds are NaN; with no spread in
+    either, both bounds are d (df inf)."""
+    return tuple(float(x[0]) for x in welch_intervals(*([x] for x in (n_a, mean_a, s_a, n_b, mean_b, s_b)), confidence))
+
+
+def welch_intervals(n_a, mean_a, s_a, n_b, mean_b, s_b, confidence: float = 0.95) -> tuple[np.ndarray, ...]:
+    """`welch_interval` of many pairs at once: each argument (k,) -> (d, low, high, df), each (k,)."""
+    n_a, mean_a, s_a, n_b, mean_b, s_b = (np.asarray(x, dtype=np.float64) for x in (n_a, mean_a, s_a, n_b, mean_b, s_b))
     d = mean_a - mean_b
-    if n_a < 2 or n_b < 2:
-        return d, float("nan"), float("nan"), float("nan")
-    v_a, v_b = s_a**2 / n_a, s_b**2 / n_b
-    if v_a + v_b == 0:
-        return d, d, d, float("inf")
-    df = (v_a + v_b) ** 2 / (v_a**2 / (n_a - 1) + v_b**2 / (n_b - 1))
-    half = float(stats.t.ppf(0.5 + confidence / 2, df)) * np.sqrt(v_a + v_b)
-    return d, d - half, d + half, float(df)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v_a, v_b = s_a**2 / n_a, s_b**2 / n_b
+        df = (v_a + v_b) ** 2 / (v_a**2 / (n_a - 1) + v_b**2 / (n_b - 1))
+        df = np.where(v_a + v_b == 0, np.inf, df)
+        half = np.where(v_a + v_b == 0, 0.0, stats.t.ppf(0.5 + confidence / 2, df) * np.sqrt(v_a + v_b))
+    enough = (n_a >= 2) & (n_b >= 2)
+    return d, np.where(enough, d - half, np.nan), np.where(enough, d + half, np.nan), np.where(enough, df, np.nan)
 
 
 def spans(numbers: Sequence[int]) -> str:

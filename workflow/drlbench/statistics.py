@@ -33,6 +33,23 @@ def welch_test(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, fl
     return float(result.statistic), float(result.df), float(result.pvalue)
 
 
+def welch_from_summaries(n_a, mean_a, s_a, n_b, mean_b, s_b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`welch_test` of many pairs at once from each sample's size, mean and standard deviation
+    (ddof=1), all (k,) -> (t, df, p), each (k,): scipy's own formulas (ttest_ind_from_stats, whose
+    df is NaN -> 1 where both variances are 0), with p = 2 t.sf(|t|, df). NaN where n < 2 or a
+    mean or deviation is not finite (a non-finite value in the sample), as in `welch_test`."""
+    n_a, mean_a, s_a, n_b, mean_b, s_b = (np.asarray(x, dtype=np.float64) for x in (n_a, mean_a, s_a, n_b, mean_b, s_b))
+    valid = (n_a >= 2) & (n_b >= 2) & np.isfinite(mean_a) & np.isfinite(mean_b) & np.isfinite(s_a) & np.isfinite(s_b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v_a, v_b = s_a**2 / n_a, s_b**2 / n_b
+        df = (v_a + v_b) ** 2 / (v_a**2 / (n_a - 1) + v_b**2 / (n_b - 1))
+        df = np.where(np.isnan(df), 1.0, df)
+        t = (mean_a - mean_b) / np.sqrt(v_a + v_b)
+        p = 2 * stats.t.sf(np.abs(t), df)
+    nan = np.full(valid.shape, np.nan)
+    return np.where(valid, t, nan), np.where(valid, df, nan), np.where(valid, p, nan)
+
+
 def one_sample_test(x: Sequence[float]) -> tuple[float, float, float]:
     """(t, df, p) of the two-sided one-sample t-test of mean(x) = 0 (scipy.stats.ttest_1samp):
     t = mean / (s / sqrt(n)), df = n - 1. x: (n,), n >= 2."""
@@ -58,6 +75,15 @@ def holm(p: Sequence[float]) -> np.ndarray:
     scaled = np.minimum(1.0, (m - np.arange(m)) * p[order])
     adjusted[order] = np.maximum.accumulate(scaled) if m else scaled
     return adjusted
+
+
+def effect_sizes(n_a, mean_a, s_a, n_b, mean_b, s_b) -> np.ndarray:
+    """`effect_size` from summaries, (k,) -> (k,): (mean_a - mean_b) / sqrt((s_a^2 + s_b^2) / 2),
+    NaN where a sample has fewer than 2 values."""
+    n_a, mean_a, s_a, n_b, mean_b, s_b = (np.asarray(x, dtype=np.float64) for x in (n_a, mean_a, s_a, n_b, mean_b, s_b))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = (mean_a - mean_b) / np.sqrt((s_a**2 + s_b**2) / 2)
+    return np.where((n_a >= 2) & (n_b >= 2), d, np.nan)
 
 
 def effect_size(a: Sequence[float], b: Sequence[float]) -> float:
@@ -177,9 +203,14 @@ def probability_of_improvement(*samples: np.ndarray, axis: int = -1) -> np.ndarr
     tasks = len(samples) // 2
     per_task = []
     for x, y in zip(samples[:tasks], samples[tasks:]):
-        greater = x[..., :, None] > y[..., None, :]
-        equal = x[..., :, None] == y[..., None, :]
-        per_task.append(np.mean(greater + 0.5 * equal, axis=(-2, -1)))
+        # Mann-Whitney's U by ranks, O(n log n) per resample instead of all n_x n_y pairs: the
+        # ranks of x among both (ties averaged) sum to U + n_x (n_x + 1) / 2. Exact: halves and
+        # integers in float64.
+        n_x, n_y = x.shape[-1], y.shape[-1]
+        lead = np.broadcast_shapes(x.shape[:-1], y.shape[:-1])
+        both = np.concatenate([np.broadcast_to(x, lead + (n_x,)), np.broadcast_to(y, lead + (n_y,))], axis=-1)
+        u = stats.rankdata(both, axis=-1)[..., :n_x].sum(axis=-1) - n_x * (n_x + 1) / 2
+        per_task.append(u / (n_x * n_y))
     return np.mean(per_task, axis=0)
 
 
