@@ -63,10 +63,8 @@ def windows(epoch: int, last_k: int) -> dict[str, list[int]]:
 
 def summary(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
     """Each arm's seed count, mean and standard deviation (ddof=1; NaN with one seed)."""
-    sa, sb = (float(np.std(x, ddof=1)) if len(x) > 1 else float("nan") for x in (a, b))
-    with np.errstate(invalid="ignore"):
-        mean_a, mean_b = float(np.mean(a)), float(np.mean(b))
-    return {"n_a": len(a), "n_b": len(b), "mean_a": mean_a, "mean_b": mean_b, "s_a": sa, "s_b": sb}
+    (n_a, mean_a, s_a), (n_b, mean_b, s_b) = statistics.sample_summary(a), statistics.sample_summary(b)
+    return {"n_a": n_a, "n_b": n_b, "mean_a": mean_a, "mean_b": mean_b, "s_a": s_a, "s_b": s_b}
 
 
 def welch_columns(summaries: pd.DataFrame) -> dict[str, np.ndarray]:

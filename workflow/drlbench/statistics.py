@@ -18,19 +18,21 @@ from scipy import stats
 AGGREGATES = ("IQM", "median", "mean", "optimality gap")
 
 
+def sample_summary(x: Sequence[float]) -> tuple[int, float, float]:
+    """(n, mean, standard deviation with ddof=1); NaN where undefined."""
+    x = np.asarray(x, dtype=np.float64)
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the mean or deviation of an empty or one-value sample
+        return len(x), float(np.mean(x)) if len(x) else float("nan"), float(np.std(x, ddof=1)) if len(x) > 1 else float("nan")
+
+
 def welch_test(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
-    """(t, df, p) of Welch's two-sided t-test of mean(a) = mean(b) (scipy.stats.ttest_ind with
-    equal_var=False): t = (mean_a - mean_b) / sqrt(s_a^2/n_a + s_b^2/n_b), df by
+    """(t, df, p) of Welch's two-sided t-test of mean(a) = mean(b), as scipy.stats.ttest_ind with
+    equal_var=False: t = (mean_a - mean_b) / sqrt(s_a^2/n_a + s_b^2/n_b), df by
     Welch-Satterthwaite. a: (n_a,), b: (n_b,), each n >= 2. NaN where undefined (n < 2, a
     non-finite value, or both samples the same constant); two different constants give
-    t = +-inf and p = 0 (scipy's convention, with df 1)."""
-    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    if len(a) < 2 or len(b) < 2 or not (np.isfinite(a).all() and np.isfinite(b).all()):
-        return float("nan"), float("nan"), float("nan")
-    with np.errstate(divide="ignore", invalid="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # scipy's precision-loss warning on (near-)constant samples
-        result = stats.ttest_ind(a, b, equal_var=False)
-    return float(result.statistic), float(result.df), float(result.pvalue)
+    t = +-inf and p = 0 (scipy's convention, with df 1). `welch_from_summaries` for one pair."""
+    return tuple(float(x[0]) for x in welch_from_summaries(*([v] for v in (*sample_summary(a), *sample_summary(b)))))
 
 
 def welch_from_summaries(n_a, mean_a, s_a, n_b, mean_b, s_b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -88,13 +90,8 @@ def effect_sizes(n_a, mean_a, s_a, n_b, mean_b, s_b) -> np.ndarray:
 
 def effect_size(a: Sequence[float], b: Sequence[float]) -> float:
     """Cohen's d for unequal variances: (mean_a - mean_b) / sqrt((s_a^2 + s_b^2) / 2), s with
-    ddof=1 (the effect size Colas et al. 2019 pair with Welch's test)."""
-    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
-    if len(a) < 2 or len(b) < 2:
-        return float("nan")
-    spread = np.sqrt((a.var(ddof=1) + b.var(ddof=1)) / 2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return float((a.mean() - b.mean()) / spread)
+    ddof=1 (the effect size Colas et al. 2019 pair with Welch's test). `effect_sizes` for one pair."""
+    return float(effect_sizes(*([v] for v in (*sample_summary(a), *sample_summary(b))))[0])
 
 
 def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha: float) -> np.ndarray:
