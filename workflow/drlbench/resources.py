@@ -97,6 +97,7 @@ class JobResources:
         self._first = None
         self._throughput = None
         self._rows = None
+        self._core_hours: dict[str, float] = {}
         self._spaces = None
 
     def _label(self, key: str):
@@ -106,15 +107,25 @@ class JobResources:
             self._first = first_labels(self.plan)
         return self._first[key]
 
-    def runtime(self, key: str, attempt: int = 1) -> int:
-        from drlbench.planning import read_throughput, run_cost
+    def _hours(self, key: str) -> float:
+        """The planner's core-hours for the run, computed once per run."""
+        if key not in self._core_hours:
+            from drlbench.planning import read_throughput, run_cost
 
-        if self._throughput is None:
-            self._throughput = read_throughput()
-        if self._rows is None:
-            self._rows = self._throughput.to_dict("index")
-        cost = run_cost(key, self.plan.specs[key], self._label(key), self._rows, self.config["protocol"]["snapshots"])
-        return runtime_minutes(core_hours(cost, self._throughput), attempt)
+            if self._throughput is None:
+                self._throughput = read_throughput()
+            if self._rows is None:
+                self._rows = self._throughput.to_dict("index")
+            cost = run_cost(key, self.plan.specs[key], self._label(key), self._rows, self.config["protocol"]["snapshots"])
+            self._core_hours[key] = core_hours(cost, self._throughput)
+        return self._core_hours[key]
+
+    def runtime(self, key: str, attempt: int = 1) -> int:
+        return runtime_minutes(self._hours(key), attempt)
+
+    def seconds(self, key: str) -> float:
+        """The planner's estimate of the run on one thread (its scheduling priority)."""
+        return round(self._hours(key) * 3600, 1)
 
     def mem_mb(self, key: str) -> int:
         if self._spaces is None:

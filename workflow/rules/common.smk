@@ -100,6 +100,29 @@ def train_mem_mb(wildcards):
     return JOB_RESOURCES.mem_mb(wildcards.run)
 
 
+def train_priority(wildcards):
+    """The planner's estimate of the run, in seconds: the longest runs start first, so that no long
+    one is left to run alone at the end (Snakemake prefers the higher priority among ready jobs)."""
+    return JOB_RESOURCES.seconds(wildcards.run)
+
+
+def study_size(study):
+    """A study's runs x evaluation points: how long its aggregate and figures take, relatively."""
+    epoch_steps, total = study_steps(config, study)
+    return len(study_keys(study)) * (total // epoch_steps + 1)
+
+
+def study_priority(wildcards):
+    """The largest study's aggregate and figures start first: its aggregate is on the critical
+    path to the statistics and the report, and its figures take longest."""
+    return study_size(wildcards.study)
+
+
+def statistics_priority(wildcards):
+    """Above every study's: the statistics, then their figures and the report, are the critical path."""
+    return 1 + sum(study_size(study) for study in config["studies"])
+
+
 def study_epoch_steps(wildcards):
     return study_steps(config, wildcards.study)[0]
 

@@ -43,6 +43,7 @@ rule figures:
         epoch_steps=study_epoch_steps,
         bands=config["statistics"]["bands"],
         run_percentiles=config["statistics"]["run_percentiles"],
+    priority: study_priority
     log:
         f"{OUT}/logs/figures/{{study}}.log",
     conda:

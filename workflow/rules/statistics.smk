@@ -13,6 +13,7 @@ rule statistics:
         **{name: f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES},
     params:
         config=config,
+    priority: statistics_priority
     log:
         f"{OUT}/logs/statistics.log",
     conda:

@@ -10,6 +10,7 @@ rule train:
     # What a cluster job asks for (drlbench.resources): its torch threads, the planner's time
     # estimate with a safety factor, doubled on the second attempt, and the replay buffer twice.
     threads: train_threads
+    priority: train_priority
     resources:
         runtime=train_runtime,
         mem_mb=train_mem_mb,
