@@ -110,6 +110,27 @@ class Recorder:
         return self.env.step(action)
 
 
+class Clocked:
+    """Adds up the seconds spent inside an object's `step` (and `reset`) calls."""
+
+    def __init__(self, inner):
+        self.inner, self.seconds, self.calls = inner, 0.0, 0
+
+    def _timed(self, method, *args, **kwargs):
+        started = time.perf_counter()
+        try:
+            return getattr(self.inner, method)(*args, **kwargs)
+        finally:
+            self.seconds += time.perf_counter() - started
+            self.calls += 1
+
+    def step(self, *args):
+        return self._timed("step", *args)
+
+    def reset(self, **kwargs):
+        return self._timed("reset", **kwargs)
+
+
 def replay(envs, calls) -> float:
     """Seconds to step `envs` through the recorded resets and actions, with no policy."""
     started = time.perf_counter()
@@ -171,7 +192,16 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
             return time.perf_counter() - started
 
         times = alternate({"bare": lambda: replay(envs, calls), "pipeline": pipeline, "predict": predict_loop}, repeats)
-        detail = f"{steps} simulator steps; untrained policy (short episodes, many resets)"
+        # Where the pipeline's time goes, from one more run with clocks around the simulator and the policy.
+        clocked_envs, clocked_policy = [Clocked(env) for env in envs], Clocked(policy)
+        started = time.perf_counter()
+        evaluate_snapshot(clocked_envs, clocked_policy, seed, 0, budget, gamma)
+        total = time.perf_counter() - started
+        simulator = sum(env.seconds for env in clocked_envs)
+        detail = (f"{steps} simulator steps, untrained policy (short episodes, many resets); of the pipeline's time "
+                  f"{simulator / total:.0%} simulator, {clocked_policy.seconds / total:.0%} policy "
+                  f"({clocked_policy.calls} batched calls, {clocked_policy.seconds / clocked_policy.calls * 1e6:.0f} us each), "
+                  f"{(total - simulator - clocked_policy.seconds) / total:.0%} the rest")
         rows.append(Row("evaluation", f"{what}: drlbench evaluation / bare simulator", times["pipeline"], times["bare"], 1.15, detail=detail))
         rows.append(Row("evaluation", f"{what}: sequential SB3 predict / bare simulator", times["predict"], times["bare"], None))
         for env in envs:
