@@ -360,9 +360,7 @@ def timed(command: list[str]) -> float:
 
 
 def reporting_item(directory: Path | None) -> list[Row]:
-    import resource
-
-    from reporting_speed import downstream, read_once
+    from reporting_speed import read_once
     from synthetic import fabricate
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -370,12 +368,24 @@ def reporting_item(directory: Path | None) -> list[Row]:
         if directory is None or not (where / "results" / "runs").exists():
             fabricate(where, THESIS, 1.0)
         read_s, episodes = read_once(where)
-        pipeline_s = downstream(where, THESIS[1], os.cpu_count() or 1)
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-    detail = f"{episodes:,} episode rows; largest resident memory of one job {peak:.0f} MB (goal < 4096)"
+        # In a child of its own, so that its peak memory is its jobs' alone, not an earlier item's.
+        result = subprocess.run([sys.executable, __file__, "--downstream", str(where)], check=True, capture_output=True, text=True)
+        measured = json.loads(result.stdout.splitlines()[-1])
+    pipeline_s, peak = measured["seconds"], measured["peak_mb"]
+    detail = f"{episodes:,} episode rows; the largest resident memory of one job {peak:.0f} MB"
     return [Row("reporting", "aggregate + statistics + figures + report / reading the Parquet once", pipeline_s, read_s, None, detail=detail),
             Row("reporting", "aggregate + statistics + figures + report / the goal of 60 s", pipeline_s, 60.0, 1.0),
             Row("reporting", "largest resident memory of one job / the goal of 4 GB", peak, 4096.0, 1.0, unit="MB")]
+
+
+def downstream_child(directory: Path) -> None:
+    """The reporting item's child: everything after training, its wall time and its jobs' peak."""
+    import resource
+
+    from reporting_speed import downstream
+
+    seconds = downstream(directory, THESIS[1], os.cpu_count() or 1)
+    print(json.dumps({"seconds": seconds, "peak_mb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024}))
 
 
 # --- 5. memory per job ---------------------------------------------------------------------------
@@ -421,7 +431,10 @@ def main() -> None:
     parser.add_argument("--job-epoch-steps", type=int, help="default: the thesis's (32768); fewer for a quick check")
     parser.add_argument("--synthetic", type=Path, help="an existing (or to be written) synthetic result set to reuse")
     parser.add_argument("--plain-job", nargs=4, help=argparse.SUPPRESS)  # the job item's plain script
+    parser.add_argument("--downstream", type=Path, help=argparse.SUPPRESS)  # the reporting item's child
     args = parser.parse_args()
+    if args.downstream:
+        return downstream_child(args.downstream)
     if args.plain_job:
         algorithm, epochs, epoch_steps, output = args.plain_job
         return plain_job(algorithm, int(epochs), int(epoch_steps), Path(output))
