@@ -316,9 +316,12 @@ def scaling_item() -> list[Row]:
     times = {}
     for cores in (2, 1):
         with tempfile.TemporaryDirectory() as tmp:
-            command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", tmp, "--cores", str(cores), "--quiet", "all"]
+            command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", tmp, "--cores", str(cores), "--quiet", "all",
+                       "--configfile", str(ROOT / "config.yaml")]
             started = time.perf_counter()
-            subprocess.run(command, check=True, capture_output=True)
+            result = subprocess.run(command, capture_output=True, text=True)
+            if result.returncode:
+                raise SystemExit(f"snakemake --cores {cores} failed:\n{result.stdout[-3000:]}{result.stderr[-3000:]}")
             times[cores] = time.perf_counter() - started
     return [Row("scaling", "embedded default: --cores 2 / --cores 1", times[2], times[1], 0.55)]
 

@@ -33,9 +33,12 @@ def study_rows(index: pd.DataFrame, rows: pd.DataFrame, epoch_steps: int, epochs
     # integers, whose lexsort is many times faster than sorting millions of rows by six columns.
     rank = np.empty(len(index), dtype=np.int64)
     rank[np.lexsort([index[column].to_numpy() for column in reversed(LABELS)])] = np.arange(len(index))
-    labelled = index.assign(_rank=rank).merge(rows, on="run", how="inner", validate="many_to_many")
+    # The index in label order first: the merge keeps it, so the rows usually come out in order.
+    labelled = index.assign(_rank=rank).sort_values("_rank").merge(rows, on="run", how="inner", validate="many_to_many")
     labelled.insert(len(index.columns), "epoch", (labelled["timesteps"] // epoch_steps).astype("int64"))
     order = np.lexsort([labelled["epoch"].to_numpy(), labelled.pop("_rank").to_numpy()])
+    if (order == np.arange(len(order))).all():  # already in order: spare a copy of millions of rows
+        return labelled.reset_index(drop=True)
     return labelled.take(order).reset_index(drop=True)
 
 
@@ -90,10 +93,11 @@ def aggregate_study(index_records: list[dict[str, Any]], evaluation: list[str], 
     epoch. Unless partial, a run lacking any of
     the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has."""
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
-    rows = io.read_tables(evaluation) if evaluation else pd.DataFrame(columns=["run", "timesteps", *EPISODE_COLUMNS])
+    rows = io.read_run_tables([runs.key_of_output(path) for path in evaluation], evaluation, ["timesteps", *EPISODE_COLUMNS])
     training = [runs.run_outputs(key)["training"] for key in rows["run"].unique()]  # in order of appearance
     timing = io.read_tables(training) if training else pd.DataFrame(columns=["run", *TIMING_COLUMNS])
     episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
+    del rows  # millions of rows: free them before the per-seed means
     index["epochs_done"] = epochs_done(index, episodes, epochs, partial).astype("int64")
     index["finished"] = index["epochs_done"] == epochs + 1
     seeds = plain(seed_means(episodes))

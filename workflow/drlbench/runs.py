@@ -82,6 +82,15 @@ def run_dir(key: str) -> str:
     return f"{RUNS_DIR}/{key}"
 
 
+def key_of_output(path: str | Path) -> str:
+    """The run key of one of its outputs' paths (run_outputs' inverse)."""
+    parts = Path(path).parts
+    start = len(Path(RUNS_DIR).parts)
+    if parts[:start] != Path(RUNS_DIR).parts or len(parts) < start + 4:
+        raise ValueError(f"{path} is not an output of a run under {RUNS_DIR}/")
+    return "/".join(parts[start:start + 3])
+
+
 def run_outputs(key: str) -> dict[str, str]:
     return {name: f"{run_dir(key)}/{file}" for name, file in OUTPUTS.items()}
 

@@ -31,7 +31,7 @@ rule aggregate:
         steps=lambda w: study_steps(config, w.study),
         # Partial: a run lacking some of the study's epochs is counted; else it fails the step.
         partial=PARTIAL,
-    priority: study_priority
+    priority: aggregate_priority
     log:
         f"{OUT}/logs/aggregate/{{study}}.log",
     conda:

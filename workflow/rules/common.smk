@@ -113,14 +113,20 @@ def study_size(study):
 
 
 def study_priority(wildcards):
-    """The largest study's aggregate and figures start first: its aggregate is on the critical
-    path to the statistics and the report, and its figures take longest."""
+    """A study's figures by its size: the largest, which take longest, start first."""
     return study_size(wildcards.study)
 
 
-def statistics_priority(wildcards):
-    """Above every study's: the statistics, then their figures and the report, are the critical path."""
-    return 1 + sum(study_size(study) for study in config["studies"])
+def statistics_priority(wildcards=None):
+    """The statistics and their figures above every study's figures: they, then the report, are
+    the critical path once the aggregates are done."""
+    return 2 * (1 + sum(study_size(study) for study in config["studies"]))
+
+
+def aggregate_priority(wildcards):
+    """Every aggregate before anything else downstream of training (the statistics need them all),
+    the largest first."""
+    return statistics_priority() + 1 + study_size(wildcards.study)
 
 
 def study_epoch_steps(wildcards):

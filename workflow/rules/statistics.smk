@@ -46,6 +46,7 @@ rule analysis_study_figures:
         ),
     params:
         algorithms=list(config["algorithms"]),
+    priority: statistics_priority
     log:
         f"{OUT}/logs/analysis/{{study}}.log",
     conda:
