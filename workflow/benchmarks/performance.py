@@ -150,6 +150,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
     from drlbench.evaluation import episode_seed, evaluate_snapshot
     from drlbench.models import build_model, make_training_env
     from drlbench.policies import ObservationNormalizer, greedy_policy
+    from drlbench.registry import hyperparameter
     from drlbench.studies import identity_of
 
     torch.set_num_threads(1)
@@ -162,7 +163,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
         identity = identity_of(config, general_label(config, "gym/hopper", algorithm))
         evaluation, seed = identity["evaluation"], identity["seed"]
         budget, n_envs = evaluation["eval_steps"], config["protocol"]["eval_envs"]
-        gamma = identity["algorithm"]["hyperparameters"].get("gamma", 0.99)
+        gamma = hyperparameter(identity["algorithm"], "gamma")  # as the pipeline's Evaluator takes it
         model = build_model(identity, make_training_env(identity))
         normalizer = ObservationNormalizer.from_state(runs.snapshot_state(model)["observation_normalization"])
         policy = greedy_policy(model, normalizer, evaluation)
