@@ -313,18 +313,19 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
 
 # --- 3. parallel scaling -------------------------------------------------------------------------
 
-def scaling_item() -> list[Row]:
+def scaling_item(configfiles: list[Path]) -> list[Row]:
     times = {}
     for cores in (2, 1):
         with tempfile.TemporaryDirectory() as tmp:
             command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", tmp, "--cores", str(cores), "--quiet", "all",
-                       "--configfile", str(ROOT / "config.yaml")]
+                       "--configfile", *map(str, configfiles)]
             started = time.perf_counter()
             result = subprocess.run(command, capture_output=True, text=True)
             if result.returncode:
                 raise SystemExit(f"snakemake --cores {cores} failed:\n{result.stdout[-3000:]}{result.stderr[-3000:]}")
             times[cores] = time.perf_counter() - started
-    return [Row("scaling", "embedded default: --cores 2 / --cores 1", times[2], times[1], 0.55)]
+    name = "embedded default" if configfiles == [ROOT / "config.yaml"] else " + ".join(str(path.relative_to(ROOT)) for path in configfiles)
+    return [Row("scaling", f"{name}: --cores 2 / --cores 1", times[2], times[1], 0.55)]
 
 
 # --- 4. planning and reporting -------------------------------------------------------------------
@@ -434,6 +435,8 @@ def main() -> None:
     parser.add_argument("--job-epochs", type=int, default=2)
     parser.add_argument("--job-epoch-steps", type=int, help="default: the thesis's (32768); fewer for a quick check")
     parser.add_argument("--synthetic", type=Path, help="an existing (or to be written) synthetic result set to reuse")
+    parser.add_argument("--scaling-configfile", nargs="+", type=Path, default=[ROOT / "config.yaml"],
+                        help="the configuration the scaling item runs (default: the embedded default)")
     parser.add_argument("--plain-job", nargs=4, help=argparse.SUPPRESS)  # the job item's plain script
     parser.add_argument("--downstream", type=Path, help=argparse.SUPPRESS)  # the reporting item's child
     args = parser.parse_args()
@@ -449,7 +452,7 @@ def main() -> None:
     if "job" in chosen and shutil.which("snakemake") is None and not (Path(sys.executable).parent / "snakemake").exists():
         parser.error("the job item runs snakemake: install envs/requirements.txt first")
     print(f"machine: {machine()}", flush=True)
-    measure = {"evaluation": lambda: evaluation_item(args.repeats), "job": lambda: job_item(args.job_epochs, args.job_epoch_steps or load_config(*THESIS)["protocol"]["epoch_steps"]), "scaling": scaling_item,
+    measure = {"evaluation": lambda: evaluation_item(args.repeats), "job": lambda: job_item(args.job_epochs, args.job_epoch_steps or load_config(*THESIS)["protocol"]["epoch_steps"]), "scaling": lambda: scaling_item([path.resolve() for path in args.scaling_configfile]),
                "planning": lambda: planning_item(args.repeats), "reporting": lambda: reporting_item(args.synthetic), "memory": memory_item}
     rows = []
     for item in ITEMS:
