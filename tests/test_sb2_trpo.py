@@ -215,12 +215,14 @@ def test_same_seed_determinism_and_save_load(tmp_path):
         assert torch.equal(a.policy.predict_values(t), loaded.policy.predict_values(t))
 
 
-# 5. learning check: InvertedPendulum-v5, 16384 steps (about 6 s); untrained greedy return is ~28
+# 5. learning check: InvertedPendulum-v5, 32768 steps (about 12 s); untrained greedy return is ~28.
+# At 16384 steps the greedy return was 330+ on an Intel Xeon but 101 on an AMD EPYC (the same
+# seed, other float rounding); at 32768 it is 1000 on the AMD machine.
 def test_learns_inverted_pendulum():
     pytest.importorskip("mujoco")
     model = build("InvertedPendulum-v5", seed=0, n_steps=1024)
     untrained = greedy_return(model, "InvertedPendulum-v5", range(1000, 1003))
-    model.learn(16384)
+    model.learn(32768)
     trained = greedy_return(model, "InvertedPendulum-v5", range(1000, 1003))
     assert untrained < 100
     assert trained > untrained + 300
