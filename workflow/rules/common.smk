@@ -1,3 +1,4 @@
+import functools
 import os
 import re
 import sys
@@ -106,6 +107,7 @@ def train_priority(wildcards):
     return JOB_RESOURCES.seconds(wildcards.run)
 
 
+@functools.cache  # every aggregate's and the statistics' priority sums it; partial mode stats each run's manifest
 def study_size(study):
     """A study's runs x evaluation points: how long its aggregate and figures take, relatively."""
     epoch_steps, total = study_steps(config, study)
