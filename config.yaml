@@ -349,7 +349,7 @@ algorithms:
           learning_starts: 100            # SB3's default: 100 uniformly random actions first
           policy_kwargs: &sb3_off_policy_optimizer {optimizer_class: adam}
   td3:
-    class: drlbench.sb2.TD3         # TensorFlow's initialization; SB3's update matches SB2's
+    class: drlbench.sb2.TD3         # TensorFlow's initialization; SB3's update order (the report's known differences)
     n_envs: 1
     normalize: false
     time_limits: terminal

@@ -1,5 +1,6 @@
 # Conda environment for `snakemake --sdm conda`: the same pins as envs/requirements.txt
 # (tests/test_environment_files.py checks that the two agree). torch comes from PyPI's CPU wheel.
+# The last line installs this repository's package, drlbench (pip reads it relative to envs/).
 name: drlbench
 channels:
   - conda-forge
@@ -27,3 +28,4 @@ dependencies:
       - matplotlib==3.11.2
       - seaborn==0.13.2
       - pygments==2.21.0
+      - -e ..

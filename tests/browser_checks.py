@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drlbench import browser
+from drlbench.report import browser
 
 READY_SCRIPT = """<script>
 window.addEventListener("load", () => {
@@ -62,8 +62,10 @@ def blank_problems(png: Path, what: str = "screenshot") -> list[str]:
     grey = grey[: inked_rows[-1] + 1] if inked_rows.size else grey
     ink, std = float(np.mean(grey < WHITE)), float(grey.std())
     if ink < MIN_INK or std < MIN_STD:
-        return [f"{what} {png} is blank: {ink:.2%} of its pixels are not white (at least {MIN_INK:.0%} "
-                f"needed), grey-level std {std:.1f} (at least {MIN_STD:g} needed)"]
+        return [
+            f"{what} {png} is blank: {ink:.2%} of its pixels are not white (at least {MIN_INK:.0%} "
+            f"needed), grey-level std {std:.1f} (at least {MIN_STD:g} needed)"
+        ]
     return []
 
 

@@ -3,8 +3,8 @@ from pathlib import Path
 
 import pytest
 
-from drlbench.config import load_config
-from drlbench.studies import Label, identity_of
+from drlbench.plan.config import load_config
+from drlbench.plan.studies import Label, identity_of
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -35,7 +35,7 @@ def independent_key(config, label, total_steps):
     """A run's identity spelled from the config by hand (not through drlbench.runs): what it
     trains on, with which resolved algorithm entry, and its length where a 'linear' schedule
     makes it matter."""
-    from drlbench.config import resolve_algorithm
+    from drlbench.plan.config import resolve_algorithm
 
     algorithm = resolve_algorithm(config, label.algo, label.variant)
     linear = any(isinstance(algorithm["hyperparameters"].get(k), dict) for k in ("learning_rate", "clip_range"))
@@ -44,7 +44,7 @@ def independent_key(config, label, total_steps):
 
 def distinct_runs(config):
     """The set of independent keys of every label of every study."""
-    from drlbench.studies import labels_of
+    from drlbench.plan.studies import labels_of
 
     keys = set()
     for name, study in config["studies"].items():

@@ -4,8 +4,9 @@ aggregate, naming it, unless partial, where it is counted."""
 import pandas as pd
 import pytest
 
-from drlbench import io, runs
-from drlbench.aggregation import aggregate_study
+from drlbench.analysis.aggregation import aggregate_study
+from drlbench.jobs import outputs
+from drlbench.plan import runs
 from drlbench.report.tables import completeness_table
 
 EPOCH = 100
@@ -17,15 +18,25 @@ def write_run(seed, epochs, returns=None):
     timing tables at the given epochs."""
     key = RUNS[seed]
     rows = [
-        {"timesteps": e * EPOCH, "episode": i, "episode_seed": i, "return": (returns or {}).get((e, i), 10.0 * e + seed + 2 * i),
-         "discounted_return": 1.0, "length": 5, "value_estimate": 0.5, "entropy": None}
-        for e in epochs for i in range(2)
+        {
+            "timesteps": e * EPOCH,
+            "episode": i,
+            "episode_seed": i,
+            "return": (returns or {}).get((e, i), 10.0 * e + seed + 2 * i),
+            "discounted_return": 1.0,
+            "length": 5,
+            "value_estimate": 0.5,
+            "entropy": None,
+        }
+        for e in epochs
+        for i in range(2)
     ]
     frame = pd.DataFrame(rows).astype({"entropy": "Float64"})
-    io.write_table(io.with_run_columns(frame, {"key": key}), runs.run_outputs(key)["evaluation"])
-    timing = pd.DataFrame({"timesteps": [e * EPOCH for e in epochs], "train_wall_s": 1.0, "train_cpu_s": 1.0,
-                           "eval_wall_s": 1.0, "eval_cpu_s": 1.0, "episodes": 2})
-    io.write_table(io.with_run_columns(timing, {"key": key}), runs.run_outputs(key)["training"])
+    outputs.write_table(outputs.with_run_columns(frame, {"key": key}), runs.run_outputs(key)["evaluation"])
+    timing = pd.DataFrame(
+        {"timesteps": [e * EPOCH for e in epochs], "train_wall_s": 1.0, "train_cpu_s": 1.0, "eval_wall_s": 1.0, "eval_cpu_s": 1.0, "episodes": 2}
+    )
+    outputs.write_table(outputs.with_run_columns(timing, {"key": key}), runs.run_outputs(key)["training"])
     return runs.run_outputs(key)["evaluation"]
 
 
@@ -68,7 +79,7 @@ def test_complete_runs_pass(tmp_path, monkeypatch):
 
 def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeypatch):
     """Seed 0's returns at epoch 1 are inf and 12; seed 1's at epoch 2 are NaN and 23."""
-    from drlbench.plots import study_figure
+    from drlbench.report.figures import study_figure
     from drlbench.report.tables import nonfinite_table, summary_table
 
     monkeypatch.chdir(tmp_path)
@@ -83,8 +94,9 @@ def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeyp
     assert tables["aggregate"].loc[tables["aggregate"]["metric"] != "return", "nonfinite_episodes"].eq(0).all()
 
     flagged = nonfinite_table(tables["aggregate"])
-    assert flagged.to_dict("records") == [{"environment": "gym/hopper", "algorithm": "td3", "metric": "R (undiscounted return)",
-                                           "epochs": "1-2", "seeds (most at one epoch)": 1, "episodes": 2}]
+    assert flagged.to_dict("records") == [
+        {"environment": "gym/hopper", "algorithm": "td3", "metric": "R (undiscounted return)", "epochs": "1-2", "seeds (most at one epoch)": 1, "episodes": 2}
+    ]
     assert summary_table(tables["aggregate"], "return").iloc[0]["gym/hopper"].startswith("nan ± nan (n=2, epoch 2)")
 
     figure = {"task": "hopper", "metrics": ["return"], "algorithms": ["td3"]}

@@ -13,11 +13,17 @@ import stat
 import time
 
 import pytest
-
 from browser_checks import (
-    NOT_FOUND, READY_SCRIPT, REQUIRED, blank_problems, check_report, chromium_or_skip, page_problems,
+    NOT_FOUND,
+    READY_SCRIPT,
+    REQUIRED,
+    blank_problems,
+    check_report,
+    chromium_or_skip,
+    page_problems,
 )
-from drlbench import browser
+
+from drlbench.report import browser
 
 if browser.find_chromium() is None and os.environ.get(REQUIRED) != "1":
     pytest.skip(NOT_FOUND, allow_module_level=True)
@@ -95,9 +101,7 @@ def test_each_problem_of_a_page_is_named(tmp_path, png):
         'no table of contents: no <nav id="contents">',
     ]
     unready = page(tmp_path, "unready.html", [png], script=False)
-    assert page_problems(browser.dom(unready), expected_images=1) == [
-        'the page\'s script did not finish: <body> lacks data-ready="true"'
-    ]
+    assert page_problems(browser.dom(unready), expected_images=1) == ['the page\'s script did not finish: <body> lacks data-ready="true"']
 
 
 def test_check_report_names_a_blank_page(tmp_path):
@@ -129,11 +133,14 @@ def fake_chromium(tmp_path, body):
 
 
 def test_a_failing_chromium_is_named_with_its_status_and_stderr(tmp_path, monkeypatch):
-    fake = fake_chromium(tmp_path, """
+    fake = fake_chromium(
+        tmp_path,
+        """
 echo '[1:2:1214/040847.786846:ERROR:dbus/bus.cc:405] Failed to connect to the bus: no socket' >&2
 echo 'the real reason' >&2
 exit 3
-""")
+""",
+    )
     monkeypatch.setenv("CHROMIUM", str(fake))
     with pytest.raises(browser.BrowserError) as error:
         browser.dom(page(tmp_path, "good.html", []))
@@ -166,6 +173,9 @@ def test_a_missing_page_or_chromium(tmp_path, monkeypatch):
         browser.dom(page(tmp_path, "good.html", []))
     monkeypatch.delenv("CHROMIUM")
     monkeypatch.setenv("PATH", str(tmp_path))
-    with pytest.raises(browser.ChromiumNotFound, match=r"Chromium not found \(tried chromium, chromium-browser, "
-                                                       r"google-chrome on PATH\): apt-get install chromium"):
+    with pytest.raises(
+        browser.ChromiumNotFound,
+        match=r"Chromium not found \(tried chromium, chromium-browser, "
+        r"google-chrome on PATH\): apt-get install chromium",
+    ):
         browser.require_chromium()

@@ -11,10 +11,11 @@ import pytest
 import yaml
 from scipy import stats
 
-from drlbench import claims as claims_module
-from drlbench import statistics
-from drlbench.claims import check_claims, claim_epochs, decide, evaluate, load_claims
-from drlbench.config import METRICS, ConfigError, load_config
+from drlbench.analysis import claims as claims_module
+from drlbench.analysis.claims import claim_epochs, decide, evaluate
+from drlbench.plan.claims import VERDICTS, check_claims, load_claims
+from drlbench.plan.config import METRICS, ConfigError, load_config
+from drlbench.stats import hypothesis
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -36,9 +37,18 @@ def test_claims_file_is_valid_and_fits_the_thesis_configuration(thesis_config):
 
 def claim(**fields):
     """A schema-valid claim of the general study, with fields replaced."""
-    return {"id": "toy-claim", "section": "4.1.1", "quote": "SAC performs better than TD3 on Hopper.",
-            "study": "general", "environment": "gym/hopper", "metric": "return", "epochs": "final",
-            "claim": "better", "algorithm": "sac", "versus": ["td3"]} | fields
+    return {
+        "id": "toy-claim",
+        "section": "4.1.1",
+        "quote": "SAC performs better than TD3 on Hopper.",
+        "study": "general",
+        "environment": "gym/hopper",
+        "metric": "return",
+        "epochs": "final",
+        "claim": "better",
+        "algorithm": "sac",
+        "versus": ["td3"],
+    } | fields
 
 
 def write_claims(tmp_path, entries):
@@ -52,13 +62,16 @@ def test_toy_claim_is_schema_valid(tmp_path):
     assert load_claims(write_claims(tmp_path, [claim()]))[0]["id"] == "toy-claim"
 
 
-@pytest.mark.parametrize("change, words", [
-    ({"quote": None}, ["claims[1] (toy-claim)", "'quote' is a required property"]),
-    ({"claim": "bigger"}, ["claims[1] (toy-claim).claim", "'bigger' is not one of"]),
-    ({"environment": "gym/humanoid"}, ["claims[1] (toy-claim).environment"]),
-    ({"variant": "normalized"}, ["claims[1] (toy-claim)"]),  # a variant is not allowed in the general study
-    ({"versus": None}, ["claims[1] (toy-claim)", "'versus' is a required property"]),  # better needs its versus
-])
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        ({"quote": None}, ["claims[1] (toy-claim)", "'quote' is a required property"]),
+        ({"claim": "bigger"}, ["claims[1] (toy-claim).claim", "'bigger' is not one of"]),
+        ({"environment": "gym/humanoid"}, ["claims[1] (toy-claim).environment"]),
+        ({"variant": "normalized"}, ["claims[1] (toy-claim)"]),  # a variant is not allowed in the general study
+        ({"versus": None}, ["claims[1] (toy-claim)", "'versus' is a required property"]),  # better needs its versus
+    ],
+)
 def test_schema_violations_name_the_entry(tmp_path, change, words):
     """The bad entry is the second: named by its position and id, the good one not at all."""
     entry = {k: v for k, v in (claim() | change).items() if v is not None}
@@ -107,8 +120,8 @@ def test_claim_epochs():
 # --- verdicts on toy data --------------------------------------------------------------------
 
 SEEDS, EPOCHS = 5, 5
-NOISE = np.array([-0.3, 0.1, 0.4, -0.2, 0.0])   # per seed; reversed it is another order of the same values
-BIAS = np.array([2.0, 2.5, 1.5, 3.0, 2.2])     # V - J per seed at the final epoch
+NOISE = np.array([-0.3, 0.1, 0.4, -0.2, 0.0])  # per seed; reversed it is another order of the same values
+BIAS = np.array([2.0, 2.5, 1.5, 3.0, 2.2])  # V - J per seed at the final epoch
 
 
 def toy_seeds(levels, noise=None, bias=None):
@@ -120,11 +133,25 @@ def toy_seeds(levels, noise=None, bias=None):
         for seed in range(SEEDS):
             for epoch in range(EPOCHS + 1):
                 value = level + epoch + noise.get(algo, NOISE)[seed]
-                rows.append({"study": "general", "library": "gym", "task": "hopper", "algo": algo, "variant": "default",
-                             "epoch": epoch, "seed": seed, "timesteps": 1024 * epoch, "episodes": 2,
-                             "discounted_return": value / 10, "return": value, "length": 1000.0,
-                             "value_estimate": value / 10 + bias.get(algo, np.zeros(SEEDS))[seed], "entropy": np.nan,
-                             **{f"{m}_nonfinite": 0 for m in METRICS}})
+                rows.append(
+                    {
+                        "study": "general",
+                        "library": "gym",
+                        "task": "hopper",
+                        "algo": algo,
+                        "variant": "default",
+                        "epoch": epoch,
+                        "seed": seed,
+                        "timesteps": 1024 * epoch,
+                        "episodes": 2,
+                        "discounted_return": value / 10,
+                        "return": value,
+                        "length": 1000.0,
+                        "value_estimate": value / 10 + bias.get(algo, np.zeros(SEEDS))[seed],
+                        "entropy": np.nan,
+                        **{f"{m}_nonfinite": 0 for m in METRICS},
+                    }
+                )
     return {"general": pd.DataFrame(rows)}
 
 
@@ -132,9 +159,16 @@ def toy_seeds(levels, noise=None, bias=None):
 def toy_config(default_config):
     """The embedded default with its studies replaced by the toy's general study."""
     config = copy.deepcopy(default_config)
-    config["studies"] = {"general": {"title": "toy", "environments": ["gym/hopper", "dmc/cheetah"],
-                                     "algorithms": ["sac", "td3", "ddpg"], "variants": ["default"],
-                                     "seeds": SEEDS, "epochs": EPOCHS}}
+    config["studies"] = {
+        "general": {
+            "title": "toy",
+            "environments": ["gym/hopper", "dmc/cheetah"],
+            "algorithms": ["sac", "td3", "ddpg"],
+            "variants": ["default"],
+            "seeds": SEEDS,
+            "epochs": EPOCHS,
+        }
+    }
     return config
 
 
@@ -176,8 +210,7 @@ def test_better_p_is_welchs_at_the_final_epoch(toy_config):
 
 def test_better_last_k_window(toy_config):
     # last 2 epochs (config.yaml's statistics.last_epochs): per seed the mean of epochs 4 and 5
-    row = evaluate([claim(id="late", epochs="last_k")], toy_config,
-                   toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
+    row = evaluate([claim(id="late", epochs="last_k")], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
     assert row["window"] == "epochs 4-5"
     expected = stats.ttest_ind(60 + 4.5 + NOISE, 59 + 4.5 + 2 * NOISE[::-1], equal_var=False).pvalue
     assert row["p"] == pytest.approx(expected)
@@ -226,8 +259,8 @@ def test_over_and_underestimation(toy_config):
 def test_not_run_here(toy_config):
     seeds = toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})
     elsewhere = claim(id="elsewhere", environment="pybullet/hopper")  # the study does not run it
-    unknown = claim(id="no-ppo2", versus=["ppo2"])                    # nor this algorithm
-    no_runs = claim(id="no-runs", environment="dmc/cheetah")          # run by the study, no results yet
+    unknown = claim(id="no-ppo2", versus=["ppo2"])  # nor this algorithm
+    no_runs = claim(id="no-runs", environment="dmc/cheetah")  # run by the study, no results yet
     other_study = claim(id="network", study="network", claim="big_better", versus=None)
     other_study = {k: v for k, v in other_study.items() if v is not None}
     table = evaluate([elsewhere, unknown, no_runs, other_study, BETTER], toy_config, seeds).set_index("id")
@@ -246,10 +279,12 @@ def test_holm_across_a_section(toy_config):
     assert table.loc["sac-better-td3", "family"] == table.loc["sac-best", "family"] == "section 4.1.1: 3 tests"
     assert table.loc["sac-over", "family"] == "section 4.1.2: 1 tests"
     final = {algo: level + 5 + noise.get(algo, NOISE) for algo, level in levels.items()}
-    p = [statistics.welch_test(final["sac"], final["td3"])[2],   # BETTER
-         statistics.welch_test(final["sac"], final["td3"])[2],   # BEST vs td3
-         statistics.welch_test(final["sac"], final["ddpg"])[2]]  # BEST vs ddpg
-    adjusted = statistics.holm(p)
+    p = [
+        hypothesis.welch_test(final["sac"], final["td3"])[2],  # BETTER
+        hypothesis.welch_test(final["sac"], final["td3"])[2],  # BEST vs td3
+        hypothesis.welch_test(final["sac"], final["ddpg"])[2],
+    ]  # BEST vs ddpg
+    adjusted = hypothesis.holm(p)
     assert table.loc["sac-better-td3", "p"] == pytest.approx(p[0])
     assert table.loc["sac-better-td3", "p_holm"] == pytest.approx(adjusted[0])
     assert adjusted[0] > p[0]  # the family makes a difference
@@ -271,7 +306,7 @@ def test_family_counts_only_the_tests_made(toy_config):
     row = table.loc["sac-better-td3"]
     assert row["p_holm"] == pytest.approx(row["p"])  # m = 1: unchanged
     final_sac, final_td3 = 65 + NOISE, 64 + 2 * NOISE[::-1]
-    assert row["seeds_needed"] == statistics.seeds_needed(1.0, final_sac.std(ddof=1), final_td3.std(ddof=1), 0.05, 0.8)
+    assert row["seeds_needed"] == hypothesis.seeds_needed(1.0, final_sac.std(ddof=1), final_td3.std(ddof=1), 0.05, 0.8)
 
 
 def test_decide():
@@ -295,7 +330,7 @@ def test_decide():
 def test_verdicts_are_the_listed_ones(toy_config):
     table = evaluate([BETTER, BEST, OVER, UNDER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}))
     assert list(table.columns) == claims_module.CLAIM_COLUMNS
-    assert set(table["verdict"]) <= set(claims_module.VERDICTS)
+    assert set(table["verdict"]) <= set(VERDICTS)
 
 
 def test_the_real_claims_evaluate_on_a_toy():
@@ -303,7 +338,7 @@ def test_the_real_claims_evaluate_on_a_toy():
     config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
     seeds = toy_seeds({algo: 10.0 * i for i, algo in enumerate(config["studies"]["general"]["algorithms"])})
     table = evaluate(load_claims(), config, seeds)
-    assert len(table) == len(load_claims()) and table["verdict"].isin(claims_module.VERDICTS).all()
+    assert len(table) == len(load_claims()) and table["verdict"].isin(VERDICTS).all()
     general_hopper = table[(table["study"] == "general") & (table["environment"] == "gym/hopper")]
     assert (general_hopper["verdict"] != "not run here").any()
     assert (table[table["study"] != "general"]["verdict"] == "not run here").all()

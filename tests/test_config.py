@@ -2,7 +2,7 @@
 
 import pytest
 
-from drlbench.config import ConfigError, check_config, resolve_algorithm
+from drlbench.plan.config import ConfigError, check_config, resolve_algorithm
 
 
 def expect_error(config, *fragments):
@@ -35,8 +35,14 @@ def test_unknown_variant(config):
 def test_bad_per_environment_variants(config):
     config["studies"]["general"]["variants_for"]["gym/hoper"] = {"a2c": ["normalized"]}
     config["studies"]["general"]["variants_for"]["gym/hopper"] = {"a3c": ["normalized"], "trpo": ["normalised"]}
-    expect_error(config, "studies.general.variants_for.gym/hoper", "studies.general.variants_for.gym/hopper.a3c",
-                 "studies.general.variants_for.gym/hopper.trpo[0]", "'normalised'", "'normalized'")
+    expect_error(
+        config,
+        "studies.general.variants_for.gym/hoper",
+        "studies.general.variants_for.gym/hopper.a3c",
+        "studies.general.variants_for.gym/hopper.trpo[0]",
+        "'normalised'",
+        "'normalized'",
+    )
 
 
 def test_bad_figure_spec(config):
@@ -70,7 +76,7 @@ def test_partial_flag_spelled_as_snakemake_reads_it(config):
 
 
 def test_selecting_studies(config):
-    from drlbench.config import selected_studies
+    from drlbench.plan.config import selected_studies
 
     assert list(selected_studies(config)) == ["general", "normalization", "network", "port"]
     config["select_studies"] = ["network"]
@@ -124,8 +130,15 @@ def test_scaling_and_variants_merge_in_order(config):
 def test_bad_stable_baselines_2_settings_name_their_key(config):
     config["algorithms"]["a2c"]["time_limits"] = "truncate"
     config["algorithms"]["ppo1"]["hyperparameters"]["policy_kwargs"]["optimizer_class"] = "sgd"
-    expect_error(config, "algorithms.a2c.time_limits", "'truncate'", "'terminal'", "'bootstrap'",
-                 "algorithms.ppo1.hyperparameters.policy_kwargs.optimizer_class", "'rmsprop_tf_like'")
+    expect_error(
+        config,
+        "algorithms.a2c.time_limits",
+        "'truncate'",
+        "'terminal'",
+        "'bootstrap'",
+        "algorithms.ppo1.hyperparameters.policy_kwargs.optimizer_class",
+        "'rmsprop_tf_like'",
+    )
 
 
 def test_an_algorithms_own_variant_must_be_a_named_variant(config):
@@ -137,8 +150,9 @@ def test_an_algorithms_own_variant_must_be_a_named_variant(config):
 def test_a_class_in_any_override_is_checked(config):
     config["algorithms"]["sac"]["variants"]["sb3"]["class"] = "drlbench.sb2.SAC3"
     config["scaling"]["algorithms"]["sac"]["class"] = "stable_baselines3.SAC2"
-    expect_error(config, "algorithms.sac.variants.sb3.class", "'drlbench.sb2.SAC3'",
-                 "scaling.algorithms.sac.class", "'stable_baselines3.SAC2'", "'drlbench.sb2.SAC'")
+    expect_error(
+        config, "algorithms.sac.variants.sb3.class", "'drlbench.sb2.SAC3'", "scaling.algorithms.sac.class", "'stable_baselines3.SAC2'", "'drlbench.sb2.SAC'"
+    )
 
 
 def test_an_algorithms_own_variant_is_merged_last_and_leaves_no_trace(config):

@@ -3,7 +3,6 @@
 import re
 
 import yaml
-
 from conftest import ROOT
 
 
@@ -23,7 +22,8 @@ def test_pip_and_conda_pins_agree():
     pip = pins((ROOT / "envs" / "requirements.txt").read_text().splitlines())
     conda = yaml.safe_load((ROOT / "envs" / "benchmark.yaml").read_text())
     pip_section = next(d["pip"] for d in conda["dependencies"] if isinstance(d, dict))
-    assert pins(pip_section) == pip
+    assert pip_section[-1] == "-e .."  # the package itself, from the repository (envs/..)
+    assert pins(pip_section[:-1]) == pip
     assert "torch" in pip and pip["torch"][1] == "2.13.0"
     assert "python=3.11" in conda["dependencies"]
     # `snakemake --report` needs pygments, which Snakemake does not install: the user's

@@ -4,7 +4,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from drlbench.envs import environment_table, make_env, random_episode_lengths, register_environments
+from drlbench.protocol.envs import environment_table, make_env, random_episode_lengths, register_environments
 
 
 @pytest.fixture(scope="module")

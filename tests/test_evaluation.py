@@ -2,8 +2,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from drlbench.evaluation import GreedyPolicy, episode_rows, episode_seed, evaluate_snapshot, run_episodes
-from drlbench.metrics import discounted_return, episodes_within_budget
+from drlbench.protocol.evaluation import GreedyPolicy, episode_rows, episode_seed, evaluate_snapshot, run_episodes
+from drlbench.stats.episodes import discounted_return, episodes_within_budget
 
 
 class ToyEnv(gym.Env):
@@ -62,7 +62,7 @@ def sequential_reference(policy, seed_of, budget):
 @pytest.mark.parametrize("n_envs", [1, 3, 8])
 @pytest.mark.parametrize("budget", [1, 57, 200, 1000])
 def test_batched_equals_sequential(n_envs, budget):
-    seed_of = lambda i: episode_seed(7, 2, i)  # noqa: E731
+    seed_of = lambda i: episode_seed(7, 2, i)
     policy = ToyPolicy()
     batched = run_episodes([ToyEnv() for _ in range(n_envs)], policy, seed_of, budget)
     reference = sequential_reference(policy, seed_of, budget)

@@ -3,13 +3,13 @@
 import pandas as pd
 import pytest
 
-from drlbench import io
+from drlbench.jobs import outputs
 
 
 def test_failed_write_leaves_nothing(tmp_path):
     target = tmp_path / "table.parquet"
     with pytest.raises(ZeroDivisionError):
-        with io.atomic_path(target) as tmp:
+        with outputs.atomic_path(target) as tmp:
             tmp.write_text("partial")
             1 / 0
     assert list(tmp_path.iterdir()) == []
@@ -17,10 +17,10 @@ def test_failed_write_leaves_nothing(tmp_path):
 
 def test_failed_directory_keeps_the_old_one(tmp_path):
     target = tmp_path / "snapshots"
-    with io.atomic_directory(target) as tmp:
+    with outputs.atomic_directory(target) as tmp:
         (tmp / "epoch_0000.zip").write_text("complete")
     with pytest.raises(RuntimeError):
-        with io.atomic_directory(target) as tmp:
+        with outputs.atomic_directory(target) as tmp:
             (tmp / "epoch_0000.zip").write_text("partial")
             raise RuntimeError("killed")
     assert [p.name for p in tmp_path.iterdir()] == ["snapshots"]
@@ -29,11 +29,11 @@ def test_failed_directory_keeps_the_old_one(tmp_path):
 
 def test_corrupt_table_is_named(tmp_path):
     good, bad = tmp_path / "good.parquet", tmp_path / "bad.parquet"
-    io.write_table(pd.DataFrame({"x": [1]}), good)
+    outputs.write_table(pd.DataFrame({"x": [1]}), good)
     bad.write_bytes(b"PAR1 not really")
     with pytest.raises(RuntimeError, match="bad.parquet"):
-        io.read_tables([good, bad])
-    assert io.read_tables([good, good])["x"].tolist() == [1, 1]
+        outputs.read_tables([good, bad])
+    assert outputs.read_tables([good, good])["x"].tolist() == [1, 1]
 
 
 def test_outputs_get_the_usual_permissions(tmp_path):
@@ -43,8 +43,8 @@ def test_outputs_get_the_usual_permissions(tmp_path):
 
     mask = os.umask(0o022)
     try:
-        io.write_text("x", tmp_path / "a.txt")
-        with io.atomic_directory(tmp_path / "d"):
+        outputs.write_text("x", tmp_path / "a.txt")
+        with outputs.atomic_directory(tmp_path / "d"):
             pass
     finally:
         os.umask(mask)
@@ -59,42 +59,43 @@ AGAIN = f"delete {RUN}/ and rerun snakemake: it trains that run alone again"
 def test_truncated_run_table_names_the_run_to_delete(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     path = tmp_path / RUN / "evaluation.parquet"
-    io.write_table(pd.DataFrame({"x": range(1000)}), path)
+    outputs.write_table(pd.DataFrame({"x": range(1000)}), path)
     path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])  # a copy cut off half-way
-    with pytest.raises(io.CorruptOutput) as error:
-        io.read_tables([f"{RUN}/evaluation.parquet"])
+    with pytest.raises(outputs.CorruptOutput) as error:
+        outputs.read_tables([f"{RUN}/evaluation.parquet"])
     message = str(error.value)
     assert message.startswith(f"{RUN}/evaluation.parquet is truncated or corrupt (")
     assert message.endswith(f"); {AGAIN}")
 
 
 def test_missing_and_other_tables_say_what_to_delete(tmp_path):
-    with pytest.raises(io.CorruptOutput, match=f"^{RUN}/training.parquet is missing; {AGAIN}$"):
-        io.read_table(f"{RUN}/training.parquet")
+    with pytest.raises(outputs.CorruptOutput, match=f"^{RUN}/training.parquet is missing; {AGAIN}$"):
+        outputs.read_table(f"{RUN}/training.parquet")
     bad = tmp_path / "results/general/aggregate.parquet"
     bad.parent.mkdir(parents=True)
     bad.write_bytes(b"garbage")
-    with pytest.raises(io.CorruptOutput, match=f"; delete {bad} and rerun snakemake: it rebuilds that file$"):
-        io.read_table(bad)
+    with pytest.raises(outputs.CorruptOutput, match=f"; delete {bad} and rerun snakemake: it rebuilds that file$"):
+        outputs.read_table(bad)
 
 
 def test_garbage_snapshot_and_manifest_are_named(tmp_path, monkeypatch):
-    from drlbench import runs
+    from drlbench.jobs import outputs, snapshots
 
     monkeypatch.chdir(tmp_path)
     snapshot, manifest = tmp_path / RUN / "snapshots/0000001024.pt", tmp_path / RUN / "manifest.json"
     snapshot.parent.mkdir(parents=True)
     snapshot.write_bytes(b"\x80\x02 not a torch file")
     manifest.write_text('{"key": "Hopper-v4/SAC')  # cut off
-    with pytest.raises(io.CorruptOutput) as error:
-        runs.load_snapshot(f"{RUN}/snapshots/0000001024.pt")
+    with pytest.raises(outputs.CorruptOutput) as error:
+        snapshots.load_snapshot(f"{RUN}/snapshots/0000001024.pt")
     assert str(error.value).startswith(f"{RUN}/snapshots/0000001024.pt is truncated or corrupt (") and str(error.value).endswith(AGAIN)
-    with pytest.raises(io.CorruptOutput, match=rf"^{RUN}/manifest.json is truncated or corrupt \(JSONDecodeError\); {AGAIN}$"):
-        runs.read_manifest(f"{RUN}/manifest.json")
+    with pytest.raises(outputs.CorruptOutput, match=rf"^{RUN}/manifest.json is truncated or corrupt \(JSONDecodeError\); {AGAIN}$"):
+        outputs.read_manifest(f"{RUN}/manifest.json")
 
 
 def test_run_tables_take_their_run_from_the_key_as_a_categorical(tmp_path):
-    from drlbench import runs
+    from drlbench.jobs import outputs
+    from drlbench.plan import runs
 
     keys = ["Hopper-v4/SAC-0123456789/1", "Ant-v4/PPO1-abcdef0123/0", "Hopper-v4/SAC-0123456789/0"]
     paths = []
@@ -102,15 +103,15 @@ def test_run_tables_take_their_run_from_the_key_as_a_categorical(tmp_path):
         path = tmp_path / runs.run_outputs(key)["evaluation"]
         path.parent.mkdir(parents=True)
         rows = pd.DataFrame({"timesteps": list(range(i)), "return": [float(i)] * i})  # the second has 1 row, the first none
-        io.write_table(io.with_run_columns(rows, {"key": key}), path)
+        outputs.write_table(outputs.with_run_columns(rows, {"key": key}), path)
         paths.append(path)
         assert runs.key_of_output(runs.run_outputs(key)["evaluation"]) == key
-    table = io.read_run_tables(keys, paths, ["timesteps", "return"])
+    table = outputs.read_run_tables(keys, paths, ["timesteps", "return"])
     assert list(table.columns) == ["run", "timesteps", "return"]
     assert list(table["run"].cat.categories) == sorted(keys[1:])  # runs without rows are no category
     assert list(table["run"].astype(str)) == [keys[1], keys[2], keys[2]] and list(table["timesteps"]) == [0, 0, 1]
     # the same values a plain read gives, where the run column is read from the files
-    plain = io.read_tables(paths)
+    plain = outputs.read_tables(paths)
     assert list(plain["run"]) == list(table["run"].astype(str))
     with pytest.raises(ValueError, match="is not an output of a run under results/runs/"):
         runs.key_of_output("results/other/x/evaluation.parquet")

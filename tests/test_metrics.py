@@ -5,7 +5,9 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from drlbench.metrics import aggregate, discounted_return, episodes_within_budget, seed_means, t_interval
+from drlbench.analysis.aggregation import aggregate, seed_means
+from drlbench.stats.episodes import discounted_return, episodes_within_budget
+from drlbench.stats.intervals import t_interval
 
 
 def test_discounted_return_by_hand():
@@ -66,9 +68,19 @@ def _episodes():
         for episode, value in enumerate(returns):
             rows.append(
                 {
-                    "study": "s", "library": "gym", "task": "hopper", "algo": "td3", "variant": "default",
-                    "seed": seed, "epoch": 0, "timesteps": 0, "episode": episode, "return": value,
-                    "discounted_return": value / 2, "length": 10 * (episode + 1), "value_estimate": 1.0,
+                    "study": "s",
+                    "library": "gym",
+                    "task": "hopper",
+                    "algo": "td3",
+                    "variant": "default",
+                    "seed": seed,
+                    "epoch": 0,
+                    "timesteps": 0,
+                    "episode": episode,
+                    "return": value,
+                    "discounted_return": value / 2,
+                    "length": 10 * (episode + 1),
+                    "value_estimate": 1.0,
                     "entropy": None,
                 }
             )
@@ -94,7 +106,7 @@ def test_interval_is_over_per_seed_means():
 def test_welch_interval_matches_scipy():
     from scipy import stats
 
-    from drlbench.metrics import welch_interval
+    from drlbench.stats.intervals import welch_interval
 
     rng = np.random.default_rng(4)
     a, b = rng.normal(1.0, 2.0, size=7), rng.normal(0.0, 0.5, size=12)
@@ -107,7 +119,7 @@ def test_welch_interval_matches_scipy():
 
 
 def test_arms_are_compared_at_the_last_common_epoch():
-    from drlbench.analysis import comparisons
+    from drlbench.analysis.comparisons import comparisons
 
     rng = np.random.default_rng(7)
     per_seed = {"default": rng.normal(5.0, 1.0, size=4), "sb3": rng.normal(3.0, 2.0, size=5)}
@@ -115,8 +127,21 @@ def test_arms_are_compared_at_the_last_common_epoch():
     for variant, values in per_seed.items():
         for epoch in (0, 1) if variant == "sb3" else (0, 1, 2):  # only one arm has reached epoch 2: not compared there
             for seed, value in enumerate(values):
-                rows.append(dict(study="port", library="gym", task="hopper", algo="td3", variant=variant, epoch=epoch, seed=seed,
-                                 **{"return": value + epoch, "length": 1000.0}, discounted_return=0.0, value_estimate=0.0, entropy=np.nan))
+                rows.append(
+                    dict(
+                        study="port",
+                        library="gym",
+                        task="hopper",
+                        algo="td3",
+                        variant=variant,
+                        epoch=epoch,
+                        seed=seed,
+                        **{"return": value + epoch, "length": 1000.0},
+                        discounted_return=0.0,
+                        value_estimate=0.0,
+                        entropy=np.nan,
+                    )
+                )
     table = comparisons(pd.DataFrame(rows), ["default", "sb3"], alpha=0.05, power=0.8, last_k=1)
     final = table[(table["kind"] == "arms") & (table["window"] == "final")]
     assert list(final["metric"]) == ["return"]  # the same constant length, and J all 0, are left out
@@ -138,9 +163,22 @@ def nonfinite_episodes():
         for epoch in (0, 1):
             for seed, seed_values in values.items():
                 for episode, value in enumerate(seed_values):
-                    row = dict(study="s", library="gym", task="hopper", algo=algo, variant="default", seed=seed, epoch=epoch,
-                               timesteps=epoch * 10, episode=episode, **{"return": value + 3}, discounted_return=value,
-                               length=5, value_estimate=value, entropy=None if algo == "td3" else 0.5)
+                    row = dict(
+                        study="s",
+                        library="gym",
+                        task="hopper",
+                        algo=algo,
+                        variant="default",
+                        seed=seed,
+                        epoch=epoch,
+                        timesteps=epoch * 10,
+                        episode=episode,
+                        **{"return": value + 3},
+                        discounted_return=value,
+                        length=5,
+                        value_estimate=value,
+                        entropy=None if algo == "td3" else 0.5,
+                    )
                     if epoch == 1 and algo == "td3" and seed == 0 and episode == 1:
                         row["value_estimate"] = np.inf
                     if epoch == 1 and algo == "td3" and seed == 1 and episode == 1:
@@ -170,17 +208,35 @@ def test_nonfinite_values_are_kept_and_counted():
 def test_aggregate_of_many_groups_equals_t_interval_per_group():
     """aggregate_seeds works on all groups at once; each row must be t_interval of its group's
     per-seed values (and scipy's t interval), non-finite values and absent metrics included."""
-    from drlbench.metrics import aggregate_seeds
+    from drlbench.analysis.aggregation import aggregate_seeds
 
     rng = np.random.default_rng(3)
     rows = []
     for algo in ("sac", "td3"):
         for epoch in range(4):
             for seed in range(3 + epoch % 2):
-                values = {"return": rng.normal(100, 30), "discounted_return": rng.normal(10, 3), "length": 1000.0,
-                          "value_estimate": rng.normal(5, 1), "entropy": rng.normal(0, 1) if algo == "sac" else np.nan}
-                rows.append(dict(study="general", library="gym", task="hopper", algo=algo, variant="default", epoch=epoch, seed=seed,
-                                 timesteps=epoch * 10, episodes=2, **values, **{f"{m}_nonfinite": 0 for m in values}))
+                values = {
+                    "return": rng.normal(100, 30),
+                    "discounted_return": rng.normal(10, 3),
+                    "length": 1000.0,
+                    "value_estimate": rng.normal(5, 1),
+                    "entropy": rng.normal(0, 1) if algo == "sac" else np.nan,
+                }
+                rows.append(
+                    dict(
+                        study="general",
+                        library="gym",
+                        task="hopper",
+                        algo=algo,
+                        variant="default",
+                        epoch=epoch,
+                        seed=seed,
+                        timesteps=epoch * 10,
+                        episodes=2,
+                        **values,
+                        **{f"{m}_nonfinite": 0 for m in values},
+                    )
+                )
     per_seed = pd.DataFrame(rows)
     per_seed.loc[5, ["value_estimate", "value_estimate_nonfinite"]] = [np.inf, 1]  # sac, epoch 1
     per_seed.loc[6, ["return", "return_nonfinite"]] = [np.nan, 2]
@@ -206,7 +262,7 @@ def test_report_numbers_say_what_an_infinity_is():
     """An infinite t (two different constants) prints as inf; only seeds needed beyond the search
     print as '> 10000'."""
     from drlbench.report.tables import number, seeds
-    from drlbench.statistics import MOST_SEEDS
+    from drlbench.stats.hypothesis import MOST_SEEDS
 
     assert (number(float("inf")), number(float("-inf")), number(float("nan")), number(2.34567)) == ("inf", "-inf", "–", "2.35")
     assert (seeds(float("inf")), seeds(17.0), seeds(float("nan"))) == (f"> {MOST_SEEDS}", "17", "–")

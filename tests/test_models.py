@@ -2,11 +2,11 @@
 
 import pytest
 import torch
+from conftest import identity
 from stable_baselines3 import DDPG as SB3DDPG
 from stable_baselines3.common.vec_env import VecNormalize
 
-from drlbench.models import build_model, make_training_env, resolved_hyperparameters
-from conftest import identity
+from drlbench.protocol.models import build_model, make_training_env, resolved_hyperparameters
 
 
 def model_of(config, algo, variant="default"):
@@ -56,7 +56,7 @@ def test_trpo(config):
 def test_ppo1_and_ppo2(config):
     ppo1, ppo2 = model_of(config, "ppo1"), model_of(config, "ppo2")
     assert (ppo1.batch_size, ppo1.vf_coef, ppo1.max_grad_norm) == (64, 1.0, None)  # PPO1's own: optim_batchsize, weight 1
-    assert (ppo2.batch_size, ppo2.vf_coef, ppo2.max_grad_norm) == (32, 0.5, 0.5)   # Table 3.1's nminibatches 64
+    assert (ppo2.batch_size, ppo2.vf_coef, ppo2.max_grad_norm) == (32, 0.5, 0.5)  # Table 3.1's nminibatches 64
     for model in (ppo1, ppo2):
         assert (model.n_epochs, model.gae_lambda, model.ent_coef) == (10, 0.95, 0.0)
         assert model.clip_range(1.0) == 0.2

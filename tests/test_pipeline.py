@@ -10,24 +10,35 @@ import sys
 import pandas as pd
 import pytest
 import yaml
-
-from drlbench import runs
-from drlbench.aggregation import plain
-from drlbench.config import load_config
-from drlbench.planning import figures_of
-from drlbench.studies import plan_of
 from browser_checks import check_report, chromium_or_skip
 from conftest import ROOT, distinct_runs
-from drlbench.claims import VERDICTS, load_claims
-from drlbench.statistics import holm
+
+from drlbench.analysis.aggregation import plain
+from drlbench.plan import runs
+from drlbench.plan.claims import VERDICTS, load_claims
+from drlbench.plan.config import load_config
+from drlbench.plan.planning import figures_of
+from drlbench.plan.studies import plan_of
+from drlbench.stats.hypothesis import holm
 
 TEST_CONFIG = ROOT / ".test" / "config.yaml"
 
 
 def snakemake(workdir, *args, targets=(), overlay=None, check=True):
     configs = [str(ROOT / "config.yaml"), str(TEST_CONFIG)] + ([str(overlay)] if overlay else [])
-    command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(workdir),
-               "--configfile", *configs, *args, *(["--", *targets] if targets else [])]
+    command = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "-s",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--configfile",
+        *configs,
+        *args,
+        *(["--", *targets] if targets else []),
+    ]
     result = subprocess.run(command, capture_output=True, text=True, cwd=workdir)
     if check and result.returncode != 0:
         raise AssertionError(f"snakemake {' '.join(args)} failed:\n{result.stdout[-4000:]}\n{result.stderr[-4000:]}")
@@ -63,8 +74,11 @@ def workdir(tmp_path_factory, config):
 
 
 def key_of(plan, study, environment, algo, variant, seed=0):
-    return next(key for label, key in plan.labels.items()
-                if (label.study, label.environment, label.algo, label.variant, label.seed) == (study, environment, algo, variant, seed))
+    return next(
+        key
+        for label, key in plan.labels.items()
+        if (label.study, label.environment, label.algo, label.variant, label.seed) == (study, environment, algo, variant, seed)
+    )
 
 
 def test_report_has_a_chapter_per_study(workdir, config):
@@ -73,8 +87,10 @@ def test_report_has_a_chapter_per_study(workdir, config):
     tasks = [env.split("/")[1] for study in config["studies"].values() for env in dict.fromkeys(study["environments"])]
     analysis = 2 * len(tasks) + 2 * len(config["studies"])  # bias and cost per task; profiles and scores per study
     assert report.count("data:image/png;base64,") == len(figures) + analysis
-    chapters = [report.index(f'<h2 id="{key}"') for key in
-                ["summary", *(f"study-{name}" for name in config["studies"]), "claims", "comparisons", "across", "discussed", "method"]]
+    chapters = [
+        report.index(f'<h2 id="{key}"')
+        for key in ["summary", *(f"study-{name}" for name in config["studies"]), "claims", "comparisons", "across", "discussed", "method"]
+    ]
     assert chapters == sorted(chapters)  # the findings first, method and versions last
     assert report.index('<nav id="contents">') < chapters[0]
     assert all(f"<td>{claim['id']}</td>" in report for claim in load_claims())  # every claim, evaluated or not run here
@@ -144,7 +160,7 @@ def test_a_prefix_shared_run_is_read_not_retrained(workdir, plan):
 def test_final_models_load(workdir, plan):
     from stable_baselines3 import SAC
 
-    from drlbench.sb2 import SAC as SB2SAC
+    from drlbench.protocol.sb2 import SAC as SB2SAC
 
     key = key_of(plan, "general", "dmc/cheetah", "sac", "default")
     model = SB2SAC.load(workdir / runs.run_outputs(key)["final"] / "model.zip")  # the class its manifest names

@@ -4,10 +4,11 @@ has its figure."""
 import pandas as pd
 import pytest
 
-from drlbench import runs
-from drlbench.planning import cost_table, figures_of, net_of, plan_text
+from drlbench.plan import runs
+from drlbench.plan.planning import figures_of, net_of
+from drlbench.plan.studies import labels_of, plan_of, study_steps
+from drlbench.report.plan import plan_text, planned_costs
 from drlbench.report.reference import THESIS_FIGURES
-from drlbench.studies import labels_of, plan_of, study_steps
 
 
 def uniform_throughput(config, plan, train_rate, eval_rate, snapshot_bytes):
@@ -16,7 +17,10 @@ def uniform_throughput(config, plan, train_rate, eval_rate, snapshot_bytes):
     for label, key in plan.labels.items():
         net = net_of(plan.specs[key]["identity"]["algorithm"])
         rows[(label.environment, label.algo, net)] = {
-            "train_steps_per_s": train_rate, "eval_steps_per_s": eval_rate, "snapshot_bytes": snapshot_bytes, "final_bytes": 1000,
+            "train_steps_per_s": train_rate,
+            "eval_steps_per_s": eval_rate,
+            "snapshot_bytes": snapshot_bytes,
+            "final_bytes": 1000,
         }
     return pd.DataFrame(rows.values(), index=pd.MultiIndex.from_tuples(rows, names=["environment", "algo", "net"]))
 
@@ -35,7 +39,7 @@ def test_steps_with_and_without_sharing(thesis_config):
 
 def test_core_hours_and_disk_come_from_the_table(default_config):
     plan = plan_of(default_config)
-    costs = cost_table(default_config, plan, uniform_throughput(default_config, plan, 3600.0, 7200.0, 100))
+    costs = planned_costs(default_config, plan, uniform_throughput(default_config, plan, 3600.0, 7200.0, 100))
     for row in costs.itertuples():
         points = runs.Schedule.from_data(plan.specs[row.run]["schedule"]).points()
         assert row.eval_steps == len(points) * default_config["protocol"]["eval_steps"]
@@ -46,7 +50,7 @@ def test_core_hours_and_disk_come_from_the_table(default_config):
 def test_unmeasured_runs_are_counted_not_guessed(default_config):
     plan = plan_of(default_config)
     table = uniform_throughput(default_config, plan, 1000.0, 1000.0, 10).drop(index="sac", level="algo")
-    costs = cost_table(default_config, plan, table)
+    costs = planned_costs(default_config, plan, table)
     assert costs.loc[costs["algo"] == "sac", "core_hours"].isna().all() and not costs["measured"].all()
     assert f"{int((costs['algo'] == 'sac').sum())} runs have no measurement" in plan_text(default_config, plan, table)
 

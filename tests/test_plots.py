@@ -8,9 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from drlbench.metrics import aggregate, seed_means
-from drlbench.plots import (bias_figure, cost_figure, profile_figure, run_band, score_interval_figure,
-                            study_figure)
+from drlbench.analysis.aggregation import aggregate, seed_means
+from drlbench.report.figures import bias_figure, cost_figure, profile_figure, run_band, score_interval_figure, study_figure
 
 ALGORITHMS = ["td3", "sac"]
 LIBRARIES = ["pybullet", "gym"]  # drawn in LIBRARY_ORDER: gym first
@@ -30,37 +29,74 @@ def episodes(nonfinite=None):
                     ret = 10.0 * epoch + SPREAD[seed] + (100.0 if algo == "sac" else 0.0)
                     if (library, algo, seed, epoch) == nonfinite:
                         ret = float("inf")
-                    rows.append({"study": "s", "library": library, "task": "hopper", "algo": algo, "variant": "default",
-                                 "epoch": epoch, "seed": seed, "timesteps": epoch * EPOCH_STEPS, "return": ret,
-                                 "discounted_return": 2.0 * seed, "length": 50, "value_estimate": 2.0 * seed + epoch + seed,
-                                 "entropy": None if algo == "td3" else 1.0})
+                    rows.append(
+                        {
+                            "study": "s",
+                            "library": library,
+                            "task": "hopper",
+                            "algo": algo,
+                            "variant": "default",
+                            "epoch": epoch,
+                            "seed": seed,
+                            "timesteps": epoch * EPOCH_STEPS,
+                            "return": ret,
+                            "discounted_return": 2.0 * seed,
+                            "length": 50,
+                            "value_estimate": 2.0 * seed + epoch + seed,
+                            "entropy": None if algo == "td3" else 1.0,
+                        }
+                    )
     return pd.DataFrame(rows).astype({"entropy": "Float64"})
 
 
 def index():
-    return pd.DataFrame([{"study": "s", "library": library, "task": "hopper", "algo": algo, "variant": "default", "seed": seed,
-                          "run": f"{library}-{algo}-{seed}", "epochs_done": 3, "finished": True}
-                         for library in LIBRARIES for algo in ALGORITHMS for seed in range(3)])
+    return pd.DataFrame(
+        [
+            {
+                "study": "s",
+                "library": library,
+                "task": "hopper",
+                "algo": algo,
+                "variant": "default",
+                "seed": seed,
+                "run": f"{library}-{algo}-{seed}",
+                "epochs_done": 3,
+                "finished": True,
+            }
+            for library in LIBRARIES
+            for algo in ALGORITHMS
+            for seed in range(3)
+        ]
+    )
 
 
 def timing():
     """Seed s trains epoch 1 in (1 + s) hours and epoch 2 in 2 hours, on 4 CPUs."""
     frame = index().drop(columns=["epochs_done", "finished"]).merge(pd.DataFrame({"epoch": range(3)}), how="cross")
     wall = np.where(frame["epoch"] == 0, np.nan, np.where(frame["epoch"] == 1, 3600.0 * (1 + frame["seed"]), 7200.0))
-    return frame.assign(timesteps=frame["epoch"] * EPOCH_STEPS, train_wall_s=wall, train_cpu_s=4 * wall,
-                        eval_wall_s=1.0, eval_cpu_s=1.0, episodes=1)
+    return frame.assign(timesteps=frame["epoch"] * EPOCH_STEPS, train_wall_s=wall, train_cpu_s=4 * wall, eval_wall_s=1.0, eval_cpu_s=1.0, episodes=1)
 
 
 def profiles():
-    return pd.DataFrame([{"scope": scope, "arm": arm, "tau": tau, "fraction": 1 - tau / 2, "low": 0.9 - tau / 2, "high": 1.0 - tau / 3}
-                         for scope in ["all libraries", "pybullet", "gym"] for arm in ["sac", "td3"] for tau in [0.0, 0.5, 1.0]])
+    return pd.DataFrame(
+        [
+            {"scope": scope, "arm": arm, "tau": tau, "fraction": 1 - tau / 2, "low": 0.9 - tau / 2, "high": 1.0 - tau / 3}
+            for scope in ["all libraries", "pybullet", "gym"]
+            for arm in ["sac", "td3"]
+            for tau in [0.0, 0.5, 1.0]
+        ]
+    )
 
 
 def score_intervals():
-    return pd.DataFrame([{"scope": scope, "arm": arm, "statistic": statistic, "value": 0.5 + i / 10, "low": 0.4, "high": 0.7 + i / 10,
-                          "tasks": 1, "runs": 3}
-                         for scope in ["all libraries", "gym"] for i, arm in enumerate(["sac", "td3"])
-                         for statistic in ["mean", "optimality gap", "IQM", "median"]])
+    return pd.DataFrame(
+        [
+            {"scope": scope, "arm": arm, "statistic": statistic, "value": 0.5 + i / 10, "low": 0.4, "high": 0.7 + i / 10, "tasks": 1, "runs": 3}
+            for scope in ["all libraries", "gym"]
+            for i, arm in enumerate(["sac", "td3"])
+            for statistic in ["mean", "optimality gap", "IQM", "median"]
+        ]
+    )
 
 
 def study(bands=("confidence", "runs"), nonfinite=None):
@@ -133,8 +169,9 @@ def test_a_nonfinite_seed_leaves_its_epoch_out_and_is_named(tmp_path):
     gym, pybullet = fig.axes
     y = mean_lines(gym)["td3"].get_ydata()
     assert np.isfinite(y[[0, 2]]).all() and np.isnan(y[1])
-    bands = [np.asarray(line.get_ydata(), float) for line in run_lines(gym, "low") + run_lines(gym, "high")
-             if line.get_color() == mean_lines(gym)["td3"].get_color()]
+    bands = [
+        np.asarray(line.get_ydata(), float) for line in run_lines(gym, "low") + run_lines(gym, "high") if line.get_color() == mean_lines(gym)["td3"].get_color()
+    ]
     assert len(bands) == 2 and all(np.isnan(b[1]) and np.isfinite(b[[0, 2]]).all() for b in bands)  # not a percentile of 2 seeds
     assert [t.get_text() for t in gym.texts] == ["non-finite mean, not drawn: td3 at epochs 1"] and not pybullet.texts
     assert saved(fig, tmp_path, "nonfinite")
@@ -186,8 +223,7 @@ def test_profile_figure_draws_a_panel_per_scope_with_all_libraries_last(tmp_path
 
 def test_score_interval_figure_draws_a_bar_per_arm_and_statistic(tmp_path):
     fig = score_interval_figure(score_intervals(), ALGORITHMS)
-    assert [ax.get_title() for ax in fig.axes] == [f"{scope}: {s}" for scope in ["gym", "all libraries"]
-                                                   for s in ["IQM", "median", "mean", "optimality gap"]]
+    assert [ax.get_title() for ax in fig.axes] == [f"{scope}: {s}" for scope in ["gym", "all libraries"] for s in ["IQM", "median", "mean", "optimality gap"]]
     for ax in fig.axes[::4]:  # the first column names the arms, for its row
         assert [t.get_text() for t in ax.get_yticklabels()] == ["td3", "sac"]  # algorithm order, top to bottom
     for ax in fig.axes:
@@ -219,11 +255,28 @@ def test_empty_tables_draw_the_placeholder(tmp_path):
 def test_a_band_far_wider_than_the_runs_is_cut_at_the_axis():
     """Two seeds: t at 1 degree of freedom makes the 95% band 12.7 standard errors wide; the axis
     fits the means and run percentiles instead, and the panel says the band is cut."""
-    from drlbench.metrics import aggregate_seeds
+    from drlbench.analysis.aggregation import aggregate_seeds
 
-    rows = [dict(study="general", library="gym", task="hopper", algo="sac", variant="default", epoch=epoch, seed=seed, timesteps=epoch,
-                 episodes=1, discounted_return=0.0, length=1.0, value_estimate=0.0, entropy=0.0, **{"return": 10.0 * epoch + seed * 4.0})
-            for epoch in range(3) for seed in range(2)]
+    rows = [
+        dict(
+            study="general",
+            library="gym",
+            task="hopper",
+            algo="sac",
+            variant="default",
+            epoch=epoch,
+            seed=seed,
+            timesteps=epoch,
+            episodes=1,
+            discounted_return=0.0,
+            length=1.0,
+            value_estimate=0.0,
+            entropy=0.0,
+            **{"return": 10.0 * epoch + seed * 4.0},
+        )
+        for epoch in range(3)
+        for seed in range(2)
+    ]
     seeds = pd.DataFrame(rows).assign(**{f"{m}_nonfinite": 0 for m in ("discounted_return", "return", "length", "value_estimate", "entropy")})
     index = seeds[seeds["epoch"] == 0][["study", "library", "task", "algo", "variant", "seed"]].assign(run="r", epochs_done=3, finished=True)
     figure = {"task": "hopper", "metrics": ["return"], "algorithms": ["sac"]}

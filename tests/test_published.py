@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from drlbench.report.published import TABLE_COLUMNS, load_published, nearest_epoch, published_table
+from drlbench.analysis.published import TABLE_COLUMNS, load_published, nearest_epoch, published_table
 
 ROOT = Path(__file__).resolve().parent.parent
 PUBLISHED = ROOT / "workflow" / "resources" / "published.yaml"
@@ -55,8 +55,7 @@ def reference_numbers():
         for task, cell in zip(COLUMNS, cells):
             if cell != "-":
                 value, plus_minus = cell.split("±")
-                numbers.add((source.split()[0].lower(), algorithm, OURS[algorithm], f"gym/{task}", 1_000_000,
-                             float(value), float(plus_minus)))
+                numbers.add((source.split()[0].lower(), algorithm, OURS[algorithm], f"gym/{task}", 1_000_000, float(value), float(plus_minus)))
     for task, value, plus_minus in re.findall(r"(\w+)-\w+ (\d+\.\d+)±(\d+\.\d+)", DMC):
         numbers.add(("cleanrl_dmc", "PPO", "ppo2", f"dmc/{task}", 8_000_000, float(value), float(plus_minus)))
     return numbers
@@ -65,8 +64,7 @@ def reference_numbers():
 def test_published_yaml_validates_and_holds_every_reference_number():
     sources, results = load_published(PUBLISHED)
     assert len(results) == EXPECTED_NUMBERS
-    held = {tuple(row) for row in results[["source", "algorithm", "algo", "environment", "steps", "value", "plus_minus"]]
-            .itertuples(index=False)}
+    held = {tuple(row) for row in results[["source", "algorithm", "algo", "environment", "steps", "value", "plus_minus"]].itertuples(index=False)}
     assert len(held) == EXPECTED_NUMBERS and held == reference_numbers()
     assert set(results["source"]) <= set(sources["id"])
     assert sources.set_index("id").loc["tianshou", "optimistic"]
@@ -82,13 +80,16 @@ def broken(tmp_path, edit):
     return path
 
 
-@pytest.mark.parametrize("edit, key", [
-    (lambda d: d["results"][3].pop("value"), "results[3].value"),
-    (lambda d: d["results"][5].update(source="nowhere"), "results[5].source"),
-    (lambda d: d["results"][0].update(steps="1M"), "results[0].steps"),
-    (lambda d: d["sources"][1].pop("plus_minus"), "sources[1].plus_minus"),
-    (lambda d: d["sources"][1].update(id=d["sources"][0]["id"]), "sources[1].id"),
-])
+@pytest.mark.parametrize(
+    "edit, key",
+    [
+        (lambda d: d["results"][3].pop("value"), "results[3].value"),
+        (lambda d: d["results"][5].update(source="nowhere"), "results[5].source"),
+        (lambda d: d["results"][0].update(steps="1M"), "results[0].steps"),
+        (lambda d: d["sources"][1].pop("plus_minus"), "sources[1].plus_minus"),
+        (lambda d: d["sources"][1].update(id=d["sources"][0]["id"]), "sources[1].id"),
+    ],
+)
 def test_a_broken_entry_raises_naming_its_key(tmp_path, edit, key):
     with pytest.raises(ValueError, match=re.escape(f"'{key}'")):
         load_published(broken(tmp_path, edit))
@@ -105,27 +106,80 @@ def toy_aggregate(groups, epochs=(0, 1, 2), n=10):
     for library, task, algo, variant in groups:
         for epoch in epochs:
             for metric, mean in (("return", 100.0 * epoch + 1), ("length", 5.0)):
-                rows.append({"study": "toy", "library": library, "task": task, "algo": algo, "variant": variant,
-                             "epoch": epoch, "timesteps": epoch * EPOCH_STEPS, "metric": metric, "n": n, "mean": mean,
-                             "std": 3.0, "ci_low": mean - 7.0, "ci_high": mean + 9.0, "nonfinite_seeds": 0,
-                             "nonfinite_episodes": 0})
+                rows.append(
+                    {
+                        "study": "toy",
+                        "library": library,
+                        "task": task,
+                        "algo": algo,
+                        "variant": variant,
+                        "epoch": epoch,
+                        "timesteps": epoch * EPOCH_STEPS,
+                        "metric": metric,
+                        "n": n,
+                        "mean": mean,
+                        "std": 3.0,
+                        "ci_low": mean - 7.0,
+                        "ci_high": mean + 9.0,
+                        "nonfinite_seeds": 0,
+                        "nonfinite_episodes": 0,
+                    }
+                )
     return pd.DataFrame(rows)
 
 
 def toy_published(**source):
     """One source whose protocol is this pipeline's (no warning of its own), and its numbers."""
-    base = {"id": "same", "name": "Same protocol", "reference": "toy", "seeds": 10, "evaluation": "last_evaluation",
-            "plus_minus": "ci95_student_t_of_mean", "environments": "Gymnasium MuJoCo v4",
-            "environment_versions": {"gym": ["v4"]}, "optimistic": False, "evaluation_steps": EVAL_STEPS}
+    base = {
+        "id": "same",
+        "name": "Same protocol",
+        "reference": "toy",
+        "seeds": 10,
+        "evaluation": "last_evaluation",
+        "plus_minus": "ci95_student_t_of_mean",
+        "environments": "Gymnasium MuJoCo v4",
+        "environment_versions": {"gym": ["v4"]},
+        "optimistic": False,
+        "evaluation_steps": EVAL_STEPS,
+    }
     sources = pd.DataFrame([base | source]).assign(seeds_min=lambda f: f["seeds"], seeds_max=lambda f: f["seeds"])
-    results = pd.DataFrame([
-        {"source": "same", "algorithm": "SAC", "algo": "sac", "environment": "gym/hopper", "published_environment": "Hopper",
-         "steps": 1_000_000, "value": 3000.0, "plus_minus": 50.0, "note": None},
-        {"source": "same", "algorithm": "SAC", "algo": "sac", "environment": "gym/hopper", "published_environment": "Hopper",
-         "steps": 2_000_000, "value": 3500.0, "plus_minus": 60.0, "note": None},
-        {"source": "same", "algorithm": "SAC", "algo": "sac", "environment": "gym/ant", "published_environment": "Ant",
-         "steps": 1_000_000, "value": 4000.0, "plus_minus": 70.0, "note": None},
-    ])
+    results = pd.DataFrame(
+        [
+            {
+                "source": "same",
+                "algorithm": "SAC",
+                "algo": "sac",
+                "environment": "gym/hopper",
+                "published_environment": "Hopper",
+                "steps": 1_000_000,
+                "value": 3000.0,
+                "plus_minus": 50.0,
+                "note": None,
+            },
+            {
+                "source": "same",
+                "algorithm": "SAC",
+                "algo": "sac",
+                "environment": "gym/hopper",
+                "published_environment": "Hopper",
+                "steps": 2_000_000,
+                "value": 3500.0,
+                "plus_minus": 60.0,
+                "note": None,
+            },
+            {
+                "source": "same",
+                "algorithm": "SAC",
+                "algo": "sac",
+                "environment": "gym/ant",
+                "published_environment": "Ant",
+                "steps": 1_000_000,
+                "value": 4000.0,
+                "plus_minus": 70.0,
+                "note": None,
+            },
+        ]
+    )
     return results, sources
 
 
@@ -159,8 +213,13 @@ def test_toy_table_epochs_half_widths_and_warnings_exactly_where_protocols_diffe
 
 def test_toy_table_names_each_difference():
     results, sources = toy_published(
-        plus_minus="std_across_seeds", optimistic=True, evaluation="max_over_training", environment_versions={"gym": ["v3", "v4"]},
-        seeds=1, evaluation_steps=150000)
+        plus_minus="std_across_seeds",
+        optimistic=True,
+        evaluation="max_over_training",
+        environment_versions={"gym": ["v3", "v4"]},
+        seeds=1,
+        evaluation_steps=150000,
+    )
     aggregate = toy_aggregate([("gym", "hopper", "sac", "normalized")], epochs=(0, 1), n=3)
     (warning,) = table(aggregate, results.iloc[:1], sources)["warning"]
     parts = warning.split("; ")
@@ -183,8 +242,7 @@ def test_real_sources_on_a_toy_table():
     sources, results = load_published(PUBLISHED)
     aggregate = toy_aggregate([("pybullet", "hopper", "td3", "default"), ("gym", "walker", "ppo2", "default")])
     out = table(aggregate, results, sources)
-    assert list(zip(out["environment"], out["source"])) == [
-        ("gym/walker", "tianshou"), ("gym/walker", "cleanrl"), ("pybullet/hopper", "sb3_td3")]
+    assert list(zip(out["environment"], out["source"])) == [("gym/walker", "tianshou"), ("gym/walker", "cleanrl"), ("pybullet/hopper", "sb3_td3")]
     tianshou, cleanrl, sb3 = out["warning"]
     assert "maximum over training" in tianshou and "optimistic" in tianshou and "v3 or v4" in tianshou
     assert "training episodes" in cleanrl and "environment version" not in cleanrl and "optimistic" not in cleanrl

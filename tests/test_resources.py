@@ -6,12 +6,13 @@ import math
 
 import numpy as np
 import pytest
-
-from drlbench import resources
-from drlbench.planning import cost_table, first_labels, read_throughput, run_cost
-from drlbench.resources import JobResources, mem_mb, read_spaces, replay_buffer_bytes
-from drlbench.studies import plan_of
 from test_planning import uniform_throughput
+
+from drlbench.plan import resources
+from drlbench.plan.planning import first_labels, run_cost
+from drlbench.plan.resources import JobResources, mem_mb, read_spaces, replay_buffer_bytes
+from drlbench.plan.studies import plan_of
+from drlbench.report.plan import planned_costs, read_throughput
 
 
 def key_of(plan, environment, algo):
@@ -28,7 +29,7 @@ def test_threads_are_the_runs_torch_threads(config):
 def test_runtime_is_the_planners_cost_times_the_safety_factor_and_the_attempt(thesis_config):
     plan = plan_of(thesis_config)
     throughput = read_throughput()
-    costs = cost_table(thesis_config, plan, throughput).set_index("run")
+    costs = planned_costs(thesis_config, plan, throughput).set_index("run")
     jobs = JobResources(thesis_config, plan)
     key = key_of(plan, "gym/ant", "sac")
     minutes = costs.loc[key, "core_hours"] * 60 * resources.RUNTIME_SAFETY
@@ -36,13 +37,16 @@ def test_runtime_is_the_planners_cost_times_the_safety_factor_and_the_attempt(th
     assert jobs.runtime(key, attempt=2) == math.ceil(2 * minutes)  # a job killed at its limit asks for twice as long
     # The planner's table and a job's request are one function of the run.
     first = first_labels(plan)
-    assert run_cost(key, plan.specs[key], first[key], throughput.to_dict("index"), thesis_config["protocol"]["snapshots"])["core_hours"] == costs.loc[key, "core_hours"]
+    assert (
+        run_cost(key, plan.specs[key], first[key], throughput.to_dict("index"), thesis_config["protocol"]["snapshots"])["core_hours"]
+        == costs.loc[key, "core_hours"]
+    )
 
 
 def test_a_short_run_asks_for_the_minimum(default_config):
     plan = plan_of(default_config)
     jobs = JobResources(default_config, plan)
-    jobs._throughput = uniform_throughput(default_config, plan, 1e9, 1e9, 1)
+    jobs._rows = uniform_throughput(default_config, plan, 1e9, 1e9, 1).to_dict("index")
     assert {jobs.runtime(key) for key in plan.specs} == {resources.MIN_RUNTIME_MINUTES}
 
 
@@ -57,7 +61,7 @@ def test_an_unmeasured_run_is_priced_at_the_slowest_rate_of_its_algorithm(thesis
     assert not cost["measured"]
     slowest = without.xs(("sac", measured["net"]), level=("algo", "net"))
     hours = (cost["train_steps"] / slowest["train_steps_per_s"].min() + cost["eval_steps"] / slowest["eval_steps_per_s"].min()) / 3600
-    assert resources.core_hours(cost, without) == pytest.approx(hours)
+    assert resources.core_hours(cost, without.to_dict("index")) == pytest.approx(hours)
 
 
 def test_replay_buffer_bytes_are_what_sb3_allocates():
@@ -65,11 +69,11 @@ def test_replay_buffer_bytes_are_what_sb3_allocates():
     from stable_baselines3.common.buffers import ReplayBuffer
 
     env = gym.make("Hopper-v4")
-    space = {"obs_dim": env.observation_space.shape[0], "obs_itemsize": env.observation_space.dtype.itemsize,
-             "act_dim": env.action_space.shape[0]}
+    space = {"obs_dim": env.observation_space.shape[0], "obs_itemsize": env.observation_space.dtype.itemsize, "act_dim": env.action_space.shape[0]}
     for optimize in (False, True):
-        buffer = ReplayBuffer(1000, env.observation_space, env.action_space, device="cpu", optimize_memory_usage=optimize,
-                              handle_timeout_termination=not optimize)
+        buffer = ReplayBuffer(
+            1000, env.observation_space, env.action_space, device="cpu", optimize_memory_usage=optimize, handle_timeout_termination=not optimize
+        )
         allocated = sum(array.nbytes for array in vars(buffer).values() if isinstance(array, np.ndarray))
         algorithm = {"hyperparameters": {"buffer_size": 1000, "optimize_memory_usage": optimize}}
         assert replay_buffer_bytes(algorithm, space) == allocated
@@ -97,20 +101,23 @@ def test_memory_counts_every_environment_a_job_builds(thesis_config):
     ppo2 = thesis_config["algorithms"]["ppo2"]
     assert spaces["pybullet/ant"]["env_mb"] > 10 * spaces["gym/ant"]["env_mb"]
     assert mem_mb(ppo2, spaces["pybullet/ant"], 16) - mem_mb(ppo2, spaces["pybullet/ant"], 1) == pytest.approx(
-        15 * spaces["pybullet/ant"]["env_mb"] * resources.MEMORY_MARGIN, abs=1)
+        15 * spaces["pybullet/ant"]["env_mb"] * resources.MEMORY_MARGIN, abs=1
+    )
 
 
 def test_the_spaces_table_is_every_configured_environment_as_built(default_config):
-    from drlbench.envs import make_env
+    from drlbench.protocol.envs import make_env
 
     spaces = read_spaces()
     assert set(spaces) == set(default_config["environments"])
     for name, entry in default_config["environments"].items():
         env = make_env(entry)
         measured = {k: spaces[name][k] for k in ("obs_dim", "obs_itemsize", "act_dim")}
-        assert measured == {"obs_dim": int(np.prod(env.observation_space.shape)),
-                            "obs_itemsize": env.observation_space.dtype.itemsize,
-                            "act_dim": int(np.prod(env.action_space.shape))}, name
+        assert measured == {
+            "obs_dim": int(np.prod(env.observation_space.shape)),
+            "obs_itemsize": env.observation_space.dtype.itemsize,
+            "act_dim": int(np.prod(env.action_space.shape)),
+        }, name
         assert spaces[name]["env_mb"] > 0 and spaces[name]["import_mb"] >= 0, name
         env.close()
 

@@ -13,21 +13,22 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
+from conftest import identity
 
-from drlbench import checkpoints, runs, training
-from drlbench.registry import algorithm_class
-from conftest import ROOT, identity
+from drlbench.jobs import checkpoints, snapshots, train
+from drlbench.jobs.outputs import read_manifest
+from drlbench.plan import runs
+from drlbench.protocol.models import algorithm_class
 
 EPOCH, TOTAL = 512, 1536
 # The SIGKILL lands this long after the first checkpoint is complete: inside the next epoch.
 KILL_DELAY_S = 0.3
 DRIVER = """
 import json, sys
-sys.path.insert(0, sys.argv[1])
 from pathlib import Path
-from drlbench import training
-spec, out, directory = json.loads(Path(sys.argv[2]).read_text()), json.loads(sys.argv[3]), Path(sys.argv[4])
-training.train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+from drlbench.jobs import train
+spec, out, directory = json.loads(Path(sys.argv[1]).read_text()), json.loads(sys.argv[2]), Path(sys.argv[3])
+train.train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
 """
 
 
@@ -49,7 +50,7 @@ def start(spec, directory, tmp_path):
     spec_file = tmp_path / "spec.json"
     spec_file.write_text(json.dumps(spec))
     out = {k: str(v) for k, v in outputs(directory).items()}
-    command = [sys.executable, "-c", DRIVER, str(ROOT / "workflow"), str(spec_file), json.dumps(out), str(directory / "checkpoints")]
+    command = [sys.executable, "-c", DRIVER, str(spec_file), json.dumps(out), str(directory / "checkpoints")]
     return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
@@ -71,7 +72,7 @@ def assert_same_run(spec, a, b):
     pa, pb = (cls.load(out["final"] / "model.zip").policy.state_dict() for out in (a, b))
     assert pa.keys() == pb.keys() and all(torch.equal(pa[k], pb[k]) for k in pa)
     for name in sorted(p.name for p in a["snapshots"].iterdir()):
-        sa, sb = (runs.load_snapshot(out["snapshots"] / name) for out in (a, b))
+        sa, sb = (snapshots.load_snapshot(out["snapshots"] / name) for out in (a, b))
         assert all(torch.equal(sa["policy"][k], sb["policy"][k]) for k in sa["policy"])
 
 
@@ -88,7 +89,7 @@ def steps_into_episode(path, spec):
 def test_a_run_killed_with_sigkill_resumes_exactly(config, tmp_path, environment, algo):
     spec = spec_of(config, environment, algo)
     plain = outputs(tmp_path / "plain")
-    training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
+    train.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert not (tmp_path / "plain" / "checkpoints").exists()  # removed once the run is complete
 
     killed = tmp_path / "killed"
@@ -98,13 +99,13 @@ def test_a_run_killed_with_sigkill_resumes_exactly(config, tmp_path, environment
     process.send_signal(signal.SIGKILL)
     assert process.wait() == -signal.SIGKILL
     assert not any(path.exists() for name, path in outputs(killed).items() if name != "snapshots")
-    (boundary, path), = checkpoints.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
+    ((boundary, path),) = checkpoints.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
     assert steps_into_episode(path, spec) > 0
 
-    training.train(spec, outputs(killed), eval_envs=2, keep_snapshots="all", checkpoint_dir=killed / "checkpoints")
+    train.train(spec, outputs(killed), eval_envs=2, keep_snapshots="all", checkpoint_dir=killed / "checkpoints")
     assert_same_run(spec, plain, outputs(killed))
     assert not (killed / "checkpoints").exists()
-    assert runs.read_manifest(outputs(killed)["manifest"])["execution"]["resumed_at"] == [boundary]
+    assert read_manifest(outputs(killed)["manifest"])["execution"]["resumed_at"] == [boundary]
 
 
 def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_path):
@@ -118,16 +119,16 @@ def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_pat
     assert not any(path.exists() for path in outputs(stopped).values())  # no declared output, not even a partial one
     directory = stopped / "checkpoints"
     failure = json.loads(checkpoints.failure_path(directory).read_text())
-    (boundary, path), = checkpoints.finished_checkpoints(directory)
+    ((boundary, path),) = checkpoints.finished_checkpoints(directory)
     assert failure["signal"] == "SIGTERM" and failure["timesteps"] == boundary
     meta = json.loads((path / "meta.json").read_text())
     # The replay buffer's filled part only: one row per step taken, not the 100000 preallocated.
     assert np.load(path / "replay" / "observations.npy", mmap_mode="r").shape[0] == boundary == meta["timesteps"]
     assert os.stat(checkpoints.heartbeat_path(directory)).st_mtime < time.time() - checkpoints.HEARTBEAT_STALE_SECONDS
 
-    training.train(spec, outputs(stopped), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    train.train(spec, outputs(stopped), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     plain = outputs(tmp_path / "plain")
-    training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
+    train.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert_same_run(spec, plain, outputs(stopped))
 
 
@@ -140,9 +141,9 @@ def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
 
     monkeypatch.setattr(checkpoints, "save", save_then_die)
     with pytest.raises(KeyboardInterrupt):
-        training.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+        train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     monkeypatch.setattr(checkpoints, "save", save)
-    (_, path), = checkpoints.finished_checkpoints(directory)
+    ((_, path),) = checkpoints.finished_checkpoints(directory)
     return path
 
 
@@ -167,9 +168,9 @@ def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path,
     warnings = []
     assert checkpoints.latest(directory, identification, discard=warnings.append) is None
     assert len(warnings) == 1 and str(path) in warnings[0] and not path.exists()
-    training.train(spec, outputs(tmp_path / "damaged"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    train.train(spec, outputs(tmp_path / "damaged"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     plain = outputs(tmp_path / "plain")
-    training.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
+    train.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert_same_run(spec, plain, outputs(tmp_path / "damaged"))
 
 
@@ -183,8 +184,8 @@ def test_a_checkpoint_that_cannot_be_restored_is_removed_so_the_next_attempt_sta
 
     monkeypatch.setattr(checkpoints, "restore", unfit)
     with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path} could not be restored \(ValueError: a changed network\); removed"):
-        training.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+        train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     assert not path.exists() and not out["manifest"].exists()
     monkeypatch.undo()
-    training.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
-    assert runs.read_manifest(out["manifest"])["execution"]["resumed_at"] == []  # started over
+    train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    assert read_manifest(out["manifest"])["execution"]["resumed_at"] == []  # started over

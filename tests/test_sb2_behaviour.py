@@ -4,13 +4,13 @@ environments (the thesis configuration), against the `sb3` variant (SB3's own)."
 import numpy as np
 import pytest
 import torch
+from conftest import identity
 from stable_baselines3.common.sb2_compat.rmsprop_tf_like import RMSpropTFLike
 
-from drlbench.envs import make_env
-from drlbench.models import FlooredVecNormalize, build_model, make_training_env
-from drlbench.policies import ObservationNormalizer, gaussian_entropy, greedy_policy
-from drlbench.runs import snapshot_state
-from conftest import identity
+from drlbench.jobs.snapshots import snapshot_state
+from drlbench.protocol.envs import make_env
+from drlbench.protocol.models import FlooredVecNormalize, build_model, make_training_env
+from drlbench.protocol.policies import ObservationNormalizer, gaussian_entropy, greedy_policy
 
 LIMIT = 10  # a time limit short enough to end episodes inside one rollout
 

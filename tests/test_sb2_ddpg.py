@@ -6,15 +6,15 @@ import math
 import gymnasium as gym
 import numpy as np
 import torch
+from conftest import greedy_return
 from stable_baselines3 import TD3
 from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from torch import nn
 
-from drlbench.sb2.ddpg import DDPG, SB2DDPGPolicy
-from drlbench.sb2.optim import MpiAdam
-from conftest import greedy_return
+from drlbench.protocol.sb2.ddpg import DDPG, SB2DDPGPolicy
+from drlbench.protocol.sb2.optim import MpiAdam
 
 PENDULUM_SEEDS = (100, 101, 102)
 
@@ -152,8 +152,7 @@ def test_train_step_uses_pre_update_critic_and_soft_updates_targets():
 
 
 def short_run(seed, steps=300):
-    model = make_model(seed=seed, hidden=(32, 32), batch_size=32, learning_starts=100,
-                       action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)))
+    model = make_model(seed=seed, hidden=(32, 32), batch_size=32, learning_starts=100, action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)))
     return model.learn(steps)
 
 
@@ -173,10 +172,8 @@ def test_save_load_round_trip(tmp_path):
     obs, actions = torch.randn(8, 3), torch.rand(8, 1) * 2 - 1
     with torch.no_grad():
         torch.testing.assert_close(loaded.policy.actor(obs), model.policy.actor(obs), rtol=0, atol=0)
-        torch.testing.assert_close(loaded.policy.critic(obs, actions)[0], model.policy.critic(obs, actions)[0],
-                                   rtol=0, atol=0)
-        torch.testing.assert_close(loaded.policy.critic_target(obs, actions)[0],
-                                   model.policy.critic_target(obs, actions)[0], rtol=0, atol=0)
+        torch.testing.assert_close(loaded.policy.critic(obs, actions)[0], model.policy.critic(obs, actions)[0], rtol=0, atol=0)
+        torch.testing.assert_close(loaded.policy.critic_target(obs, actions)[0], model.policy.critic_target(obs, actions)[0], rtol=0, atol=0)
     state, loaded_state = model.actor.optimizer.state_dict()["state"], loaded.actor.optimizer.state_dict()["state"]
     assert all(torch.equal(state[k]["exp_avg_sq"], loaded_state[k]["exp_avg_sq"]) for k in state)
 
@@ -184,9 +181,18 @@ def test_save_load_round_trip(tmp_path):
 def test_learns_pendulum():
     # Seeds 0-3 all improved by 740+ at this budget; SB2's U(+-3e-3) output layers learn
     # Pendulum more slowly than SB3's init (4000 steps were not enough for every seed).
-    model = make_model(seed=1, hidden=(64, 64), batch_size=128, learning_rate=1e-3, critic_learning_rate=1e-3,
-                       tau=0.005, gamma=0.98, buffer_size=8000, learning_starts=1000,
-                       action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)))
+    model = make_model(
+        seed=1,
+        hidden=(64, 64),
+        batch_size=128,
+        learning_rate=1e-3,
+        critic_learning_rate=1e-3,
+        tau=0.005,
+        gamma=0.98,
+        buffer_size=8000,
+        learning_starts=1000,
+        action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)),
+    )
     untrained = greedy_return(model, "Pendulum-v1", PENDULUM_SEEDS)
     model.learn(8000)
     trained = greedy_return(model, "Pendulum-v1", PENDULUM_SEEDS)

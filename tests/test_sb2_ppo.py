@@ -6,10 +6,10 @@ import copy
 import numpy as np
 import pytest
 import torch
-
-from drlbench.sb2.ppo import PPO1, PPO2
-from drlbench.models import build_model, make_training_env
 from conftest import greedy_return, identity
+
+from drlbench.protocol.models import build_model, make_training_env
+from drlbench.protocol.sb2.ppo import PPO1, PPO2
 
 N_STEPS, BATCH = 64, 32
 
@@ -17,8 +17,15 @@ N_STEPS, BATCH = 64, 32
 def collected(cls, **kwargs):
     """A model on Pendulum with one rollout collected and not yet trained on."""
     torch.manual_seed(0)
-    defaults = dict(n_steps=N_STEPS, batch_size=BATCH, n_epochs=2, learning_rate=0.05, gae_lambda=0.95, ent_coef=0.01,
-                    policy_kwargs=dict(net_arch=dict(pi=[16], vf=[16]), optimizer_class=torch.optim.SGD, optimizer_kwargs={}))
+    defaults = dict(
+        n_steps=N_STEPS,
+        batch_size=BATCH,
+        n_epochs=2,
+        learning_rate=0.05,
+        gae_lambda=0.95,
+        ent_coef=0.01,
+        policy_kwargs=dict(net_arch=dict(pi=[16], vf=[16]), optimizer_class=torch.optim.SGD, optimizer_kwargs={}),
+    )
     model = cls("MlpPolicy", "Pendulum-v1", seed=3, device="cpu", **(defaults | kwargs))
     total, callback = model._setup_learn(10 * N_STEPS, None)
     callback.on_training_start(locals(), globals())
@@ -149,8 +156,18 @@ def test_learns_inverted_pendulum(cls, kwargs):
     """A few thousand steps lift the greedy return well above the untrained policy's (28 with
     seed 0; 66 to 96 after 4096 steps for seeds 0-2 when written)."""
     torch.set_num_threads(1)
-    model = cls("MlpPolicy", "InvertedPendulum-v4", seed=0, device="cpu", n_steps=512, batch_size=64, n_epochs=10,
-                learning_rate=1e-3, policy_kwargs=dict(net_arch=dict(pi=[32, 32], vf=[32, 32])), **kwargs)
+    model = cls(
+        "MlpPolicy",
+        "InvertedPendulum-v4",
+        seed=0,
+        device="cpu",
+        n_steps=512,
+        batch_size=64,
+        n_epochs=10,
+        learning_rate=1e-3,
+        policy_kwargs=dict(net_arch=dict(pi=[32, 32], vf=[32, 32])),
+        **kwargs,
+    )
     before = greedy_return(model, "InvertedPendulum-v4", range(100, 105))
     model.learn(4096)
     assert greedy_return(model, "InvertedPendulum-v4", range(100, 105)) > 2 * before

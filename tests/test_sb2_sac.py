@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import stable_baselines3
 import torch
+from conftest import greedy_return
 from stable_baselines3.common.buffers import ReplayBufferSamples
 
-from drlbench.sb2.sac import SAC
-from conftest import greedy_return
+from drlbench.protocol.sb2.sac import SAC
 
 torch.set_num_threads(1)
 
@@ -154,15 +154,43 @@ def test_losses_by_hand():
         v = policy.value_net(obs)
         v_target_next = policy.value_target(batch.next_observations)
         v_next = policy.value_net(batch.next_observations)
-    f = lambda t: t.double().numpy()  # noqa: E731
-    ref = reference_losses(f(mean), f(log_std), f(noise), f(q1), f(q2), f(q1_pi), f(q2_pi), f(v), f(v_target_next),
-                           f(batch.rewards), f(batch.dones), model.gamma, math.log(0.5), model.target_entropy)
+    f = lambda t: t.double().numpy()
+    ref = reference_losses(
+        f(mean),
+        f(log_std),
+        f(noise),
+        f(q1),
+        f(q2),
+        f(q1_pi),
+        f(q2_pi),
+        f(v),
+        f(v_target_next),
+        f(batch.rewards),
+        f(batch.dones),
+        model.gamma,
+        math.log(0.5),
+        model.target_entropy,
+    )
     for name in ("qf1_loss", "qf2_loss", "policy_loss", "value_loss", "ent_coef_loss"):
         assert losses[name].item() == pytest.approx(ref[name], rel=1e-5, abs=1e-6), name
 
     # The Q target reads V_target(s'), not V(s'): with V(s') the losses would differ.
-    wrong = reference_losses(f(mean), f(log_std), f(noise), f(q1), f(q2), f(q1_pi), f(q2_pi), f(v), f(v_next),
-                             f(batch.rewards), f(batch.dones), model.gamma, math.log(0.5), model.target_entropy)
+    wrong = reference_losses(
+        f(mean),
+        f(log_std),
+        f(noise),
+        f(q1),
+        f(q2),
+        f(q1_pi),
+        f(q2_pi),
+        f(v),
+        f(v_next),
+        f(batch.rewards),
+        f(batch.dones),
+        model.gamma,
+        math.log(0.5),
+        model.target_entropy,
+    )
     assert abs(wrong["qf1_loss"] - ref["qf1_loss"]) > 0.01
     # The policy loss uses Q1, not min(Q1, Q2) (here Q2).
     alpha_logp = 0.5 * ref["logp"]
@@ -182,9 +210,11 @@ def test_one_step_gradients_are_from_pre_update_parameters():
     actor_params = list(policy.actor.parameters())
     values_params = [*policy.critic.parameters(), *policy.value_net.parameters()]
     expected = {}
-    for loss, group in [(losses["policy_loss"], actor_params),
-                        (losses["qf1_loss"] + losses["qf2_loss"] + losses["value_loss"], values_params),
-                        (losses["ent_coef_loss"], [model.log_ent_coef])]:
+    for loss, group in [
+        (losses["policy_loss"], actor_params),
+        (losses["qf1_loss"] + losses["qf2_loss"] + losses["value_loss"], values_params),
+        (losses["ent_coef_loss"], [model.log_ent_coef]),
+    ]:
         expected.update(zip(map(id, group), torch.autograd.grad(loss, group, retain_graph=True)))
     before = {id(p): p.detach().clone() for p in [*actor_params, *values_params]}
 
@@ -219,8 +249,7 @@ def test_save_load_round_trip(tmp_path):
         for a, b in zip(model.policy.critic(obs, actions), loaded.policy.critic(obs, actions)):
             assert torch.equal(a, b)
         assert torch.equal(model.policy.value_net(obs), loaded.policy.value_net(obs))
-    np.testing.assert_array_equal(model.predict(obs.numpy(), deterministic=True)[0],
-                                  loaded.predict(obs.numpy(), deterministic=True)[0])
+    np.testing.assert_array_equal(model.predict(obs.numpy(), deterministic=True)[0], loaded.predict(obs.numpy(), deterministic=True)[0])
 
 
 def test_same_seed_same_parameters():
@@ -236,8 +265,14 @@ def test_same_seed_same_parameters():
 
 def test_learns_pendulum():
     # Seeds 0-5 by hand: untrained -1390 to -1830, after 3000 steps -250 to -335.
-    model = make(seed=3, learning_starts=500, batch_size=128, learning_rate=1e-3, tau=0.02,
-                 policy_kwargs={"net_arch": {"pi": [64, 64], "qf": [64, 64]}, "activation_fn": torch.nn.ReLU})
+    model = make(
+        seed=3,
+        learning_starts=500,
+        batch_size=128,
+        learning_rate=1e-3,
+        tau=0.02,
+        policy_kwargs={"net_arch": {"pi": [64, 64], "qf": [64, 64]}, "activation_fn": torch.nn.ReLU},
+    )
     untrained = greedy_return(model, "Pendulum-v1", (100, 101, 102))
     model.learn(3000)
     trained = greedy_return(model, "Pendulum-v1", (100, 101, 102))

@@ -5,17 +5,26 @@ import math
 
 import numpy as np
 import torch
+from conftest import greedy_return
 from stable_baselines3.common.noise import NormalActionNoise
 
-from drlbench.sb2.optim import MpiAdam
-from drlbench.sb2.td3 import TD3
-from conftest import greedy_return
+from drlbench.protocol.sb2.optim import MpiAdam
+from drlbench.protocol.sb2.td3 import TD3
 
 
 def model(seed=0, **kwargs):
-    return TD3("MlpPolicy", "Pendulum-v1", seed=seed, device="cpu", learning_starts=1000, batch_size=128, gamma=0.98,
-               action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)),
-               policy_kwargs=dict(net_arch=[64, 64], optimizer_class=MpiAdam), **kwargs)
+    return TD3(
+        "MlpPolicy",
+        "Pendulum-v1",
+        seed=seed,
+        device="cpu",
+        learning_starts=1000,
+        batch_size=128,
+        gamma=0.98,
+        action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)),
+        policy_kwargs=dict(net_arch=[64, 64], optimizer_class=MpiAdam),
+        **kwargs,
+    )
 
 
 def test_layers_start_glorot_uniform_with_zero_biases_and_targets_equal():

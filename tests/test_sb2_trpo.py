@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 import torch
+from conftest import greedy_return
 from torch.func import functional_call
 
-from drlbench.sb2.trpo import TRPO, accept_step, conjugate_gradient, mean_kl
-from conftest import greedy_return
+from drlbench.protocol.sb2.trpo import TRPO, accept_step, conjugate_gradient, mean_kl
 
 torch.set_num_threads(1)
 
@@ -33,7 +33,7 @@ def gaussian(model, obs, named=None):
     policy = model.policy
     if named is None:
         named = dict(policy.named_parameters())
-    sub = lambda prefix: {k[len(prefix):]: v for k, v in named.items() if k.startswith(prefix)}  # noqa: E731
+    sub = lambda prefix: {k[len(prefix) :]: v for k, v in named.items() if k.startswith(prefix)}
     latent = functional_call(policy.mlp_extractor.policy_net, sub("mlp_extractor.policy_net."), (obs,))
     return functional_call(policy.action_net, sub("action_net."), (latent,)), named["log_std"]
 
@@ -90,9 +90,7 @@ def test_sub_sampling_factor_rejected():
 def test_fisher_vector_product_uses_every_fifth_sample():
     model = build(cg_damping=0.1)
     names = actor_names(model)
-    assert set(names) == {"log_std", "action_net.weight", "action_net.bias"} | {
-        f"mlp_extractor.policy_net.{i}.{w}" for i in (0, 2) for w in ("weight", "bias")
-    }
+    assert set(names) == {"log_std", "action_net.weight", "action_net.bias"} | {f"mlp_extractor.policy_net.{i}.{w}" for i in (0, 2) for w in ("weight", "bias")}
     params = model._actor_params()
     obs = torch.randn(60, 3, generator=torch.Generator().manual_seed(1)) * 2
     vector = torch.randn(sum(p.numel() for p in params), generator=torch.Generator().manual_seed(2))
@@ -196,8 +194,7 @@ def test_critic_minibatches_drop_the_partial_batch(monkeypatch):
 
 # 4. determinism and save/load
 def test_same_seed_determinism_and_save_load(tmp_path):
-    kw = dict(n_steps=256, learning_rate=2.5e-4, line_search_shrinking_factor=0.5, ent_coef=0.01,
-              policy_kwargs={**NET, "optimizer_kwargs": {"eps": 1e-8}})
+    kw = dict(n_steps=256, learning_rate=2.5e-4, line_search_shrinking_factor=0.5, ent_coef=0.01, policy_kwargs={**NET, "optimizer_kwargs": {"eps": 1e-8}})
     a, b = build(seed=3, **kw).learn(512), build(seed=3, **kw).learn(512)
     for (n, p), q in zip(a.policy.state_dict().items(), b.policy.state_dict().values()):
         assert torch.equal(p, q), n

@@ -15,20 +15,21 @@ unless this interpreter's has the plugin already."""
 import importlib.util
 import json
 import os
-import signal
 import shutil
+import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
-from drlbench import checkpoints, runs
-from drlbench.config import load_config, selected_studies
-from drlbench.status import run_states
-from drlbench.studies import plan_of
+
+from drlbench.jobs import checkpoints
+from drlbench.jobs.status import run_states
+from drlbench.plan import runs
+from drlbench.plan.config import load_config, selected_studies
+from drlbench.plan.studies import plan_of
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("DRLBENCH_SLURM_TEST") != "1",
@@ -50,8 +51,7 @@ def cluster(tmp_path_factory):
     state = tmp_path_factory.mktemp("slurm")
     script = ROOT / "tests" / "slurm" / "cluster.sh"
     try:
-        out = subprocess.run(["timeout", "-s", "KILL", "600", "bash", str(script), "start", str(state)],
-                             capture_output=True, text=True)
+        out = subprocess.run(["timeout", "-s", "KILL", "600", "bash", str(script), "start", str(state)], capture_output=True, text=True)
         if out.returncode != 0:
             logs = "\n".join(f"--- {p.name}\n{p.read_text()[-2000:]}" for p in sorted((state / "log").glob("*.log")))
             raise AssertionError(f"cluster.sh start failed ({out.returncode}):\n{out.stdout}\n{out.stderr}\n{logs}")
@@ -71,8 +71,22 @@ def python(tmp_path_factory):
         return sys.executable
     venv = tmp_path_factory.mktemp("venv")
     subprocess.run(["timeout", "-s", "KILL", "1200", sys.executable, "-m", "venv", str(venv)], check=True)
-    subprocess.run(["timeout", "-s", "KILL", "1200", str(venv / "bin" / "pip"), "install", "-q",
-                    "-r", str(ROOT / "envs" / "requirements.txt"), "-r", str(ROOT / "envs" / "slurm-requirements.txt")], check=True)
+    subprocess.run(
+        [
+            "timeout",
+            "-s",
+            "KILL",
+            "1200",
+            str(venv / "bin" / "pip"),
+            "install",
+            "-q",
+            "-r",
+            str(ROOT / "envs" / "requirements.txt"),
+            "-r",
+            str(ROOT / "envs" / "slurm-requirements.txt"),
+        ],
+        check=True,
+    )
     return str(venv / "bin" / "python")
 
 
@@ -127,10 +141,27 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
     directory = checkpoints.checkpoint_dir(victim, repo)
 
     env = os.environ | {"SBATCH_ACCOUNT": cluster["ACCOUNT"], "SBATCH_PARTITION": cluster["PARTITION"]}
-    command = ["timeout", "-s", "KILL", str(SNAKEMAKE_SECONDS), python, "-m", "snakemake",
-               "--executor", "slurm", "--workflow-profile", "profiles/slurm", "--jobs", "2",
-               "--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2",
-               "--configfile", *CONFIGS]
+    command = [
+        "timeout",
+        "-s",
+        "KILL",
+        str(SNAKEMAKE_SECONDS),
+        python,
+        "-m",
+        "snakemake",
+        "--executor",
+        "slurm",
+        "--workflow-profile",
+        "profiles/slurm",
+        "--jobs",
+        "2",
+        "--slurm-init-seconds-before-status-checks",
+        "2",
+        "--seconds-between-status-checks",
+        "2",
+        "--configfile",
+        *CONFIGS,
+    ]
     start = time.monotonic()
     with open(repo / "snakemake.out", "w") as out:
         process = subprocess.Popen(command, cwd=repo, env=env, stdout=out, stderr=subprocess.STDOUT)

@@ -7,11 +7,12 @@ import sys
 import time
 
 import pytest
-
-from drlbench import checkpoints, runs
-from drlbench.status import core_hours_left, run_states, status_table, status_text
-from drlbench.studies import plan_of
 from conftest import ROOT
+
+from drlbench.jobs import checkpoints
+from drlbench.jobs.status import core_hours_left, run_states, status_table, status_text
+from drlbench.plan import runs
+from drlbench.plan.studies import plan_of
 
 EPOCH = 1024
 
@@ -65,8 +66,12 @@ def test_states(half_finished):
     _, plan, states = half_finished
     got = {(algo, seed): (states[key(plan, algo, seed)].state, states[key(plan, algo, seed)].timesteps) for algo in ("a2c", "td3") for seed in range(3)}
     assert got == {
-        ("td3", 0): ("finished", 4 * EPOCH), ("td3", 1): ("running", 2 * EPOCH), ("td3", 2): ("resumable", 3 * EPOCH),
-        ("a2c", 0): ("resumable", EPOCH), ("a2c", 1): ("failed", EPOCH), ("a2c", 2): ("failed", None),
+        ("td3", 0): ("finished", 4 * EPOCH),
+        ("td3", 1): ("running", 2 * EPOCH),
+        ("td3", 2): ("resumable", 3 * EPOCH),
+        ("a2c", 0): ("resumable", EPOCH),
+        ("a2c", 1): ("failed", EPOCH),
+        ("a2c", 2): ("failed", None),
     }
     assert states[key(plan, "a2c", 1)].note == "ValueError: NaN in actor"
 

@@ -5,28 +5,28 @@ import copy
 
 import pandas as pd
 import pytest
-
-from drlbench import runs
-from drlbench.aggregation import study_rows, study_timing
-from drlbench.config import resolve_algorithm
-from drlbench.studies import labels_of, plan_of
 from conftest import distinct_runs
+
+from drlbench.analysis.aggregation import study_rows, study_timing
+from drlbench.plan import runs
+from drlbench.plan.config import resolve_algorithm
+from drlbench.plan.studies import labels_of, plan_of
 
 # The captions of Figures 4.1-4.19 ("Input normalization was used for ..."); every other
 # on-policy (environment, algorithm) ran unnormalized, DDPG always normalized, TD3 and SAC never.
 CAPTIONS = {
-    "gym/hopper": {"a2c", "trpo", "ppo1", "ppo2"},     # 4.1: "for A2C, TRPO, PPO1 and PPO2 on Gym Hopper"
-    "pybullet/hopper": {"a2c", "ppo2"},                # 4.1: "for A2C and PPO2 on PyBullet Hopper"
-    "dmc/hopper": {"a2c", "trpo", "ppo1", "ppo2"},     # 4.1: "for all four on-policy algorithms on DeepMind Hopper"
-    "gym/walker": {"a2c", "trpo", "ppo1", "ppo2"},     # 4.6
-    "pybullet/walker": {"trpo", "ppo1", "ppo2"},       # 4.6: "for TRPO, PPO1 and PPO2 on PyBullet Walker"
-    "dmc/walker": {"a2c", "trpo", "ppo1", "ppo2"},     # 4.6
-    "gym/cheetah": {"a2c", "trpo", "ppo1", "ppo2"},    # 4.11
-    "pybullet/cheetah": {"a2c", "trpo", "ppo1"},       # 4.11: "for A2C, TRPO and PPO1 on PyBullet Cheetah"
-    "dmc/cheetah": {"a2c", "trpo", "ppo1", "ppo2"},    # 4.11
-    "gym/ant": {"a2c"},                                # 4.15: "for A2C on Gym Ant"
-    "pybullet/ant": set(),                             # 4.15: PyBullet Ant is not named
-    "dmc/ant": {"a2c", "trpo", "ppo1", "ppo2"},        # 4.15: "for all four on-policy algorithms on DeepMind Ant"
+    "gym/hopper": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.1: "for A2C, TRPO, PPO1 and PPO2 on Gym Hopper"
+    "pybullet/hopper": {"a2c", "ppo2"},  # 4.1: "for A2C and PPO2 on PyBullet Hopper"
+    "dmc/hopper": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.1: "for all four on-policy algorithms on DeepMind Hopper"
+    "gym/walker": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.6
+    "pybullet/walker": {"trpo", "ppo1", "ppo2"},  # 4.6: "for TRPO, PPO1 and PPO2 on PyBullet Walker"
+    "dmc/walker": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.6
+    "gym/cheetah": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.11
+    "pybullet/cheetah": {"a2c", "trpo", "ppo1"},  # 4.11: "for A2C, TRPO and PPO1 on PyBullet Cheetah"
+    "dmc/cheetah": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.11
+    "gym/ant": {"a2c"},  # 4.15: "for A2C on Gym Ant"
+    "pybullet/ant": set(),  # 4.15: PyBullet Ant is not named
+    "dmc/ant": {"a2c", "trpo", "ppo1", "ppo2"},  # 4.15: "for all four on-policy algorithms on DeepMind Ant"
 }
 
 
@@ -53,8 +53,11 @@ def test_thesis_job_counts_follow_from_the_config(thesis_config, thesis_plan):
 def test_network_study_bignet_runs_are_general_runs(thesis_config, thesis_plan):
     for label, key in thesis_plan.labels.items():
         if label.study == "network" and label.variant == "big":
-            general = next(k for l, k in thesis_plan.labels.items()
-                           if l.study == "general" and (l.environment, l.algo, l.seed) == (label.environment, label.algo, label.seed))
+            general = next(
+                k
+                for l, k in thesis_plan.labels.items()
+                if l.study == "general" and (l.environment, l.algo, l.seed) == (label.environment, label.algo, label.seed)
+            )
             assert key == general
 
 
@@ -115,10 +118,12 @@ def test_kept_snapshots():
 
 
 def _index():
-    return pd.DataFrame([
-        {"study": "s", "library": "gym", "task": "hopper", "algo": "trpo", "variant": v, "seed": 0, "run": "R"}
-        for v in ("default", "same")  # two labels of one run
-    ])
+    return pd.DataFrame(
+        [
+            {"study": "s", "library": "gym", "task": "hopper", "algo": "trpo", "variant": v, "seed": 0, "run": "R"}
+            for v in ("default", "same")  # two labels of one run
+        ]
+    )
 
 
 def test_a_study_reads_its_epochs_off_a_finer_run():
@@ -129,10 +134,17 @@ def test_a_study_reads_its_epochs_off_a_finer_run():
 
 
 def test_study_timing_sums_the_intervals_of_an_epoch():
-    timing = pd.DataFrame({
-        "run": "R", "timesteps": [0, 64, 128, 192, 256], "train_wall_s": [float("nan"), 1.0, 2.0, 3.0, 4.0],
-        "train_cpu_s": [float("nan"), 1.5, 2.5, 3.5, 4.5], "eval_wall_s": [9.0, 8, 7, 6, 5], "eval_cpu_s": [1.0] * 5, "episodes": [3] * 5,
-    })
+    timing = pd.DataFrame(
+        {
+            "run": "R",
+            "timesteps": [0, 64, 128, 192, 256],
+            "train_wall_s": [float("nan"), 1.0, 2.0, 3.0, 4.0],
+            "train_cpu_s": [float("nan"), 1.5, 2.5, 3.5, 4.5],
+            "eval_wall_s": [9.0, 8, 7, 6, 5],
+            "eval_cpu_s": [1.0] * 5,
+            "episodes": [3] * 5,
+        }
+    )
     table = study_timing(_index()[:1], timing, epoch_steps=128, epochs=2)
     assert table["epoch"].tolist() == [0, 1, 2]
     assert table["train_wall_s"].tolist()[1:] == [3.0, 7.0] and pd.isna(table["train_wall_s"].iloc[0])

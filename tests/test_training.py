@@ -1,14 +1,16 @@
-"""Training under the protocol: evaluating at the boundaries does not change training, a shorter
+"""Training under the protocol: evaluating at the boundaries does not change train_job, a shorter
 run is a prefix of a longer one, and a snapshot re-evaluates to the rows training wrote."""
 
 import pandas as pd
 import pytest
 import torch
-
-from drlbench import runs, training
-from drlbench.registry import algorithm_class
-from drlbench.runs import Schedule
 from conftest import identity
+
+from drlbench.jobs import outputs, snapshots
+from drlbench.jobs import train as train_job
+from drlbench.plan import runs
+from drlbench.plan.runs import Schedule
+from drlbench.protocol.models import algorithm_class
 
 NAMES = tuple(runs.OUTPUTS)
 
@@ -33,7 +35,7 @@ def train(config, algo, directory, total, every, variant="default", keep="all", 
     run = identity(config, environment, algo, variant)
     spec = runs.run_spec(runs.run_key(run), run, Schedule.of([(every, total)]))
     out = {name: directory / name for name in NAMES}
-    training.train(spec, out, eval_envs=2, keep_snapshots=keep)
+    train_job.train(spec, out, eval_envs=2, keep_snapshots=keep)
     return out
 
 
@@ -52,7 +54,7 @@ def small(config):
 def test_evaluation_does_not_perturb_training(small, tmp_path, monkeypatch, algo):
     cls = algorithm_class(identity(small, "gym/hopper", algo)["algorithm"]["class"])  # drlbench.sb2's
     evaluated = train(small, algo, tmp_path / "evaluated", total=1024, every=512)
-    monkeypatch.setattr(training, "Evaluator", NoEvaluation)
+    monkeypatch.setattr(train_job, "Evaluator", NoEvaluation)
     plain = train(small, algo, tmp_path / "plain", total=1024, every=512)
     pd.testing.assert_frame_equal(tables(evaluated, "training_episodes"), tables(plain, "training_episodes"))
     a = cls.load(evaluated["final"] / "model.zip").policy.state_dict()
@@ -76,7 +78,7 @@ def test_a_linear_schedule_is_not_a_prefix(small, tmp_path):
     """Why a2c's length is part of its identity: its learning rate anneals over the total."""
     short = train(small, "a2c", tmp_path / "short", total=1024, every=512)
     long = train(small, "a2c", tmp_path / "long", total=2048, every=512)
-    after = lambda t: t[t["timesteps"] == 1024]["return"].tolist()  # noqa: E731
+    after = lambda t: t[t["timesteps"] == 1024]["return"].tolist()
     assert after(tables(short)) != after(tables(long))
     assert tables(short)[lambda t: t["timesteps"] == 0]["return"].tolist() == tables(long)[lambda t: t["timesteps"] == 0]["return"].tolist()
 
@@ -87,14 +89,13 @@ def test_snapshots_reevaluate_to_the_rows_training_wrote(small, tmp_path, algo):
     normalization statistics: DDPG has its own floored normalizer, SAC's entropy is sampled
     (the squashed estimate), ppo2 is normalized."""
     small["protocol"]["sac_entropy"] = "squashed"
-    out = train(small, algo, tmp_path, total=1024, every=512, variant="normalized" if algo == "ppo2" else "default",
-                keep={"every": 2})
-    manifest = runs.read_manifest(out["manifest"])
+    out = train(small, algo, tmp_path, total=1024, every=512, variant="normalized" if algo == "ppo2" else "default", keep={"every": 2})
+    manifest = outputs.read_manifest(out["manifest"])
     assert sorted(int(t) for t in manifest["snapshot_bytes"]) == [0, 1024]  # every 2nd point and the last
-    state = runs.load_snapshot(out["snapshots"] / "0000001024.pt")
+    state = snapshots.load_snapshot(out["snapshots"] / "0000001024.pt")
     assert not any("_target." in name for name in state["policy"])
     assert (state["observation_normalization"] is None) == (algo == "sac")
-    again = runs.reevaluate(manifest["identity"], out["snapshots"])
+    again = snapshots.reevaluate(manifest["identity"], out["snapshots"])
     written = tables(out)
     written = written[written["timesteps"].isin([0, 1024])].drop(columns="run").reset_index(drop=True)
     pd.testing.assert_frame_equal(again, written)

@@ -4,17 +4,15 @@ A plain Python entry point, not a Snakemake rule, so that it never takes Snakema
 files only (drlbench.status) and is safe beside a live Snakemake or SLURM run."""
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "workflow"))
 
-from drlbench.config import check_config, load_config, selected_studies  # noqa: E402
-from drlbench.planning import cost_table, read_throughput  # noqa: E402
-from drlbench.status import run_states, status_text  # noqa: E402
-from drlbench.studies import plan_of  # noqa: E402
+from drlbench.jobs.status import run_states, status_text  # noqa: E402
+from drlbench.plan.config import check_config, load_config, selected_studies  # noqa: E402
+from drlbench.plan.studies import plan_of  # noqa: E402
+from drlbench.report.plan import planned_costs, read_throughput  # noqa: E402
 
 
 def main(argv=None) -> None:
@@ -31,7 +29,7 @@ def main(argv=None) -> None:
     check_config(config)
     config["studies"] = selected_studies(config)
     plan = plan_of(config)
-    costs = cost_table(config, plan, read_throughput())
+    costs = planned_costs(config, plan, read_throughput())
     states = run_states(plan, args.directory)
     text = status_text(config, plan, states, dict(zip(costs["run"], costs["core_hours"])), args.limit)
     print(f"# Status of {Path(args.directory).resolve() / 'results'} ({', '.join(['config.yaml', *args.configfile])})\n")

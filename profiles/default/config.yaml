@@ -6,5 +6,5 @@ cores: 2
 rerun-incomplete: true
 show-failed-logs: true
 # Editing code or a caption, or a new software environment, reruns nothing finished; a changed
-# run spec (params) or input does (README, "On a SLURM cluster").
+# run spec (params) or input does (docs/cluster.md).
 rerun-triggers: [mtime, params, input]

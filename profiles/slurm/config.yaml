@@ -15,6 +15,6 @@ retries: 2
 rerun-incomplete: true
 show-failed-logs: true
 # Finished training is never rerun for an edited script or a new software environment, only for a
-# changed spec (params) or inputs; see the README, "On a SLURM cluster".
+# changed spec (params) or inputs; see docs/cluster.md.
 rerun-triggers: [mtime, params, input]
 latency-wait: 60           # shared file systems show a job's outputs late

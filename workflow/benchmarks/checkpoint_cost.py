@@ -12,24 +12,22 @@ from __future__ import annotations
 import argparse
 import shutil
 import statistics
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
-sys.path.insert(0, str(ROOT / "workflow" / "benchmarks"))
 
-import numpy as np  # noqa: E402
-import torch  # noqa: E402
+import numpy as np
+import torch
+from memory import prefill
 
-from drlbench import checkpoints  # noqa: E402
-from drlbench.config import load_config  # noqa: E402
-from drlbench.models import build_model, make_training_env  # noqa: E402
-from drlbench.planning import net_of, read_throughput  # noqa: E402
-from drlbench.studies import Label, identity_of  # noqa: E402
-from memory import prefill  # noqa: E402 (beside this script)
+from drlbench.jobs import checkpoints
+from drlbench.plan.config import load_config
+from drlbench.plan.planning import net_of
+from drlbench.plan.studies import Label, identity_of
+from drlbench.protocol.models import build_model, make_training_env
+from drlbench.report.plan import read_throughput
 
 
 def model_at_a_boundary(identity):

@@ -20,12 +20,10 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
 
-from drlbench import runs  # noqa: E402
-from drlbench.config import load_config  # noqa: E402
-from drlbench.studies import plan_of  # noqa: E402
-
+from drlbench.plan import runs
+from drlbench.plan.config import load_config
+from drlbench.plan.studies import plan_of
 
 BARE = """
 KEYS = {keys!r}
@@ -98,8 +96,11 @@ def main() -> None:
                     seconds, train = dry_run(where, configs, file)
                     times.append(seconds)
                 medians[name] = statistics.median(times)
-                print(f"{name:10s} {label:20s} {train:>10s} {medians[name]:9.1f} {medians[name] / medians['bare']:7.2f} "
-                      f"{' '.join(f'{t:.1f}' for t in times):>16s}", flush=True)
+                print(
+                    f"{name:10s} {label:20s} {train:>10s} {medians[name]:9.1f} {medians[name] / medians['bare']:7.2f} "
+                    f"{' '.join(f'{t:.1f}' for t in times):>16s}",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

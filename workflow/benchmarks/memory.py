@@ -29,18 +29,20 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
 
-import numpy as np  # noqa: E402
-import torch  # noqa: E402
+import numpy as np
+import torch
 
-from drlbench import checkpoints, runs  # noqa: E402
-from drlbench.config import load_config  # noqa: E402
-from drlbench.evaluation import Evaluator  # noqa: E402
-from drlbench.models import build_model, make_training_env  # noqa: E402
-from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
-from drlbench.resources import mem_mb, read_spaces, replay_buffer_bytes  # noqa: E402
-from drlbench.studies import identity_of, labels_of  # noqa: E402
+from drlbench.jobs import (
+    checkpoints,
+    snapshots,
+)
+from drlbench.plan.config import load_config
+from drlbench.plan.resources import mem_mb, read_spaces, replay_buffer_bytes
+from drlbench.plan.studies import identity_of, labels_of
+from drlbench.protocol.evaluation import Evaluator
+from drlbench.protocol.models import build_model, make_training_env
+from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
 
 
 def peak_mb() -> float:
@@ -109,7 +111,7 @@ def main() -> None:
             print(f"buffer of {buffer.buffer_size} rows prefilled: {peak_mb():.0f} MB")
         model.learn(args.steps)
     print(f"{args.steps} training steps: {peak_mb():.0f} MB")
-    state = runs.snapshot_state(model)
+    state = snapshots.snapshot_state(model)
     policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
     rows = evaluator(args.steps, policy)
     print(f"one evaluation ({identity['evaluation']['eval_steps']} steps, {len(rows)} episodes): {peak_mb():.0f} MB")
@@ -132,12 +134,13 @@ def main() -> None:
     space = read_spaces()[args.environment]
     request = mem_mb(identity["algorithm"], space, len(evaluator.envs))
     peak = max(peak_mb(), resumed_peak)
-    print(f"\n{args.environment} {args.algorithm}, buffer_size {hyper.get('buffer_size')}, space {space}, "
-          f"{time.perf_counter() - start:.0f} s")
+    print(f"\n{args.environment} {args.algorithm}, buffer_size {hyper.get('buffer_size')}, space {space}, {time.perf_counter() - start:.0f} s")
     allocated = sum(a.nbytes for a in vars(buffer).values() if isinstance(a, np.ndarray)) if buffer is not None else 0
     print(f"replay buffer by the formula: {replay_buffer_bytes(identity['algorithm'], space) / 2**20:.0f} MB, allocated: {allocated / 2**20:.0f} MB")
-    print(f"measured peak RSS: {peak_mb():.0f} MB training and checkpointing, {resumed_peak:.0f} MB resuming; "
-          f"resources.mem_mb requests: {request} MB ({request / peak:.2f}x the peak)")
+    print(
+        f"measured peak RSS: {peak_mb():.0f} MB training and checkpointing, {resumed_peak:.0f} MB resuming; "
+        f"resources.mem_mb requests: {request} MB ({request / peak:.2f}x the peak)"
+    )
     if args.json:
         print(json.dumps({"peak_mb": peak_mb(), "resumed_peak_mb": resumed_peak, "request_mb": request}))
 

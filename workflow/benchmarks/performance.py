@@ -39,26 +39,28 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCHMARKS = Path(__file__).resolve().parent
-sys.path.insert(0, str(ROOT / "workflow"))
-sys.path.insert(0, str(BENCHMARKS))
 
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import yaml  # noqa: E402
+import numpy as np
+import pandas as pd
+import yaml
 
-from drlbench.config import load_config  # noqa: E402
+from drlbench.plan.config import load_config
 
 THESIS = [ROOT / "config.yaml", ROOT / "config" / "thesis.yaml"]
 ITEMS = ("evaluation", "job", "scaling", "planning", "reporting", "memory")
 # (algorithm, what its row measures) for the evaluation item: the thesis's networks.
-EVALUATED = (("ppo1", "ppo1 (32,32)"), ("td3", "td3 (400,300)"), ("sac", "sac (400,300), Gaussian entropy"),
-             ("sac:squashed", "sac (400,300), squashed entropy, 64 samples"))
+EVALUATED = (
+    ("ppo1", "ppo1 (32,32)"),
+    ("td3", "td3 (400,300)"),
+    ("sac", "sac (400,300), Gaussian entropy"),
+    ("sac:squashed", "sac (400,300), squashed entropy, 64 samples"),
+)
 
 
 def general_label(config, environment: str, algorithm: str):
     """The general study's label of `algorithm` on `environment`, seed 0: its variant is the one
     the study runs there (the captions' normalization per task)."""
-    from drlbench.studies import labels_of
+    from drlbench.plan.studies import labels_of
 
     library, task = environment.split("/")
     return next(label for label in labels_of(config, "general") if (label.library, label.task, label.algo, label.seed) == (library, task, algorithm, 0))
@@ -94,6 +96,7 @@ def alternate(commands: dict[str, callable], repeats: int) -> dict[str, float]:
 
 
 # --- 1. evaluation -------------------------------------------------------------------------------
+
 
 class Recorder:
     """Records what an evaluation asks of one environment: its resets (seeds) and actions."""
@@ -145,13 +148,12 @@ def replay(envs, calls) -> float:
 def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
     import torch
 
-    from drlbench import runs
-    from drlbench.envs import make_env
-    from drlbench.evaluation import episode_seed, evaluate_snapshot
-    from drlbench.models import build_model, make_training_env
-    from drlbench.policies import ObservationNormalizer, greedy_policy
-    from drlbench.registry import hyperparameter
-    from drlbench.studies import identity_of
+    from drlbench.jobs import snapshots
+    from drlbench.plan.studies import identity_of
+    from drlbench.protocol.envs import make_env
+    from drlbench.protocol.evaluation import episode_seed, evaluate_snapshot
+    from drlbench.protocol.models import build_model, hyperparameter, make_training_env
+    from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
 
     torch.set_num_threads(1)
     rows = []
@@ -165,7 +167,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
         budget, n_envs = evaluation["eval_steps"], config["protocol"]["eval_envs"]
         gamma = hyperparameter(identity["algorithm"], "gamma")  # as the pipeline's Evaluator takes it
         model = build_model(identity, make_training_env(identity))
-        normalizer = ObservationNormalizer.from_state(runs.snapshot_state(model)["observation_normalization"])
+        normalizer = ObservationNormalizer.from_state(snapshots.snapshot_state(model)["observation_normalization"])
         policy = greedy_policy(model, normalizer, evaluation)
         envs = [make_env(identity["environment"]) for _ in range(n_envs)]
         recorders = [Recorder(env) for env in envs]
@@ -199,10 +201,12 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
         evaluate_snapshot(clocked_envs, clocked_policy, seed, 0, budget, gamma)
         total = time.perf_counter() - started
         simulator = sum(env.seconds for env in clocked_envs)
-        detail = (f"{steps} simulator steps, untrained policy (short episodes, many resets); of the pipeline's time "
-                  f"{simulator / total:.0%} simulator, {clocked_policy.seconds / total:.0%} policy "
-                  f"({clocked_policy.calls} batched calls, {clocked_policy.seconds / clocked_policy.calls * 1e6:.0f} us each), "
-                  f"{(total - simulator - clocked_policy.seconds) / total:.0%} the rest")
+        detail = (
+            f"{steps} simulator steps, untrained policy (short episodes, many resets); of the pipeline's time "
+            f"{simulator / total:.0%} simulator, {clocked_policy.seconds / total:.0%} policy "
+            f"({clocked_policy.calls} batched calls, {clocked_policy.seconds / clocked_policy.calls * 1e6:.0f} us each), "
+            f"{(total - simulator - clocked_policy.seconds) / total:.0%} the rest"
+        )
         rows.append(Row("evaluation", f"{what}: drlbench evaluation / bare simulator", times["pipeline"], times["bare"], 1.15, detail=detail))
         rows.append(Row("evaluation", f"{what}: sequential SB3 predict / bare simulator", times["predict"], times["bare"], None))
         for env in envs:
@@ -212,13 +216,19 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
 
 # --- 2. a job against bare Stable-Baselines3 ----------------------------------------------------
 
+
 def job_config(directory: Path, algorithm: str, epochs: int, epoch_steps: int) -> list[Path]:
     """The thesis's configuration with its general study cut to one run: gym/hopper, seed 0."""
     override = directory / "job.yaml"
-    override.write_text(yaml.safe_dump({
-        "select_studies": ["general"], "protocol": {"epoch_steps": epoch_steps},
-        "studies": {"general": {"environments": ["gym/hopper"], "algorithms": [algorithm], "seeds": 1, "epochs": epochs}},
-    }))
+    override.write_text(
+        yaml.safe_dump(
+            {
+                "select_studies": ["general"],
+                "protocol": {"epoch_steps": epoch_steps},
+                "studies": {"general": {"environments": ["gym/hopper"], "algorithms": [algorithm], "seeds": 1, "epochs": epochs}},
+            }
+        )
+    )
     return [*THESIS, override]
 
 
@@ -229,9 +239,9 @@ def plain_job(algorithm: str, epochs: int, epoch_steps: int, output: Path) -> No
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
-    from drlbench.envs import make_env
-    from drlbench.models import build_model, make_training_env
-    from drlbench.studies import identity_of
+    from drlbench.plan.studies import identity_of
+    from drlbench.protocol.envs import make_env
+    from drlbench.protocol.models import build_model, make_training_env
 
     config = load_config(*THESIS)
     identity = identity_of(config, general_label(config, "gym/hopper", algorithm))
@@ -268,10 +278,11 @@ def plain_job(algorithm: str, epochs: int, epoch_steps: int, output: Path) -> No
 
 
 def job_item(epochs: int, epoch_steps: int) -> list[Row]:
-    from drlbench import runs
-    from drlbench.config import selected_studies
-    from drlbench.planning import read_throughput, run_cost
-    from drlbench.studies import plan_of
+    from drlbench.plan import runs
+    from drlbench.plan.config import selected_studies
+    from drlbench.plan.planning import run_cost
+    from drlbench.plan.studies import plan_of
+    from drlbench.report.plan import read_throughput
 
     rows = []
     thesis = plan_of(load_config(*THESIS))
@@ -284,8 +295,23 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
             config["studies"] = selected_studies(config)
             (key,) = plan_of(config).specs
             manifest = runs.run_outputs(key)["manifest"]
-            job = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(tmp / "job"), "--cores", "1",
-                   "--quiet", "all", "--configfile", *map(str, configs), "--", manifest]
+            job = [
+                sys.executable,
+                "-m",
+                "snakemake",
+                "-s",
+                str(ROOT / "Snakefile"),
+                "--directory",
+                str(tmp / "job"),
+                "--cores",
+                "1",
+                "--quiet",
+                "all",
+                "--configfile",
+                *map(str, configs),
+                "--",
+                manifest,
+            ]
             plain = [sys.executable, __file__, "--plain-job", algorithm, str(epochs), str(epoch_steps), str(tmp / "plain.json")]
             started = time.perf_counter()
             processes = {"job": subprocess.Popen(job, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), "plain": subprocess.Popen(plain)}
@@ -301,24 +327,54 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
             own = float(timing[["train_wall_s", "eval_wall_s"]].fillna(0).to_numpy().sum())
             plain_s = json.loads((tmp / "plain.json").read_text())["wall_s"]
             # The plain script's own start-up (imports) is inside its wall time too, as the job's is.
-            rows.append(Row("job", f"{algorithm}: snakemake job / plain SB3 learn + predict loop", ended["job"], ended["plain"], goal,
-                            detail=f"{epochs} epochs of {epoch_steps} steps; the plain script's clock from its imports on: {plain_s:.1f} s"))
+            rows.append(
+                Row(
+                    "job",
+                    f"{algorithm}: snakemake job / plain SB3 learn + predict loop",
+                    ended["job"],
+                    ended["plain"],
+                    goal,
+                    detail=f"{epochs} epochs of {epoch_steps} steps; the plain script's clock from its imports on: {plain_s:.1f} s",
+                )
+            )
             label = general_label(load_config(*THESIS), "gym/hopper", algorithm)
             thesis_key = thesis.labels[label]
             thesis_s = run_cost(thesis_key, thesis.specs[thesis_key], label, throughput.to_dict("index"), "final")["core_hours"] * 3600
-            rows.append(Row("job", f"{algorithm}: job's fixed cost / a thesis-scale job (planner)", ended["job"] - own, thesis_s, 0.02,
-                            detail=f"fixed cost = job wall {ended['job']:.1f} s - its training and evaluation clocks {own:.1f} s"))
+            rows.append(
+                Row(
+                    "job",
+                    f"{algorithm}: job's fixed cost / a thesis-scale job (planner)",
+                    ended["job"] - own,
+                    thesis_s,
+                    0.02,
+                    detail=f"fixed cost = job wall {ended['job']:.1f} s - its training and evaluation clocks {own:.1f} s",
+                )
+            )
     return rows
 
 
 # --- 3. parallel scaling -------------------------------------------------------------------------
 
+
 def scaling_item(configfiles: list[Path]) -> list[Row]:
     times = {}
     for cores in (2, 1):
         with tempfile.TemporaryDirectory() as tmp:
-            command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", tmp, "--cores", str(cores), "--quiet", "all",
-                       "--configfile", *map(str, configfiles)]
+            command = [
+                sys.executable,
+                "-m",
+                "snakemake",
+                "-s",
+                str(ROOT / "Snakefile"),
+                "--directory",
+                tmp,
+                "--cores",
+                str(cores),
+                "--quiet",
+                "all",
+                "--configfile",
+                *map(str, configfiles),
+            ]
             started = time.perf_counter()
             result = subprocess.run(command, capture_output=True, text=True)
             if result.returncode:
@@ -330,12 +386,13 @@ def scaling_item(configfiles: list[Path]) -> list[Row]:
 
 # --- 4. planning and reporting -------------------------------------------------------------------
 
+
 def planning_item(repeats: int) -> list[Row]:
     import status_speed
     from dry_run import bare_snakefile, dry_run
 
-    from drlbench.config import selected_studies
-    from drlbench.studies import plan_of
+    from drlbench.plan.config import selected_studies
+    from drlbench.plan.studies import plan_of
 
     config = load_config(*THESIS)
     config["studies"] = selected_studies(config)
@@ -378,9 +435,11 @@ def reporting_item(directory: Path | None) -> list[Row]:
         measured = json.loads(result.stdout.splitlines()[-1])
     pipeline_s, peak = measured["seconds"], measured["peak_mb"]
     detail = f"{episodes:,} episode rows; the largest resident memory of one job {peak:.0f} MB"
-    return [Row("reporting", "aggregate + statistics + figures + report / reading the Parquet once", pipeline_s, read_s, None, detail=detail),
-            Row("reporting", "aggregate + statistics + figures + report / the goal of 60 s", pipeline_s, 60.0, 1.0),
-            Row("reporting", "largest resident memory of one job / the goal of 4 GB", peak, 4096.0, 1.0, unit="MB")]
+    return [
+        Row("reporting", "aggregate + statistics + figures + report / reading the Parquet once", pipeline_s, read_s, None, detail=detail),
+        Row("reporting", "aggregate + statistics + figures + report / the goal of 60 s", pipeline_s, 60.0, 1.0),
+        Row("reporting", "largest resident memory of one job / the goal of 4 GB", peak, 4096.0, 1.0, unit="MB"),
+    ]
 
 
 def downstream_child(directory: Path) -> None:
@@ -395,9 +454,10 @@ def downstream_child(directory: Path) -> None:
 
 # --- 5. memory per job ---------------------------------------------------------------------------
 
+
 def memory_item() -> list[Row]:
-    from drlbench.resources import mem_mb, read_spaces
-    from drlbench.studies import identity_of
+    from drlbench.plan.resources import mem_mb, read_spaces
+    from drlbench.plan.studies import identity_of
 
     config = load_config(*THESIS)
     spaces = read_spaces()
@@ -410,18 +470,33 @@ def memory_item() -> list[Row]:
             return mem_mb(identity["algorithm"], spaces[environment], config["protocol"]["eval_envs"])
 
         largest = max(environments, key=request)
-        result = subprocess.run([sys.executable, str(BENCHMARKS / "memory.py"), "--environment", largest, "--algorithm", algorithm, "--json"],
-                                check=True, capture_output=True, text=True)
+        result = subprocess.run(
+            [sys.executable, str(BENCHMARKS / "memory.py"), "--environment", largest, "--algorithm", algorithm, "--json"],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
         measured = json.loads(result.stdout.splitlines()[-1])
         peak = max(measured["peak_mb"], measured["resumed_peak_mb"])
-        rows.append(Row("memory", f"{algorithm} on {largest}: peak RSS / mem_mb requested", peak, measured["request_mb"], 1.0, unit="MB",
-                        detail=f"{measured['peak_mb']:.0f} MB training and checkpointing, {measured['resumed_peak_mb']:.0f} MB resuming; "
-                               f"the request is {measured['request_mb'] / peak:.2f}x the peak"))
+        rows.append(
+            Row(
+                "memory",
+                f"{algorithm} on {largest}: peak RSS / mem_mb requested",
+                peak,
+                measured["request_mb"],
+                1.0,
+                unit="MB",
+                detail=f"{measured['peak_mb']:.0f} MB training and checkpointing, {measured['resumed_peak_mb']:.0f} MB resuming; "
+                f"the request is {measured['request_mb'] / peak:.2f}x the peak",
+            )
+        )
     return rows
 
 
 def machine() -> str:
-    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("model name")), platform.processor())
+    cpu = next(
+        (line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("model name")), platform.processor()
+    )
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     if subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True).stdout.strip():
         commit += " with uncommitted changes"
@@ -435,8 +510,13 @@ def main() -> None:
     parser.add_argument("--job-epochs", type=int, default=2)
     parser.add_argument("--job-epoch-steps", type=int, help="default: the thesis's (32768); fewer for a quick check")
     parser.add_argument("--synthetic", type=Path, help="an existing (or to be written) synthetic result set to reuse")
-    parser.add_argument("--scaling-configfile", nargs="+", type=Path, default=[ROOT / "config.yaml"],
-                        help="the configuration the scaling item runs (default: the embedded default)")
+    parser.add_argument(
+        "--scaling-configfile",
+        nargs="+",
+        type=Path,
+        default=[ROOT / "config.yaml"],
+        help="the configuration the scaling item runs (default: the embedded default)",
+    )
     parser.add_argument("--plain-job", nargs=4, help=argparse.SUPPRESS)  # the job item's plain script
     parser.add_argument("--downstream", type=Path, help=argparse.SUPPRESS)  # the reporting item's child
     args = parser.parse_args()
@@ -452,8 +532,14 @@ def main() -> None:
     if "job" in chosen and shutil.which("snakemake") is None and not (Path(sys.executable).parent / "snakemake").exists():
         parser.error("the job item runs snakemake: install envs/requirements.txt first")
     print(f"machine: {machine()}", flush=True)
-    measure = {"evaluation": lambda: evaluation_item(args.repeats), "job": lambda: job_item(args.job_epochs, args.job_epoch_steps or load_config(*THESIS)["protocol"]["epoch_steps"]), "scaling": lambda: scaling_item([path.resolve() for path in args.scaling_configfile]),
-               "planning": lambda: planning_item(args.repeats), "reporting": lambda: reporting_item(args.synthetic), "memory": memory_item}
+    measure = {
+        "evaluation": lambda: evaluation_item(args.repeats),
+        "job": lambda: job_item(args.job_epochs, args.job_epoch_steps or load_config(*THESIS)["protocol"]["epoch_steps"]),
+        "scaling": lambda: scaling_item([path.resolve() for path in args.scaling_configfile]),
+        "planning": lambda: planning_item(args.repeats),
+        "reporting": lambda: reporting_item(args.synthetic),
+        "memory": memory_item,
+    }
     rows = []
     for item in ITEMS:
         if item in chosen:
@@ -461,7 +547,10 @@ def main() -> None:
             new = measure[item]()
             print(f"{item}: measured in {time.perf_counter() - started:.0f} s", flush=True)
             for row in new:
-                print(f"  {row.what}: {row.measured:.2f} / {row.baseline:.2f} {row.unit} = {ratio(row.ratio)}" + (f" ({row.detail})" if row.detail else ""), flush=True)
+                print(
+                    f"  {row.what}: {row.measured:.2f} / {row.baseline:.2f} {row.unit} = {ratio(row.ratio)}" + (f" ({row.detail})" if row.detail else ""),
+                    flush=True,
+                )
             rows += new
     print("\n| item | what | measured | baseline | ratio | goal | met |\n|---|---|---|---|---|---|---|")
     print("\n".join(row.line() for row in rows))

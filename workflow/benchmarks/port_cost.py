@@ -10,18 +10,15 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
-sys.path.insert(0, str(ROOT / "workflow" / "benchmarks"))
 
-import torch  # noqa: E402
+import torch
+from throughput import train_rate
 
-from drlbench.config import load_config  # noqa: E402
-from drlbench.studies import Label, identity_of  # noqa: E402
-from throughput import train_rate  # noqa: E402 (beside this script)
+from drlbench.plan.config import load_config
+from drlbench.plan.studies import Label, identity_of
 
 
 def main() -> None:

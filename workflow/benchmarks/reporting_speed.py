@@ -21,12 +21,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import pandas as pd  # noqa: E402
-
-from synthetic import fabricate  # noqa: E402
+import pandas as pd
+from synthetic import fabricate
 
 
 def read_once(directory: Path) -> tuple[float, int]:
@@ -42,8 +39,24 @@ def read_once(directory: Path) -> tuple[float, int]:
 def downstream(directory: Path, configfile: Path, cores: int) -> float:
     """Seconds for everything after training, from nothing downstream on disk."""
     shutil.rmtree(directory / "results" / "partial", ignore_errors=True)
-    command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(directory), "--cores", str(cores),
-               "--config", "partial=True", "--configfile", str(ROOT / "config.yaml"), str(configfile), "--", "report"]
+    command = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "-s",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(directory),
+        "--cores",
+        str(cores),
+        "--config",
+        "partial=True",
+        "--configfile",
+        str(ROOT / "config.yaml"),
+        str(configfile),
+        "--",
+        "report",
+    ]
     started = time.perf_counter()
     subprocess.run(command, check=True, capture_output=True)
     return time.perf_counter() - started

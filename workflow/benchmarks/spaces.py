@@ -19,14 +19,13 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
 
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import numpy as np
+import pandas as pd
 
-from drlbench.config import load_config  # noqa: E402
-from drlbench.envs import make_env  # noqa: E402
-from drlbench.resources import SPACES  # noqa: E402
+from drlbench.plan.config import load_config
+from drlbench.plan.resources import SPACES
+from drlbench.protocol.envs import make_env
 
 FURTHER = 8
 
@@ -34,8 +33,10 @@ FURTHER = 8
 def space_row(name, entry) -> dict:
     env = make_env(entry)
     row = {
-        "environment": name, "id": entry["id"],
-        "obs_dim": int(np.prod(env.observation_space.shape)), "obs_itemsize": env.observation_space.dtype.itemsize,
+        "environment": name,
+        "id": entry["id"],
+        "obs_dim": int(np.prod(env.observation_space.shape)),
+        "obs_itemsize": env.observation_space.dtype.itemsize,
         "act_dim": int(np.prod(env.action_space.shape)),
     }
     env.close()

@@ -12,11 +12,11 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
 
-from drlbench import checkpoints, runs  # noqa: E402
-from drlbench.config import load_config, selected_studies  # noqa: E402
-from drlbench.studies import plan_of  # noqa: E402
+from drlbench.jobs import checkpoints
+from drlbench.plan import runs
+from drlbench.plan.config import load_config, selected_studies
+from drlbench.plan.studies import plan_of
 
 
 def fabricate(root: Path, keys: list[str]) -> None:

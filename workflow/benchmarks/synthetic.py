@@ -14,21 +14,19 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
 
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import numpy as np
+import pandas as pd
 
-from drlbench import runs  # noqa: E402
-from drlbench.config import load_config, selected_studies  # noqa: E402
-from drlbench.evaluation import EPISODE_COLUMNS  # noqa: E402
-from drlbench.registry import has_entropy  # noqa: E402
-from drlbench.studies import plan_of  # noqa: E402
+from drlbench.plan import runs
+from drlbench.plan.config import load_config, selected_studies
+from drlbench.plan.registry import has_entropy
+from drlbench.plan.studies import plan_of
+from drlbench.protocol.evaluation import EPISODE_COLUMNS
 
 
 def evaluation_rows(key: str, points: list[int], budget: int, fixed: bool, entropy: bool, rng: np.random.Generator) -> pd.DataFrame:
@@ -43,30 +41,55 @@ def evaluation_rows(key: str, points: list[int], budget: int, fixed: bool, entro
         progress = level * point / max(points[-1], 1)
         returns = 1000 * progress + rng.normal(0, 50, n)
         discounted = returns / 10 + rng.normal(0, 5, n)
-        frames.append(pd.DataFrame({
-            "run": key, "timesteps": point, "episode": np.arange(n), "episode_seed": rng.integers(0, 2**31, n),
-            "return": returns, "discounted_return": discounted, "length": lengths,
-            "value_estimate": discounted + rng.normal(0, 10, n), "entropy": rng.normal(0, 1, n) if entropy else np.nan,
-        }))
+        frames.append(
+            pd.DataFrame(
+                {
+                    "run": key,
+                    "timesteps": point,
+                    "episode": np.arange(n),
+                    "episode_seed": rng.integers(0, 2**31, n),
+                    "return": returns,
+                    "discounted_return": discounted,
+                    "length": lengths,
+                    "value_estimate": discounted + rng.normal(0, 10, n),
+                    "entropy": rng.normal(0, 1, n) if entropy else np.nan,
+                }
+            )
+        )
     table = pd.concat(frames, ignore_index=True)[["run", "timesteps", *EPISODE_COLUMNS]]
     return table.astype({"run": "string", "entropy": "Float64"})
 
 
 def training_rows(key: str, points: list[int], episodes: pd.Series, rng: np.random.Generator) -> pd.DataFrame:
     seconds = np.r_[np.nan, rng.uniform(100, 500, len(points) - 1)]
-    return pd.DataFrame({"run": pd.array([key] * len(points), dtype="string"), "timesteps": points,
-                         "train_wall_s": seconds, "train_cpu_s": seconds * 0.98, "eval_wall_s": rng.uniform(5, 20, len(points)),
-                         "eval_cpu_s": rng.uniform(5, 20, len(points)), "episodes": episodes.to_numpy()})
+    return pd.DataFrame(
+        {
+            "run": pd.array([key] * len(points), dtype="string"),
+            "timesteps": points,
+            "train_wall_s": seconds,
+            "train_cpu_s": seconds * 0.98,
+            "eval_wall_s": rng.uniform(5, 20, len(points)),
+            "eval_cpu_s": rng.uniform(5, 20, len(points)),
+            "episodes": episodes.to_numpy(),
+        }
+    )
 
 
 def manifest(key: str, spec: dict) -> dict:
     """What the report reads of a manifest: the identity and the model's values (here the
     configured hyperparameters, flattened)."""
     identity = spec["identity"]
-    model = {name: json.dumps(value) if isinstance(value, (dict, list)) else value
-             for name, value in identity["algorithm"]["hyperparameters"].items()}
-    return {"key": key, "identity": identity, "schedule": spec["schedule"], "model": model, "snapshot_bytes": {}, "final_bytes": 0,
-            "versions": {}, "execution": {"synthetic": True}}
+    model = {name: json.dumps(value) if isinstance(value, (dict, list)) else value for name, value in identity["algorithm"]["hyperparameters"].items()}
+    return {
+        "key": key,
+        "identity": identity,
+        "schedule": spec["schedule"],
+        "model": model,
+        "snapshot_bytes": {},
+        "final_bytes": 0,
+        "versions": {},
+        "execution": {"synthetic": True},
+    }
 
 
 def fabricate(directory: Path, configfiles: list[Path], fraction: float, seed: int = 0) -> int:

@@ -19,25 +19,27 @@ import argparse
 import copy
 import datetime
 import platform
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "workflow"))
 
-import pandas as pd  # noqa: E402
-import torch  # noqa: E402
+import pandas as pd
+import torch
 
-from drlbench import runs  # noqa: E402
-from drlbench.config import load_config  # noqa: E402
-from drlbench.evaluation import Evaluator  # noqa: E402
-from drlbench.models import build_model, make_training_env  # noqa: E402
-from drlbench.planning import THROUGHPUT, net_of  # noqa: E402
-from drlbench.policies import ObservationNormalizer, greedy_policy  # noqa: E402
-from drlbench.registry import hyperparameter, is_on_policy  # noqa: E402
-from drlbench.studies import Label, identity_of  # noqa: E402
+from drlbench.jobs import snapshots
+from drlbench.plan.config import load_config
+from drlbench.plan.planning import THROUGHPUT, net_of
+from drlbench.plan.registry import is_on_policy
+from drlbench.plan.studies import Label, identity_of
+from drlbench.protocol.evaluation import Evaluator
+from drlbench.protocol.models import (
+    build_model,
+    hyperparameter,
+    make_training_env,
+)
+from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
 
 
 class CountingEnv:
@@ -88,7 +90,7 @@ def train_rate(identity) -> tuple[float, object]:
 def eval_rate(identity, model) -> float:
     evaluator = Evaluator(identity | {"evaluation": identity["evaluation"] | {"eval_steps": EVAL_STEPS}}, eval_envs=16)
     evaluator.envs = [CountingEnv(env) for env in evaluator.envs]
-    state = runs.snapshot_state(model)
+    state = snapshots.snapshot_state(model)
     policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
     start = time.perf_counter()
     evaluator(0, policy)
@@ -99,7 +101,7 @@ def eval_rate(identity, model) -> float:
 
 
 def sizes(model, directory: Path) -> tuple[int, int]:
-    snapshot = runs.save_snapshot(runs.snapshot_state(model), directory / "snapshot.pt")
+    snapshot = snapshots.save_snapshot(snapshots.snapshot_state(model), directory / "snapshot.pt")
     model.save(directory / "model.zip")
     return snapshot, (directory / "model.zip").stat().st_size
 
@@ -135,10 +137,15 @@ def main() -> None:
             with tempfile.TemporaryDirectory() as directory:
                 snapshot, final = sizes(model, Path(directory))
             row = {
-                "environment": environment, "algo": algo, "net": net_of(identity["algorithm"]),
-                "train_steps_per_s": round(train, 1), "eval_steps_per_s": round(evaluate, 1),
-                "snapshot_bytes": snapshot, "final_bytes": final,
-                "cpu": cpu_name(), "date": datetime.date.today().isoformat(),
+                "environment": environment,
+                "algo": algo,
+                "net": net_of(identity["algorithm"]),
+                "train_steps_per_s": round(train, 1),
+                "eval_steps_per_s": round(evaluate, 1),
+                "snapshot_bytes": snapshot,
+                "final_bytes": final,
+                "cpu": cpu_name(),
+                "date": datetime.date.today().isoformat(),
             }
             print(row, flush=True)
             if len(table):

@@ -4,14 +4,13 @@ import re
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(workflow.basedir) / "workflow"))
 
-from drlbench import runs  # noqa: E402
-from drlbench.claims import CLAIMS_PATH, check_claims, load_claims  # noqa: E402
-from drlbench.config import check_config, selected_studies  # noqa: E402
-from drlbench.planning import figures_of  # noqa: E402
-from drlbench.resources import JobResources  # noqa: E402
-from drlbench.studies import plan_of, study_steps  # noqa: E402
+from drlbench.plan import runs  # noqa: E402
+from drlbench.plan.claims import CLAIMS_PATH, check_claims, load_claims  # noqa: E402
+from drlbench.plan.config import check_config, selected_studies  # noqa: E402
+from drlbench.plan.planning import figures_of  # noqa: E402
+from drlbench.plan.resources import JobResources  # noqa: E402
+from drlbench.plan.studies import plan_of, study_steps  # noqa: E402
 
 # Fails before any job starts, naming every bad key and its allowed values.
 check_config(config)

@@ -1,11 +1,6 @@
-import sys
-from pathlib import Path
+from drlbench.jobs import outputs
+from drlbench.jobs.logs import job_log
+from drlbench.protocol.envs import environment_table
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the package lives in workflow/)
-
-from drlbench import io  # noqa: E402
-from drlbench.logs import job_log  # noqa: E402
-from drlbench.envs import environment_table  # noqa: E402
-
-with job_log(snakemake.log[0]):  # noqa: F821
-    io.write_table(environment_table(snakemake.params.environments), snakemake.output[0])  # noqa: F821
+with job_log(snakemake.log[0]):
+    outputs.write_table(environment_table(snakemake.params.environments), snakemake.output[0])

@@ -1,14 +1,9 @@
-import sys
-from pathlib import Path
+from drlbench.jobs import outputs
+from drlbench.jobs.logs import job_log
+from drlbench.report.document import build_report
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the package lives in workflow/)
-
-from drlbench import io  # noqa: E402
-from drlbench.logs import job_log  # noqa: E402
-from drlbench.report import build_report  # noqa: E402
-
-with job_log(snakemake.log[0]):  # noqa: F821
-    inputs, params = snakemake.input, snakemake.params  # noqa: F821
+with job_log(snakemake.log[0]):
+    inputs, params = snakemake.input, snakemake.params
     html = build_report(
         params.config,
         environments=inputs.environments,
@@ -21,4 +16,4 @@ with job_log(snakemake.log[0]):  # noqa: F821
         statistics=params.statistics,
         analysis=params.analysis,
     )
-    io.write_text(html, snakemake.output[0])  # noqa: F821
+    outputs.write_text(html, snakemake.output[0])

@@ -1,19 +1,14 @@
-import sys
-from pathlib import Path
+from drlbench.analysis.statistics import statistics_tables
+from drlbench.jobs import outputs
+from drlbench.jobs.logs import job_log
 
-sys.path.insert(0, str(Path(snakemake.scriptdir).parent))  # noqa: F821 (the package lives in workflow/)
-
-from drlbench import io  # noqa: E402
-from drlbench.logs import job_log  # noqa: E402
-from drlbench.analysis import statistics_tables  # noqa: E402
-
-with job_log(snakemake.log[0]):  # noqa: F821
+with job_log(snakemake.log[0]):
     tables = statistics_tables(
-        snakemake.params.config,  # noqa: F821
-        seeds=list(snakemake.input.seeds),  # noqa: F821
-        aggregates=list(snakemake.input.aggregate),  # noqa: F821
-        claims=snakemake.input.claims,  # noqa: F821
-        published=snakemake.input.published,  # noqa: F821
+        snakemake.params.config,
+        seeds=list(snakemake.input.seeds),
+        aggregates=list(snakemake.input.aggregate),
+        claims=snakemake.input.claims,
+        published=snakemake.input.published,
     )
     for name, table in tables.items():
-        io.write_table(table, snakemake.output[name])  # noqa: F821
+        outputs.write_table(table, snakemake.output[name])

@@ -5,25 +5,31 @@ from __future__ import annotations
 import json
 import platform
 import re
+from collections.abc import Mapping, Sequence
 from importlib import metadata
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from drlbench.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of
-from drlbench.analysis import arm_names
-from drlbench import claims as thesis_claims  # its VERDICTS, read at call time (claims imports report.reference)
-from drlbench.metrics import spans
-from drlbench.statistics import MOST_SEEDS
-from drlbench.plots import METRIC_LABELS
-from drlbench.registry import hyperparameter, is_on_policy
-from drlbench.report.reference import PACKAGES, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
+from drlbench.analysis.comparisons import arm_names
+from drlbench.plan.claims import VERDICTS
+from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of, spans
+from drlbench.plan.registry import is_on_policy
+from drlbench.plan.software import PACKAGES
+from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
+from drlbench.protocol.models import hyperparameter
+from drlbench.report.labels import METRIC_LABELS
+from drlbench.stats.hypothesis import MOST_SEEDS
 
 
 def versions() -> pd.DataFrame:
-    thesis = {"python": THESIS_VERSIONS["python"], "pybullet": THESIS_VERSIONS["pybullet"],
-              "dm-control": THESIS_VERSIONS["dm-control"], "stable-baselines3": "(Stable Baselines 2.10.0)"}
+    thesis = {
+        "python": THESIS_VERSIONS["python"],
+        "pybullet": THESIS_VERSIONS["pybullet"],
+        "dm-control": THESIS_VERSIONS["dm-control"],
+        "stable-baselines3": "(Stable Baselines 2.10.0)",
+    }
     rows = [{"package": "python", "version": platform.python_version()}]
     for package in PACKAGES:
         try:
@@ -157,15 +163,20 @@ def nonfinite_table(aggregate: pd.DataFrame) -> pd.DataFrame:
     rows = []
     flagged = aggregate[aggregate["nonfinite_episodes"] > 0]
     for (library, task, algo, variant, metric), group in flagged.groupby(["library", "task", "algo", "variant", "metric"], sort=False):
-        rows.append({
-            "environment": f"{library}/{task}", "algorithm": label_of(algo, variant), "metric": METRIC_LABELS[metric],
-            "epochs": spans(sorted(group["epoch"])), "seeds (most at one epoch)": int(group["nonfinite_seeds"].max()),
-            "episodes": int(group["nonfinite_episodes"].sum()),
-        })
+        rows.append(
+            {
+                "environment": f"{library}/{task}",
+                "algorithm": label_of(algo, variant),
+                "metric": METRIC_LABELS[metric],
+                "epochs": spans(sorted(group["epoch"])),
+                "seeds (most at one epoch)": int(group["nonfinite_seeds"].max()),
+                "episodes": int(group["nonfinite_episodes"].sum()),
+            }
+        )
     return pd.DataFrame(rows, columns=["environment", "algorithm", "metric", "epochs", "seeds (most at one epoch)", "episodes"])
 
 
-def cost_table(timing: pd.DataFrame) -> pd.DataFrame:
+def compute_table(timing: pd.DataFrame) -> pd.DataFrame:
     columns = ["train_cpu_s", "eval_cpu_s", "train_wall_s", "eval_wall_s"]
     grouped = timing.groupby(["library", "task", "algo", "variant"], sort=False)
     table = grouped[columns].sum().reset_index()
@@ -202,8 +213,9 @@ def bands_text(options: Mapping[str, Any]) -> str:
     return " and ".join(words[band] for band in options["bands"])
 
 
-def figure_caption(figure: Mapping[str, Any], index: pd.DataFrame, study: Mapping[str, Any], epoch_steps: int, thesis: str | None,
-                   bands: str = "its 95% Student-t band") -> str:
+def figure_caption(
+    figure: Mapping[str, Any], index: pd.DataFrame, study: Mapping[str, Any], epoch_steps: int, thesis: str | None, bands: str = "its 95% Student-t band"
+) -> str:
     """What ran (algorithms, variants, seeds, epochs) and how many runs have finished."""
     shown = index[(index["task"] == figure["task"]) & index["algo"].isin(figure["algorithms"])]
     metrics = " and ".join(METRIC_LABELS[m] for m in figure["metrics"])
@@ -235,19 +247,30 @@ def best_table(aggregate: pd.DataFrame, comparisons: pd.DataFrame, metric: str =
     for (library, task), group in final.groupby(["library", "task"], sort=False):
         best = group.loc[group["mean"].idxmax()] if group["mean"].notna().any() else group.iloc[0]
         name = names[(best["algo"], best["variant"])]
-        tested = comparisons[(comparisons["library"] == library) & (comparisons["task"] == task) & (comparisons["metric"] == metric)
-                             & (comparisons["window"] == "final") & ((comparisons["a"] == name) | (comparisons["b"] == name))]
+        tested = comparisons[
+            (comparisons["library"] == library)
+            & (comparisons["task"] == task)
+            & (comparisons["metric"] == metric)
+            & (comparisons["window"] == "final")
+            & ((comparisons["a"] == name) | (comparisons["b"] == name))
+        ]
         ties = [b if a == name else a for a, b in zip(tested.loc[~tested["significant"], "a"], tested.loc[~tested["significant"], "b"])]
-        rows.append({"environment": f"{library}/{task}", "epoch": int(best["epoch"]), "best": name,
-                     f"{metric}: mean ± 95% CI": cell(best["mean"], best["ci_low"], best["ci_high"], int(best["n"])),
-                     "not distinguishable from the best": ", ".join(ties) if ties else ("none" if len(tested) else "not tested")})
+        rows.append(
+            {
+                "environment": f"{library}/{task}",
+                "epoch": int(best["epoch"]),
+                "best": name,
+                f"{metric}: mean ± 95% CI": cell(best["mean"], best["ci_low"], best["ci_high"], int(best["n"])),
+                "not distinguishable from the best": ", ".join(ties) if ties else ("none" if len(tested) else "not tested"),
+            }
+        )
     return pd.DataFrame(rows)
 
 
 def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
     """Claims per verdict, per thesis section and in all."""
     counts = claims.groupby(["section", "verdict"]).size().unstack(fill_value=0)
-    counts = counts.reindex(columns=list(thesis_claims.VERDICTS), fill_value=0)
+    counts = counts.reindex(columns=list(VERDICTS), fill_value=0)
     counts.loc["all"] = counts.sum()
     counts["claims"] = counts.sum(axis=1)
     counts.columns.name = None
@@ -273,51 +296,67 @@ def plain(quote: str) -> str:
 
 def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
     """Every claim with its reading, test and verdict, for the report."""
+
     def comparison(row) -> str:
         versus = f" than {row['versus']}" if row["versus"] else ""
         variant = f" ({row['variant']})" if isinstance(row["variant"], str) else ""
         return f"{row['algorithm']}{variant} {row['claim'].replace('_', ' ')}{versus}"
 
-    return pd.DataFrame({
-        "claim": claims["id"],
-        "where": [f"§{s}" + (f", Fig. {f}" if isinstance(f, str) else "") for s, f in zip(claims["section"], claims["figure"])],
-        "the thesis": claims["quote"].map(plain),
-        "environment": claims["environment"] + " (" + claims["study"] + ")",
-        "metric": claims["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
-        "comparison": [comparison(row) for _, row in claims.iterrows()],
-        "epochs": claims["window"].fillna("–"),
-        "verdict": claims["verdict"],
-        "n": claims["n"].map(lambda n: "–" if pd.isna(n) else str(int(n))),
-        "difference": claims["difference"].map(lambda v: number(v, 3)),
-        "p": claims["p"].map(number),
-        "p (Holm)": claims["p_holm"].map(number),
-        "seeds needed": claims["seeds_needed"].map(seeds),
-        "test, Holm family": [f"{t.split(',')[0]}; {f}" if isinstance(t, str) else (r or "") for t, f, r in
-                              zip(claims["test"], claims["family"], claims["reason"])],
-    })
+    return pd.DataFrame(
+        {
+            "claim": claims["id"],
+            "where": [f"§{s}" + (f", Fig. {f}" if isinstance(f, str) else "") for s, f in zip(claims["section"], claims["figure"])],
+            "the thesis": claims["quote"].map(plain),
+            "environment": claims["environment"] + " (" + claims["study"] + ")",
+            "metric": claims["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
+            "comparison": [comparison(row) for _, row in claims.iterrows()],
+            "epochs": claims["window"].fillna("–"),
+            "verdict": claims["verdict"],
+            "n": claims["n"].map(lambda n: "–" if pd.isna(n) else str(int(n))),
+            "difference": claims["difference"].map(lambda v: number(v, 3)),
+            "p": claims["p"].map(number),
+            "p (Holm)": claims["p_holm"].map(number),
+            "seeds needed": claims["seeds_needed"].map(seeds),
+            "test, Holm family": [
+                f"{t.split(',')[0]}; {f}" if isinstance(t, str) else (r or "") for t, f, r in zip(claims["test"], claims["family"], claims["reason"])
+            ],
+        }
+    )
 
 
 def comparison_table(comparisons: pd.DataFrame) -> pd.DataFrame:
     """The comparisons of one study for the report: one row per test."""
     c = comparisons
-    return pd.DataFrame({
-        "environment": c["library"] + "/" + c["task"], "metric": c["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
-        "window": c["window"] + " (epochs " + c["epochs"] + ")", "a": c["a"], "b": c["b"],
-        "mean a": c["mean_a"].map(lambda v: number(v, 4)), "mean b": c["mean_b"].map(lambda v: number(v, 4)),
-        "a − b [95% CI]": [f"{number(d, 3)} [{number(lo, 3)}, {number(hi, 3)}]" for d, lo, hi in zip(c["difference"], c["ci_low"], c["ci_high"])],
-        "n": c["n_a"].astype(str) + " / " + c["n_b"].astype(str), "t": c["t"].map(number), "df": c["df"].map(number),
-        "p": c["p"].map(number), "p (Holm)": c["p_holm"].map(number), "family size": c["family_size"],
-        "significant": np.where(c["significant"], "yes", "no"), "effect size d": c["effect_size"].map(number),
-        "seeds needed": c["seeds_needed"].map(seeds),
-    })
+    return pd.DataFrame(
+        {
+            "environment": c["library"] + "/" + c["task"],
+            "metric": c["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
+            "window": c["window"] + " (epochs " + c["epochs"] + ")",
+            "a": c["a"],
+            "b": c["b"],
+            "mean a": c["mean_a"].map(lambda v: number(v, 4)),
+            "mean b": c["mean_b"].map(lambda v: number(v, 4)),
+            "a − b [95% CI]": [f"{number(d, 3)} [{number(lo, 3)}, {number(hi, 3)}]" for d, lo, hi in zip(c["difference"], c["ci_low"], c["ci_high"])],
+            "n": c["n_a"].astype(str) + " / " + c["n_b"].astype(str),
+            "t": c["t"].map(number),
+            "df": c["df"].map(number),
+            "p": c["p"].map(number),
+            "p (Holm)": c["p_holm"].map(number),
+            "family size": c["family_size"],
+            "significant": np.where(c["significant"], "yes", "no"),
+            "effect size d": c["effect_size"].map(number),
+            "seeds needed": c["seeds_needed"].map(seeds),
+        }
+    )
 
 
 def significance_matrix(comparisons: pd.DataFrame, library: str, metric: str, window: str = "final") -> pd.DataFrame:
     """Rows and columns: the arms compared on `library`'s tasks; a cell holds one symbol per task
     (in the header's order): ▲ the row's arm significantly above the column's (Holm-corrected
     Welch), ▼ below, · no significant difference, blank not compared."""
-    c = comparisons[(comparisons["library"] == library) & (comparisons["metric"] == metric) & (comparisons["window"] == window)
-                    & (comparisons["kind"] == "algorithms")]
+    c = comparisons[
+        (comparisons["library"] == library) & (comparisons["metric"] == metric) & (comparisons["window"] == window) & (comparisons["kind"] == "algorithms")
+    ]
     tasks = list(dict.fromkeys(c["task"]))
     arms = list(dict.fromkeys([*c["a"], *c["b"]]))
     symbol: dict[tuple[str, str, str], str] = {}
@@ -325,48 +364,65 @@ def significance_matrix(comparisons: pd.DataFrame, library: str, metric: str, wi
         up = "▲" if row.difference > 0 else "▼"
         symbol[(row.task, row.a, row.b)] = up if row.significant else "·"
         symbol[(row.task, row.b, row.a)] = ({"▲": "▼", "▼": "▲"}[up]) if row.significant else "·"
-    table = pd.DataFrame({"": arms} | {
-        other: [" ".join(symbol.get((task, arm, other), "\u2007") for task in tasks) if arm != other else "" for arm in arms]
-        for other in arms
-    })
+    table = pd.DataFrame(
+        {"": arms} | {other: [" ".join(symbol.get((task, arm, other), "\u2007") for task in tasks) if arm != other else "" for arm in arms] for other in arms}
+    )
     table.attrs["tasks"] = tasks
     return table
 
 
 def score_table(score_intervals: pd.DataFrame) -> pd.DataFrame:
     """Rows: scope and arm; columns: each aggregate as 'value [low, high]'."""
-    frame = score_intervals.assign(text=[f"{number(v)} [{number(lo)}, {number(hi)}]" for v, lo, hi in
-                                         zip(score_intervals["value"], score_intervals["low"], score_intervals["high"])])
+    frame = score_intervals.assign(
+        text=[f"{number(v)} [{number(lo)}, {number(hi)}]" for v, lo, hi in zip(score_intervals["value"], score_intervals["low"], score_intervals["high"])]
+    )
     table = frame.pivot_table(index=["scope", "arm", "tasks", "runs"], columns="statistic", values="text", aggfunc="first", sort=False)
     table.columns.name = None
     return table.reset_index()
 
 
 def improvement_table(improvement: pd.DataFrame) -> pd.DataFrame:
-    return pd.DataFrame({
-        "scope": improvement["scope"], "X": improvement["x"], "Y": improvement["y"],
-        "P(X > Y) [95% CI]": [f"{number(p)} [{number(lo)}, {number(hi)}]" for p, lo, hi in
-                               zip(improvement["probability"], improvement["low"], improvement["high"])],
-        "tasks": improvement["tasks"],
-    })
+    return pd.DataFrame(
+        {
+            "scope": improvement["scope"],
+            "X": improvement["x"],
+            "Y": improvement["y"],
+            "P(X > Y) [95% CI]": [
+                f"{number(p)} [{number(lo)}, {number(hi)}]" for p, lo, hi in zip(improvement["probability"], improvement["low"], improvement["high"])
+            ],
+            "tasks": improvement["tasks"],
+        }
+    )
 
 
 def reference_score_table(config: Mapping[str, Any]) -> pd.DataFrame:
     studied = {env for study in config["studies"].values() for env in study["environments"]}
-    return pd.DataFrame([{"environment": env, "score 1 (R1)": entry["score"], "source": entry["source"]}
-                         for env, entry in config["statistics"]["reference_scores"].items() if env in studied])
+    return pd.DataFrame(
+        [
+            {"environment": env, "score 1 (R1)": entry["score"], "source": entry["source"]}
+            for env, entry in config["statistics"]["reference_scores"].items()
+            if env in studied
+        ]
+    )
 
 
 def published_display(published: pd.DataFrame) -> pd.DataFrame:
     p = published
-    return pd.DataFrame({
-        "environment": p["environment"], "algorithm": p["algo"] + np.where(p["variant"] != "default", " (" + p["variant"] + ")", ""),
-        "steps": p["steps"].map(lambda s: f"{s / 1e6:g}M"),
-        "this run: R at epoch": [f"{m:.1f} ± {h:.1f} (n={n}, epoch {e}, {s:,} steps)" for m, h, n, e, s in
-                                 zip(p["our_mean"], p["our_half_width"], p["n"], p["epoch"], p["our_steps"])],
-        "published": [f"{v:g} ± {pm:g}" if pd.notna(pm) else f"{v:g}" for v, pm in zip(p["published_value"], p["published_plus_minus"])],
-        "source": p["reference"], "source's protocol": p["source_protocol"], "warning": p["warning"],
-    })
+    return pd.DataFrame(
+        {
+            "environment": p["environment"],
+            "algorithm": p["algo"] + np.where(p["variant"] != "default", " (" + p["variant"] + ")", ""),
+            "steps": p["steps"].map(lambda s: f"{s / 1e6:g}M"),
+            "this run: R at epoch": [
+                f"{m:.1f} ± {h:.1f} (n={n}, epoch {e}, {s:,} steps)"
+                for m, h, n, e, s in zip(p["our_mean"], p["our_half_width"], p["n"], p["epoch"], p["our_steps"])
+            ],
+            "published": [f"{v:g} ± {pm:g}" if pd.notna(pm) else f"{v:g}" for v, pm in zip(p["published_value"], p["published_plus_minus"])],
+            "source": p["reference"],
+            "source's protocol": p["source_protocol"],
+            "warning": p["warning"],
+        }
+    )
 
 
 def per_algorithm_cost(timing: pd.DataFrame) -> pd.DataFrame:

@@ -1,0 +1,32 @@
+"""The package's layers hold (pyproject.toml's import-linter contracts): each layer imports only
+those below it, the plan nothing heavy, the statistics nothing but arrays."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_import_contracts_are_kept():
+    result = subprocess.run([str(Path(sys.executable).with_name("lint-imports"))], cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "0 broken" in result.stdout
+
+
+def test_the_plan_imports_without_torch_numpy_or_pandas():
+    code = (
+        "import sys, drlbench.plan.studies, drlbench.plan.planning, drlbench.plan.resources, drlbench.plan.claims; "
+        "print(sorted(m for m in ('torch', 'numpy', 'pandas') if m in sys.modules))"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert result.stdout.strip() == "[]"
+
+
+def test_finished_runs_class_paths_import_from_where_the_classes_live_now():
+    from drlbench.protocol.algorithms import DDPG
+    from drlbench.protocol.models import algorithm_class
+    from drlbench.protocol.sb2.sac import SAC
+
+    assert algorithm_class("drlbench.sb2.SAC") is SAC
+    assert algorithm_class("drlbench.algorithms.DDPG") is DDPG

@@ -1,0 +1,51 @@
+"""The modules' paths before the package was split into layers, mapped onto where they live now.
+
+A run's identity names its class by these paths (`drlbench.sb2.SAC`, `drlbench.algorithms.DDPG`:
+the config's spelling, so finished runs keep their keys), and the models, replay buffers and
+checkpoints written before the move pickle classes by them (`drlbench.sb2.sac.SACPolicy`,
+`drlbench.models.FlooredVecNormalize`). Importing an old path imports the new module under the
+old name too, so that both keep loading."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.abc
+import importlib.util
+import sys
+
+_SB2 = ("ppo", "trpo", "ddpg", "td3", "sac", "init", "optim")
+#: old module -> new module
+MOVED = {
+    "drlbench.sb2": "drlbench.protocol.sb2",
+    **{f"drlbench.sb2.{name}": f"drlbench.protocol.sb2.{name}" for name in _SB2},
+    "drlbench.algorithms": "drlbench.protocol.algorithms",
+    "drlbench.models": "drlbench.protocol.models",
+    "drlbench.envs": "drlbench.protocol.envs",
+    "drlbench.policies": "drlbench.protocol.policies",
+    "drlbench.evaluation": "drlbench.protocol.evaluation",
+}
+
+
+class _Alias(importlib.abc.Loader):
+    def __init__(self, target: str):
+        self.target = target
+
+    def create_module(self, spec):
+        return importlib.import_module(self.target)
+
+    def exec_module(self, module) -> None:  # the target module is already executed
+        pass
+
+
+class MovedFinder(importlib.abc.MetaPathFinder):
+    """Finds an old module path (MOVED) as the module now at its new path."""
+
+    def find_spec(self, name, path=None, target=None):
+        if name not in MOVED:
+            return None
+        return importlib.util.spec_from_loader(name, _Alias(MOVED[name]))
+
+
+def install() -> None:
+    if not any(isinstance(finder, MovedFinder) for finder in sys.meta_path):
+        sys.meta_path.append(MovedFinder())

@@ -1,0 +1,154 @@
+"""A training job's evaluation points, as a Stable-Baselines3 callback."""
+
+from __future__ import annotations
+
+import shutil
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from drlbench.jobs import checkpoints
+from drlbench.jobs.logs import RunLog
+from drlbench.jobs.snapshots import save_snapshot, snapshot_state
+from drlbench.plan import runs
+from drlbench.protocol.evaluation import Evaluator
+from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
+
+
+class EvaluationCallback(BaseCallback):
+    """The protocol's evaluation points: evaluate the frozen greedy policy, keep a snapshot if
+    asked, time both, log progress.
+
+    Points are taken at the start of a rollout (after the preceding update) and at the end of
+    training, so that an evaluation sees every update of the steps before it. The config check
+    makes every evaluation interval a multiple of the rollout length, so points fall exactly.
+    Evaluation uses its own environments, seeds and random generators, so training proceeds
+    exactly as it would without it.
+
+    At every point inside training (an epoch boundary) the whole training state is checkpointed
+    after the evaluation, through `checkpoint(timesteps, state)`; `resume_from` is a checkpoint
+    to restore once `learn` has set itself up.
+    """
+
+    def __init__(
+        self,
+        identity: Mapping[str, Any],
+        points: list[int],
+        evaluator: Evaluator,
+        snapshots: Path,
+        keep: list[int],
+        progress: RunLog,
+        checkpoint: Any = None,
+        resume_from: Mapping[str, Any] | None = None,
+    ):
+        super().__init__()
+        self.identity = identity
+        self.points = points
+        self.evaluator = evaluator
+        self.snapshots = snapshots
+        self.keep = set(keep)
+        self.snapshot_bytes: dict[int, int] = {}
+        self.progress = progress
+        self.next = 0  # index of the next evaluation point
+        self.timing_rows: list[dict[str, Any]] = []
+        self.episode_rows: list[dict[str, Any]] = []
+        self.started = time.perf_counter()
+        self.checkpoint = checkpoint
+        self.resume_from = resume_from
+        self.resumed_at: list[int] = []  # the checkpoints this run was resumed from, in order
+        if resume_from is not None:
+            self.set_state(resume_from["extra"])
+            self.resumed_at.append(resume_from["timesteps"])
+
+    def state(self) -> dict[str, Any]:
+        """What the callback and the evaluator have accumulated: part of a checkpoint."""
+        return {
+            "next": self.next,
+            "timing_rows": self.timing_rows,
+            "episode_rows": self.episode_rows,
+            "snapshot_bytes": self.snapshot_bytes,
+            "evaluation_frames": self.evaluator.frames,
+            "evaluation_timing": self.evaluator.timing,
+            "resumed_at": self.resumed_at,
+        }
+
+    def set_state(self, state: Mapping[str, Any]) -> None:
+        for timesteps, size in state["snapshot_bytes"].items():
+            path = runs.snapshot_path(self.snapshots, timesteps)
+            if not path.exists() or path.stat().st_size != size:
+                raise checkpoints.CheckpointError(f"the checkpoint's snapshot {path} is missing or damaged")
+        self.next, self.timing_rows, self.episode_rows = state["next"], list(state["timing_rows"]), list(state["episode_rows"])
+        self.snapshot_bytes = dict(state["snapshot_bytes"])
+        self.evaluator.frames, self.evaluator.timing = list(state["evaluation_frames"]), list(state["evaluation_timing"])
+        self.resumed_at = list(state["resumed_at"])
+
+    def evaluate(self, train_wall: float = float("nan"), train_cpu: float = float("nan")) -> None:
+        timesteps = self.points[self.next]
+        if self.num_timesteps != timesteps:
+            raise RuntimeError(f"evaluation point {timesteps} reached at step {self.num_timesteps}")
+        state = snapshot_state(self.model)
+        if timesteps in self.keep:
+            self.snapshot_bytes[timesteps] = save_snapshot(state, runs.snapshot_path(self.snapshots, timesteps))
+        normalizer = ObservationNormalizer.from_state(state["observation_normalization"])
+        rows = self.evaluator(timesteps, greedy_policy(self.model, normalizer, self.identity["evaluation"]))
+        self.timing_rows.append({"timesteps": timesteps, "train_wall_s": train_wall, "train_cpu_s": train_cpu})
+        previous = self.points[self.next - 1] if self.next else -1
+        returns = [row["return"] for row in self.episode_rows if previous < row["timesteps"] <= timesteps]
+        elapsed = time.perf_counter() - self.started
+        total = self.points[-1]
+        eta = elapsed / max(timesteps, 1) * (total - timesteps) if timesteps else float("nan")
+        self.progress.info(
+            "evaluation %d/%d at %d/%d steps | %s steps/s | evaluation return %.2f (%d episodes) | training-episode return %s | ETA %s",
+            self.next,
+            len(self.points) - 1,
+            timesteps,
+            total,
+            f"{(timesteps - previous) / train_wall:.0f}" if self.next else "-",
+            rows["return"].mean(),
+            len(rows),
+            f"{np.mean(returns):.2f}" if returns else "-",
+            time.strftime("%H:%M:%S", time.gmtime(eta)) if eta == eta else "-",
+        )
+        self.next += 1
+
+    def _on_training_start(self) -> None:
+        if self.resume_from is not None:
+            path = self.resume_from["path"]
+            try:
+                checkpoints.restore(self.model, self.resume_from)
+            except Exception as error:  # so that the next attempt starts over instead of failing alike
+                shutil.rmtree(path, ignore_errors=True)
+                raise checkpoints.CheckpointError(
+                    f"checkpoint {path} could not be restored ({type(error).__name__}: {error}); removed, so the next attempt starts the run over"
+                ) from error
+            self.resume_from = None
+        self._start_clock()
+
+    def _start_clock(self) -> None:
+        self.wall0, self.cpu0 = time.perf_counter(), time.process_time()
+
+    def _on_step(self) -> bool:
+        for info in self.locals["infos"]:
+            episode = info.get("episode")
+            if episode is not None:  # Monitor's record: raw (unnormalized) rewards
+                self.episode_rows.append({"timesteps": self.num_timesteps, "return": float(episode["r"]), "length": int(episode["l"])})
+        return True
+
+    def _on_rollout_start(self) -> None:
+        if self.next < len(self.points) and self.num_timesteps >= self.points[self.next]:
+            self._point()
+            if self.checkpoint is not None:
+                self.checkpoint(self.num_timesteps, self.state())
+                self._start_clock()  # the checkpoint's time is neither training nor evaluation
+
+    def _on_training_end(self) -> None:
+        self._point()
+
+    def _point(self) -> None:
+        wall, cpu = time.perf_counter() - self.wall0, time.process_time() - self.cpu0
+        self.evaluate(wall, cpu)
+        self._start_clock()

@@ -1,0 +1,382 @@
+"""Where a run's resumable training state lives, outside everything Snakemake owns.
+
+Snakemake deletes a failed job's declared outputs, so the state a retry resumes from lives under
+results/checkpoints/<run key>/, which no rule declares:
+
+- `epoch-<timesteps:010d>/`: the checkpoint taken at that evaluation point (an epoch boundary).
+  Written as `.epoch-<timesteps>.<random>.tmp/` (every file fsynced), then renamed; a directory named
+  `epoch-*` is therefore complete. Once it is in place the older ones are removed, so at most
+  one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
+  and schedule) and each file's size.
+- `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
+  output is made from it when the run finishes.
+- `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
+  process refreshes every HEARTBEAT_SECONDS while it runs.
+- `failure.json`: written when a training process ends with an error: {"error", "signal",
+  "timesteps", "time"}; `signal` is the signal's name ("SIGTERM") when it was stopped by one.
+
+The whole directory is removed once the run's outputs are complete (its manifest is written).
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import logging
+import os
+import random
+import re
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from drlbench.jobs import simulators
+
+CHECKPOINTS_DIR = "results/checkpoints"
+#: How often a running job refreshes its heartbeat, and after how long one counts as stale.
+HEARTBEAT_SECONDS = 30
+HEARTBEAT_STALE_SECONDS = 120
+_EPOCH = re.compile(r"epoch-(\d{10})")
+
+
+def checkpoint_dir(key: str, root: str | Path = ".") -> Path:
+    return Path(root) / CHECKPOINTS_DIR / key
+
+
+def epoch_dir(directory: Path, timesteps: int) -> Path:
+    return Path(directory) / f"epoch-{timesteps:010d}"
+
+
+def checkpoint_steps(name: str) -> int | None:
+    """The timesteps of a complete checkpoint's directory name (`epoch-<timesteps>`), else None."""
+    match = _EPOCH.fullmatch(name)
+    return int(match.group(1)) if match else None
+
+
+def finished_checkpoints(directory: Path) -> list[tuple[int, Path]]:
+    """(timesteps, path) of the complete checkpoints in a run's checkpoint directory, newest
+    first. Reads directory names only."""
+    try:
+        entries = list(Path(directory).iterdir())
+    except FileNotFoundError:
+        return []
+    found = [(steps, entry) for entry in entries if (steps := checkpoint_steps(entry.name)) is not None]
+    return sorted(found, reverse=True)
+
+
+def heartbeat_path(directory: Path) -> Path:
+    return Path(directory) / "heartbeat"
+
+
+def failure_path(directory: Path) -> Path:
+    return Path(directory) / "failure.json"
+
+
+def snapshots_dir(directory: Path) -> Path:
+    return Path(directory) / "snapshots"
+
+
+# ---- Writing and reading a checkpoint -------------------------------------------------------
+
+log = logging.getLogger(__name__)
+
+FORMAT = 1
+_TORCH = "torch.pt"  # state dicts of the policy and every optimizer, torch tensors, torch RNG
+_STATE = "state.pkl"  # everything else of the model, the environments and the callback, pickled
+_META = "meta.json"
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint that cannot be used: it names the directory and why."""
+
+
+def _plain(value: Any) -> bool:
+    """Data that a deep copy restores exactly and that holds no object of a library."""
+    if value is None or isinstance(value, (bool, int, float, str, bytes, np.generic)):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype != object
+    if isinstance(value, (list, tuple, collections.deque)):
+        return all(_plain(item) for item in value)
+    if isinstance(value, dict):
+        return all(isinstance(k, (str, int)) and _plain(item) for k, item in value.items())
+    return False
+
+
+def _rng_state(value: Any) -> Any:
+    """The state of a NumPy random generator, or None for anything else."""
+    if isinstance(value, np.random.Generator):
+        return ("generator", value.bit_generator.state)
+    if isinstance(value, np.random.RandomState):
+        return ("random_state", value.get_state())
+    return None
+
+
+def _set_rng_state(value: Any, state: Any) -> None:
+    kind, data = state
+    if kind == "generator":
+        value.bit_generator.state = data
+    else:
+        value.set_state(data)
+
+
+def _object_state(obj: Any) -> dict[str, Any]:
+    """An object's own attributes that are plain data (copied), random generators (their state)
+    and gymnasium spaces (their generator's state). Everything else is structure, rebuilt
+    identically from the run's identity."""
+    import gymnasium as gym
+
+    state: dict[str, Any] = {}
+    for name, value in vars(obj).items():
+        if _plain(value):
+            state[name] = ("value", value)
+        elif (rng := _rng_state(value)) is not None:
+            state[name] = ("rng", rng)
+        elif isinstance(value, gym.Space) and value._np_random is not None:
+            state[name] = ("space", _rng_state(value._np_random))
+    return state
+
+
+def _set_object_state(obj: Any, state: Mapping[str, Any]) -> None:
+    import copy
+
+    for name, (kind, data) in state.items():
+        if kind == "value":
+            setattr(obj, name, copy.deepcopy(data))
+        elif kind == "rng":
+            _set_rng_state(getattr(obj, name), data)
+        else:
+            space = getattr(obj, name)
+            space.seed(0)  # makes its generator exist; the state below replaces it
+            _set_rng_state(space._np_random, data)
+
+
+def _vec_layers(venv: Any) -> Iterator[Any]:
+    while True:
+        yield venv
+        if not hasattr(venv, "venv"):
+            return
+        venv = venv.venv
+
+
+def _training_envs(model: Any) -> list[Any]:
+    """The training environments inside every layer of the model's vectorized environment."""
+    return list(_vec_layers(model.env))[-1].envs
+
+
+def _python_objects(model: Any) -> dict[str, Any]:
+    """The objects whose Python-side state a checkpoint keeps, by a stable name: every layer of
+    the vectorized environment (normalization statistics included), every wrapper of every
+    training environment, the environment itself and its library's own objects (dm_control's
+    environment and task, PyBullet's robot and scene)."""
+    import gymnasium as gym
+
+    objects: dict[str, Any] = {}
+    layers = list(_vec_layers(model.env))
+    for depth, layer in enumerate(layers):
+        objects[f"venv{depth}"] = layer
+        for name in ("obs_rms", "ret_rms"):
+            if hasattr(layer, name):
+                objects[f"venv{depth}.{name}"] = getattr(layer, name)
+    for index, env in enumerate(layers[-1].envs):
+        depth = 0
+        while isinstance(env, gym.Wrapper):
+            objects[f"env{index}.wrapper{depth}"] = env
+            env, depth = env.env, depth + 1
+        objects[f"env{index}"] = env
+        inner = getattr(env, "_env", None)  # dm_control's Environment under shimmy
+        if inner is not None and hasattr(inner, "physics"):
+            objects[f"env{index}.dm_control"] = inner
+            objects[f"env{index}.dm_control.task"] = inner.task
+        if hasattr(env, "robot") and hasattr(env, "_p"):  # PyBullet
+            objects[f"env{index}.robot"] = env.robot
+            objects[f"env{index}.scene"] = env.scene
+    return objects
+
+
+def _model_attributes(model: Any) -> dict[str, Any]:
+    """The model's attributes that Stable-Baselines3's own `save` pickles (its counters, last
+    observation, schedules, action noise, ...), without spaces (their generators are kept in
+    place) and without structure (networks, optimizers, environments, buffers)."""
+    import gymnasium as gym
+    import torch
+    from stable_baselines3.common.buffers import BaseBuffer
+    from stable_baselines3.common.vec_env import VecEnv
+
+    excluded = set(model._excluded_save_params())
+    state_dicts, variables = model._get_torch_save_params()
+    excluded |= {name.split(".")[0] for name in state_dicts + variables}
+    structure = (torch.nn.Module, torch.optim.Optimizer, VecEnv, BaseBuffer, gym.Space, gym.Env)
+    return {k: v for k, v in vars(model).items() if k not in excluded and not isinstance(v, structure)}
+
+
+def _replay_buffer(model: Any) -> Any:
+    return getattr(model, "replay_buffer", None)
+
+
+def _filled(buffer: Any) -> int:
+    return buffer.buffer_size if buffer.full else buffer.pos
+
+
+def _buffer_arrays(buffer: Any) -> dict[str, np.ndarray]:
+    return {k: v for k, v in vars(buffer).items() if isinstance(v, np.ndarray) and v.ndim >= 1 and v.shape[0] == buffer.buffer_size}
+
+
+def _fsync(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def save(directory: Path, timesteps: int, identification: Mapping[str, Any], model: Any, extra: Any) -> Path:
+    """Write the checkpoint of `model` at `timesteps` into the run's checkpoint `directory`
+    atomically, then remove the older ones. `identification`: what a resume must match (the run
+    key and the digest of its spec); `extra`: the caller's own state (picklable).
+
+    The replay buffer's filled part only is written, one .npy file per array."""
+    import cloudpickle
+    import torch
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=directory, prefix=f".epoch-{timesteps:010d}.", suffix=".tmp"))
+    try:
+        _, variables = model._get_torch_save_params()
+        from stable_baselines3.common.save_util import recursive_getattr
+
+        torch.save(
+            {
+                "parameters": model.get_parameters(),
+                "variables": {name: recursive_getattr(model, name) for name in variables},
+                "rng": torch.get_rng_state(),
+            },
+            tmp / _TORCH,
+        )
+        buffer = _replay_buffer(model)
+        buffer_state = None
+        if buffer is not None:
+            filled = _filled(buffer)
+            (tmp / "replay").mkdir()
+            arrays = _buffer_arrays(buffer)
+            for name, array in arrays.items():
+                np.save(tmp / "replay" / f"{name}.npy", array[:filled])
+            buffer_state = {"pos": buffer.pos, "full": buffer.full, "filled": filled, "arrays": sorted(arrays)}
+        state = {
+            "model": _model_attributes(model),
+            "objects": {name: _object_state(obj) for name, obj in _python_objects(model).items()},
+            "simulators": simulators.save_states(_training_envs(model), tmp),
+            "replay_buffer": buffer_state,
+            "python_random": random.getstate(),
+            "numpy_random": np.random.get_state(),
+            "extra": extra,
+        }
+        with open(tmp / _STATE, "wb") as handle:
+            cloudpickle.dump(state, handle)
+        files = sorted(p for p in tmp.rglob("*") if p.is_file())
+        meta = {
+            "format": FORMAT,
+            "timesteps": timesteps,
+            **identification,
+            "files": {str(p.relative_to(tmp)): p.stat().st_size for p in files},
+        }
+        (tmp / _META).write_text(json.dumps(meta, indent=2, sort_keys=True))
+        for path in [*files, tmp / _META]:
+            _fsync(path)
+        final = epoch_dir(directory, timesteps)
+        if final.exists():
+            shutil.rmtree(final)
+        os.replace(tmp, final)
+        _fsync(directory)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    for older, path in finished_checkpoints(directory):
+        if older != timesteps:
+            shutil.rmtree(path, ignore_errors=True)
+    return final
+
+
+def read(path: Path, identification: Mapping[str, Any]) -> dict[str, Any]:
+    """Read a checkpoint directory written by `save`, checking that it is whole and belongs to
+    the run; raise CheckpointError naming it otherwise."""
+    import cloudpickle
+    import torch
+
+    path = Path(path)
+    try:
+        meta = json.loads((path / _META).read_text())
+    except (OSError, ValueError) as error:
+        raise CheckpointError(f"checkpoint {path} has no readable {_META} ({error})") from error
+    if meta.get("format") != FORMAT or any(meta.get(k) != v for k, v in identification.items()):
+        raise CheckpointError(f"checkpoint {path} belongs to another run, schedule or format")
+    for name, size in meta["files"].items():
+        actual = (path / name).stat().st_size if (path / name).exists() else None
+        if actual != size:
+            raise CheckpointError(f"checkpoint {path}: {name} is {actual} bytes, {size} written (truncated or damaged)")
+    try:
+        with open(path / _STATE, "rb") as handle:
+            state = cloudpickle.load(handle)
+        state["torch"] = torch.load(path / _TORCH, weights_only=False)
+    except Exception as error:  # unpickling raises many types for damaged files
+        raise CheckpointError(f"checkpoint {path} cannot be read ({type(error).__name__}: {error})") from error
+    state["timesteps"] = meta["timesteps"]
+    state["path"] = path
+    return state
+
+
+def latest(directory: Path, identification: Mapping[str, Any], discard: Callable[[str], None] = log.warning) -> dict[str, Any] | None:
+    """The newest usable checkpoint of a run, or None. One that cannot be used is reported
+    through `discard` and removed, so that a damaged checkpoint never stops a run from starting
+    over; older ones are tried next."""
+    for _, path in finished_checkpoints(directory):
+        try:
+            return read(path, identification)
+        except CheckpointError as error:
+            discard(f"{error}; removed, the run goes on from an older checkpoint or from the start")
+            shutil.rmtree(path, ignore_errors=True)
+    return None
+
+
+def prepare(model: Any, state: Mapping[str, Any]) -> None:
+    """What must be set before `model.learn(reset_num_timesteps=False)` starts: the step
+    counter (learn trains to it plus the steps asked) and the last observation (learn resets the
+    environments when it has none)."""
+    model.num_timesteps = state["model"]["num_timesteps"]
+    model._last_obs = state["model"]["_last_obs"]
+
+
+def restore(model: Any, state: Mapping[str, Any]) -> None:
+    """Put the model back into the checkpoint's state; call it once `learn` has set itself up
+    (its callback's training start), so that nothing learn's setup does survives."""
+    objects = _python_objects(model)
+    if set(objects) != set(state["objects"]):
+        raise CheckpointError(f"checkpoint {state['path']} does not fit the run's environments")
+    model.set_parameters(state["torch"]["parameters"], exact_match=True, device="cpu")
+    from stable_baselines3.common.save_util import recursive_setattr
+
+    for name, value in state["torch"]["variables"].items():
+        # In place, as SB3's load does: an optimizer holds the tensor itself (SAC's log_ent_coef).
+        recursive_setattr(model, f"{name}.data", value.data)
+    for name, value in state["model"].items():
+        setattr(model, name, value)
+    for name, obj in objects.items():
+        _set_object_state(obj, state["objects"][name])
+    simulators.restore_states(_training_envs(model), state["simulators"], state["path"])
+    buffer, saved = _replay_buffer(model), state["replay_buffer"]
+    if saved is not None:
+        arrays = _buffer_arrays(buffer)
+        for name in saved["arrays"]:
+            # Memory-mapped, so the copy into the preallocated array is the only one in memory.
+            arrays[name][: saved["filled"]] = np.load(state["path"] / "replay" / f"{name}.npy", mmap_mode="r")
+        buffer.pos, buffer.full = saved["pos"], saved["full"]
+    random.setstate(state["python_random"])
+    np.random.set_state(state["numpy_random"])
+    import torch
+
+    torch.set_rng_state(state["torch"]["rng"])

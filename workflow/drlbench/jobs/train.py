@@ -1,0 +1,127 @@
+"""Training one run under the thesis's protocol: train to the schedule's total steps; at every
+evaluation point (0, the untrained policy, included) evaluate the frozen greedy policy, and keep
+a snapshot where the retention setting says so."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import shutil
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import torch
+
+from drlbench.jobs import checkpoints, outputs
+from drlbench.jobs.callback import EvaluationCallback
+from drlbench.jobs.logs import RunLog
+from drlbench.jobs.signals import heartbeat, stop_on_signals
+from drlbench.plan import runs
+from drlbench.plan.software import versions
+from drlbench.protocol.evaluation import Evaluator
+from drlbench.protocol.models import build_model, make_training_env, resolved_hyperparameters
+
+log = logging.getLogger(__name__)
+
+
+def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep_snapshots: Any, checkpoint_dir: Path | None = None) -> None:
+    """Run the protocol for one run and write its outputs (`out`: runs.OUTPUTS names to paths),
+    resuming from the run's latest checkpoint if it has one.
+
+    spec: runs.run_spec data. eval_envs and keep_snapshots are execution settings: they change
+    neither the rows nor the identity. checkpoint_dir: where the run's checkpoints live
+    (default checkpoints.checkpoint_dir(key)); it is removed once the outputs are complete."""
+    directory = Path(checkpoint_dir) if checkpoint_dir is not None else checkpoints.checkpoint_dir(spec["key"])
+    directory.mkdir(parents=True, exist_ok=True)
+    checkpoints.failure_path(directory).unlink(missing_ok=True)
+    progress = RunLog(log, {"run": spec["key"]})
+    reached = {"timesteps": None}
+    try:
+        with heartbeat(directory, spec["key"]), stop_on_signals():
+            _train(spec, out, eval_envs, keep_snapshots, directory, progress, reached)
+    except BaseException as error:
+        failure = {
+            "error": f"{type(error).__name__}: {error}",
+            "signal": getattr(error, "signal_name", None) or ("SIGINT" if isinstance(error, KeyboardInterrupt) else None),
+            "timesteps": reached["timesteps"],
+            "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        }
+        with contextlib.suppress(OSError):
+            outputs.write_text(json.dumps(failure), checkpoints.failure_path(directory))
+        raise
+    shutil.rmtree(directory, ignore_errors=True)
+
+
+def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict) -> None:
+    identity = spec["identity"]
+    torch.set_num_threads(identity["threads"])
+    env = make_training_env(identity)
+    model = build_model(identity, env)
+    evaluator = Evaluator(identity, eval_envs)
+    schedule = runs.Schedule.from_data(spec["schedule"])
+    points, total = schedule.points(), schedule.total_steps
+    identification = {"run": spec["key"], "spec": runs.spec_digest(spec)}
+    snapshots = checkpoints.snapshots_dir(directory)
+    keep = runs.kept_snapshots(points, keep_snapshots)
+
+    def save(timesteps: int, state: Mapping[str, Any]) -> None:
+        checkpoints.save(directory, timesteps, identification, model, state)
+        reached["timesteps"] = timesteps
+
+    def callback_from(resume_from):
+        return EvaluationCallback(identity, points, evaluator, snapshots, keep, progress, save, resume_from)
+
+    resume_from = checkpoints.latest(directory, identification, discard=progress.warning)
+    callback = None
+    if resume_from is not None:
+        try:
+            callback = callback_from(resume_from)
+        except checkpoints.CheckpointError as error:
+            progress.warning("%s; the run starts over", error)
+    if callback is None:
+        shutil.rmtree(snapshots, ignore_errors=True)
+        callback = callback_from(None)
+    callback.init_callback(model)
+    progress.info("%d training steps, %d evaluation points, %d threads", total, len(points), identity["threads"])
+    if callback.resume_from is not None:
+        reached["timesteps"] = resume_from["timesteps"]
+        progress.info("resuming from checkpoint at step %d (evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)
+        checkpoints.prepare(model, resume_from)
+        model.learn(total_timesteps=total - model.num_timesteps, reset_num_timesteps=False, callback=callback)
+    else:
+        callback.evaluate()  # the untrained policy
+        model.learn(total_timesteps=total, callback=callback)
+    if callback.next != len(points):
+        raise RuntimeError(f"{callback.next} of {len(points)} evaluation points reached")
+    with outputs.atomic_directory(out["snapshots"]) as snapshot_dir:
+        for timesteps in callback.snapshot_bytes:
+            path = runs.snapshot_path(snapshots, timesteps)
+            shutil.copyfile(path, runs.snapshot_path(snapshot_dir, timesteps))
+    with outputs.atomic_directory(out["final"]) as final_dir:
+        model.save(final_dir / "model.zip")
+        if model.get_vec_normalize_env() is not None:
+            model.get_vec_normalize_env().save(final_dir / "vecnormalize.pkl")
+    evaluator.close()
+    env.close()
+    timing = pd.DataFrame(callback.timing_rows).merge(pd.DataFrame(evaluator.timing), on="timesteps", validate="one_to_one")
+    episodes = pd.DataFrame(callback.episode_rows, columns=["timesteps", "return", "length"])
+    outputs.write_table(outputs.with_run_columns(pd.concat(evaluator.frames, ignore_index=True), spec), out["evaluation"])
+    outputs.write_table(outputs.with_run_columns(timing, spec), out["training"])
+    outputs.write_table(outputs.with_run_columns(episodes, spec), out["training_episodes"])
+    manifest = {
+        "key": spec["key"],
+        "identity": identity,
+        "schedule": spec["schedule"],
+        # resumed_at: the checkpoints (steps) the run went on from after a kill; its rows are those
+        # of an uninterrupted run all the same (tests/test_resume.py).
+        "execution": {"eval_envs": eval_envs, "keep_snapshots": keep_snapshots, "resumed_at": callback.resumed_at},
+        "snapshot_bytes": {str(t): b for t, b in sorted(callback.snapshot_bytes.items())},
+        "final_bytes": sum(path.stat().st_size for path in Path(out["final"]).iterdir()),
+        "model": resolved_hyperparameters(model),
+        "versions": versions(),
+    }
+    outputs.write_manifest(manifest, out["manifest"])  # last: a run with a manifest is finished

@@ -1,0 +1,245 @@
+"""The configuration: loading, validation, and resolving an algorithm entry.
+
+An algorithm's resolved entry is its registry entry deep-merged with the scaling overrides (when
+enabled), then the variant's overrides, then the scaling overrides of that variant. Nothing in
+the config is ever evaluated as Python: classes, schedules, noise and activations are looked up
+in fixed tables (drlbench.registry).
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from drlbench.plan.registry import ALGORITHM_CLASSES, is_on_policy
+
+#: workflow/: the schemas and resources beside the package (an editable install: `pip install -e .`).
+WORKFLOW = Path(__file__).resolve().parents[2]
+SCHEMA_PATH = WORKFLOW / "schemas" / "config.schema.yaml"
+#: libyaml's safe loader where PyYAML was built with it: the same data, parsed about 10x faster
+#: (every dry run reads the claims file and the schemas).
+YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+#: The five per-episode metrics of Section 3.1, as columns of the evaluation table.
+METRICS = ("discounted_return", "return", "length", "value_estimate", "entropy")
+#: The columns that name a label (a study's view of a run), first in every study table.
+LABELS = ("study", "library", "task", "algo", "variant", "seed")
+#: The thesis's order of libraries, tasks and algorithm rows, for figures and tables.
+LIBRARY_ORDER = ("gym", "pybullet", "dmc")
+THESIS_TASKS = ("hopper", "walker", "cheetah", "ant")
+THESIS_ALGORITHMS = ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")
+
+
+class ConfigError(ValueError):
+    """A configuration problem, with the offending key in the message."""
+
+
+def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
+    """Return base updated by override, recursing into mappings (lists and scalars replace)."""
+    merged = copy.deepcopy(dict(base))
+    for key, value in override.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def load_config(*paths: str | Path) -> dict[str, Any]:
+    """Read YAML files and deep-merge them in order, as `snakemake --configfile` does."""
+    config: dict[str, Any] = {}
+    for path in paths:
+        with open(path) as handle:
+            config = deep_merge(config, yaml.load(handle, Loader=YAML_LOADER) or {})
+    return config
+
+
+def _key(path: Iterator[Any]) -> str:
+    parts = []
+    for part in path:
+        parts.append(f"[{part}]" if isinstance(part, int) else f".{part}")
+    return "".join(parts).lstrip(".") or "<top level>"
+
+
+def _schema_errors(config: Mapping[str, Any]) -> list[str]:
+    with open(SCHEMA_PATH) as handle:
+        schema = yaml.load(handle, Loader=YAML_LOADER)
+    validator = jsonschema.Draft202012Validator(schema)
+    messages = []
+    for error in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
+        key = _key(error.absolute_path)
+        message = error.message
+        if error.validator == "enum":
+            message = f"{error.instance!r} is not allowed; allowed values: {error.validator_value}"
+        if error.validator == "type" and error.validator_value == "boolean" and isinstance(error.instance, str):
+            message += f" (Snakemake's --config reads only True and False as booleans: {key}=True)"
+        messages.append(f"config key '{key}': {message}")
+    return messages
+
+
+def _unknown(key: str, value: Any, allowed: Any) -> str:
+    return f"config key '{key}': unknown {value!r}; allowed values: {sorted(allowed)}"
+
+
+def seeds_of(study: Mapping[str, Any]) -> list[int]:
+    seeds = study["seeds"]
+    return list(range(seeds)) if isinstance(seeds, int) else list(seeds)
+
+
+def epoch_steps_of(config: Mapping[str, Any], study: Mapping[str, Any]) -> int:
+    """A study's epoch length: its own `epoch_steps`, else the protocol's."""
+    return study.get("epoch_steps", config["protocol"]["epoch_steps"])
+
+
+def variants_of(study: Mapping[str, Any], environment: str, algo: str) -> list[str]:
+    """The variants a study runs for one environment and algorithm: `variants_for` where it
+    names them, else the study's `variants`."""
+    return study.get("variants_for", {}).get(environment, {}).get(algo, study["variants"])
+
+
+def resolve_algorithm(config: Mapping[str, Any], algo: str, variant: str) -> dict[str, Any]:
+    """The algorithm's registry entry with scaling (if enabled), the variant, and the entry's own
+    overrides for that variant merged in."""
+    entry = dict(config["algorithms"][algo])
+    own = entry.pop("variants", {}).get(variant, {})
+    scaling = config["scaling"]
+    if scaling["enabled"]:
+        entry = deep_merge(entry, scaling.get("algorithms", {}).get(algo, {}))
+    entry = deep_merge(deep_merge(entry, config["variants"][variant]), own)
+    if scaling["enabled"]:
+        entry = deep_merge(entry, scaling.get("variants", {}).get(variant, {}))
+    return entry
+
+
+def rollout_steps(algorithm: Mapping[str, Any]) -> int | None:
+    """Environment steps between two updates, which an epoch must be a multiple of; None where
+    the entry does not state its n_steps (on-policy) or train_freq (off-policy): the plan reads no
+    class's defaults (that would import torch), so the check asks for the value to be stated."""
+    value = algorithm["hyperparameters"].get("n_steps" if is_on_policy(algorithm["class"]) else "train_freq")
+    return None if value is None else value * algorithm["n_envs"]
+
+
+def selected_studies(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The studies to run: those `select_studies` names (a config overlay cannot delete a study,
+    so selecting is how one runs alone), else all."""
+    names = config.get("select_studies", list(config["studies"]))
+    return {name: config["studies"][name] for name in names}
+
+
+def _entries_with_class(config: Mapping[str, Any]) -> Iterator[tuple[str, Mapping[str, Any]]]:
+    """(key, entry) for every algorithm entry and override, each of which may name a class."""
+    for name, algorithm in config["algorithms"].items():
+        yield f"algorithms.{name}", algorithm
+        for variant, override in algorithm.get("variants", {}).items():
+            yield f"algorithms.{name}.variants.{variant}", override
+    yield from ((f"variants.{name}", override) for name, override in config["variants"].items())
+    for field in ("algorithms", "variants"):
+        yield from ((f"scaling.{field}.{name}", override) for name, override in config["scaling"].get(field, {}).items())
+
+
+def _names_errors(config: Mapping[str, Any]) -> list[str]:
+    errors = []
+    low, high = config["statistics"]["run_percentiles"]
+    if low >= high:
+        errors.append(f"config key 'statistics.run_percentiles': {low} is not below {high}")
+    for index, name in enumerate(config.get("select_studies", [])):
+        if name not in config["studies"]:
+            errors.append(_unknown(f"select_studies[{index}]", name, config["studies"]))
+    for key, entry in _entries_with_class(config):
+        if "class" in entry and entry["class"] not in ALGORITHM_CLASSES:
+            errors.append(_unknown(f"{key}.class", entry["class"], ALGORITHM_CLASSES))
+    for name, algorithm in config["algorithms"].items():
+        for variant in algorithm.get("variants", {}):
+            if variant not in config["variants"]:
+                errors.append(_unknown(f"algorithms.{name}.variants.{variant}", variant, config["variants"]))
+    for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
+        for name in config["scaling"].get(field, {}):
+            if name not in registry:
+                errors.append(_unknown(f"scaling.{field}.{name}", name, registry))
+    libraries = {name.split("/")[0] for name in config["environments"]}
+    for study_name, study in config["studies"].items():
+        prefix = f"studies.{study_name}"
+        for index, env in enumerate(study["environments"]):
+            if env not in config["environments"]:
+                if env.split("/")[0] not in libraries:
+                    errors.append(_unknown(f"{prefix}.environments[{index}]", env, [f"{lib}/..." for lib in libraries]) + " (unknown library)")
+                else:
+                    errors.append(_unknown(f"{prefix}.environments[{index}]", env, config["environments"]))
+        for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
+            for index, name in enumerate(study[field]):
+                if name not in registry:
+                    errors.append(_unknown(f"{prefix}.{field}[{index}]", name, registry))
+        for index, variant in enumerate(study.get("contrast", [])):
+            if variant not in study["variants"]:
+                errors.append(_unknown(f"{prefix}.contrast[{index}]", variant, study["variants"]))
+        for env, by_algo in study.get("variants_for", {}).items():
+            if env not in config["environments"]:  # registered but not studied: unused
+                errors.append(_unknown(f"{prefix}.variants_for.{env}", env, config["environments"]))
+            for algo, variants in by_algo.items():
+                if algo not in config["algorithms"]:  # registered but not studied: unused
+                    errors.append(_unknown(f"{prefix}.variants_for.{env}.{algo}", algo, config["algorithms"]))
+                for index, variant in enumerate(variants):
+                    if variant not in config["variants"]:
+                        errors.append(_unknown(f"{prefix}.variants_for.{env}.{algo}[{index}]", variant, config["variants"]))
+        for env in study["environments"]:
+            if env in config["environments"] and env not in config["statistics"]["reference_scores"]:
+                errors.append(
+                    f"config key 'statistics.reference_scores': no entry for {env} (study {study_name}), "
+                    "the score that normalizes to 1 in the aggregates across tasks"
+                )
+        for group, algos in study.get("figures", {}).get("groups", {}).items():
+            for index, algo in enumerate(algos):
+                if algo not in config["algorithms"]:  # registered but not studied: left out of the figure
+                    errors.append(_unknown(f"{prefix}.figures.groups.{group}[{index}]", algo, config["algorithms"]))
+    return errors
+
+
+def _divisibility_errors(config: Mapping[str, Any]) -> list[str]:
+    errors = []
+    for study_name, study in config["studies"].items():
+        epoch_steps = epoch_steps_of(config, study)
+        key = f"studies.{study_name}.epoch_steps" if "epoch_steps" in study else "protocol.epoch_steps"
+        checked = set()
+        for env in study["environments"]:
+            for algo in study["algorithms"]:
+                for variant in variants_of(study, env, algo):
+                    if (algo, variant) in checked:
+                        continue
+                    checked.add((algo, variant))
+                    steps = rollout_steps(resolve_algorithm(config, algo, variant))
+                    if steps is None:
+                        errors.append(
+                            f"config key 'algorithms.{algo}.hyperparameters': {algo} ({variant}) states neither n_steps (on-policy) "
+                            "nor train_freq (off-policy); state it, so that every epoch can be checked to end on an update boundary"
+                        )
+                    elif epoch_steps % steps:
+                        errors.append(
+                            f"config key '{key}': {epoch_steps} (study {study_name}) is not a multiple of "
+                            f"{algo} ({variant})'s rollout of {steps} steps (n_steps or train_freq times n_envs), "
+                            "so epochs would not end on an update boundary"
+                        )
+    return errors
+
+
+def check_config(config: Mapping[str, Any]) -> None:
+    """Raise ConfigError naming every bad key (schema first, then cross-references, then step
+    counts)."""
+    errors = _schema_errors(config) or _names_errors(config) or _divisibility_errors(config)
+    if errors:
+        raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
+
+
+def spans(numbers: Sequence[int]) -> str:
+    """Sorted integers as ranges, for messages and captions: [0, 1, 2, 5] -> '0-2, 5'."""
+    runs: list[list[int]] = []
+    for n in numbers:
+        if runs and n == runs[-1][1] + 1:
+            runs[-1][1] = n
+        else:
+            runs.append([n, n])
+    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in runs)

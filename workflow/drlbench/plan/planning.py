@@ -1,0 +1,128 @@
+"""Planning: what the studies produce (figures, known from the config before any job) and what
+they cost (runs, training and evaluation steps, core-hours, disk), from the table of measured
+throughput that workflow/benchmarks/throughput.py writes. Snakemake imports this module to plan:
+no pandas here (drlbench.report.plan prints the plan as tables)."""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from drlbench.plan import runs
+from drlbench.plan.config import METRICS, WORKFLOW
+from drlbench.plan.registry import has_entropy
+from drlbench.plan.studies import Plan
+
+#: Measured throughput and sizes, per environment, algorithm and network (benchmarks/throughput.py).
+THROUGHPUT = WORKFLOW / "resources" / "throughput.csv"
+#: Assumed for the tables' disk estimate: episodes per evaluation and bytes per Parquet row.
+EPISODES_PER_EVALUATION = 64
+BYTES_PER_ROW = 40
+
+
+def net_of(algorithm: Mapping[str, Any]) -> str:
+    """The policy's hidden layers, e.g. '400x300' (the actor's; critics have the same here)."""
+    arch = algorithm["hyperparameters"].get("policy_kwargs", {}).get("net_arch", {})
+    layers = arch.get("pi", []) if isinstance(arch, Mapping) else arch
+    return "x".join(map(str, layers)) or "default"
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One figure of a study: a panel per library for each of `metrics`, a line per algorithm of
+    `algorithms` and variant."""
+
+    study: str
+    task: str
+    name: str
+    group: str
+    metrics: tuple[str, ...]
+    algorithms: tuple[str, ...]
+
+    @property
+    def path(self) -> str:
+        return f"{self.study}/figures/{self.task}/{self.name}.png"
+
+
+def tasks_of(config: Mapping[str, Any], study: str) -> list[str]:
+    """The study's tasks, in config order (a task is shared by its libraries' environments)."""
+    return list(dict.fromkeys(env.split("/")[1] for env in config["studies"][study]["environments"]))
+
+
+def metrics_of(config: Mapping[str, Any], study: str, task: str, algorithms: tuple[str, ...], metrics: tuple[str, ...]) -> list[str]:
+    """The metrics figured for a task: episode length is left out where every library's horizon
+    is fixed (Section 3.1), entropy where no algorithm of the figure has one."""
+    envs = [env for env in config["studies"][study]["environments"] if env.split("/")[1] == task]
+    kept = list(metrics)
+    if "length" in kept and all(config["environments"][env]["fixed_horizon"] for env in envs):
+        kept.remove("length")
+    if "entropy" in kept and not any(has_entropy(config["algorithms"][algo]["class"]) for algo in algorithms):
+        kept.remove("entropy")
+    return kept
+
+
+def figures_of(config: Mapping[str, Any], study: str) -> list[Figure]:
+    spec = config["studies"][study]
+    figures = spec.get("figures", {})
+    groups = figures.get("groups", {"all": spec["algorithms"]})
+    groups = {name: [a for a in algos if a in spec["algorithms"]] for name, algos in groups.items()}
+    groups = {name: algos for name, algos in groups.items() if algos}  # algorithms the study does not run are left out
+    wanted = tuple(figures.get("metrics", METRICS))
+    result = []
+    for task in tasks_of(config, study):
+        for group, algorithms in groups.items():
+            metrics = metrics_of(config, study, task, tuple(algorithms), wanted)
+            if figures.get("one_per_metric", True):
+                for metric in metrics:
+                    name = metric if len(groups) == 1 else f"{group}_{metric}"
+                    result.append(Figure(study, task, name, group, (metric,), tuple(algorithms)))
+            elif metrics:
+                result.append(Figure(study, task, group, group, tuple(metrics), tuple(algorithms)))
+    return result
+
+
+def throughput_rows(path: Path = THROUGHPUT) -> dict[tuple[str, str, str], dict[str, Any]]:
+    """The measured throughput table as {(environment, algo, net): row}, numbers as floats."""
+    with open(path, newline="") as handle:
+        return {
+            (row.pop("environment"), row.pop("algo"), row.pop("net")): {k: v if k in ("cpu", "date") else float(v) for k, v in row.items()}
+            for row in csv.DictReader(handle)
+        }
+
+
+def first_labels(plan: Plan) -> dict[str, Any]:
+    """Each run key's first label: the environment and algorithm names its costs are looked up by."""
+    first: dict[str, Any] = {}
+    for label, key in plan.labels.items():
+        first.setdefault(key, label)
+    return first
+
+
+def run_cost(key: str, spec: Mapping[str, Any], label: Any, rows: Mapping[tuple, Mapping[str, Any]], keep: Any) -> dict[str, Any]:
+    """One run's steps, estimated core-hours (NaN where the table has no row for its environment,
+    algorithm and network) and disk: the planner's row, and the basis of a job's runtime. rows:
+    the throughput table's, by (environment, algo, net): `throughput.to_dict("index")`, once, since
+    a pandas .loc per run was most of the cost of pricing thousands."""
+    schedule = runs.Schedule.from_data(spec["schedule"])
+    points = schedule.points()
+    net = net_of(spec["identity"]["algorithm"])
+    train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]
+    row = rows.get((label.environment, label.algo, net))
+    measured = row is not None
+    return {
+        "run": key,
+        "environment": label.environment,
+        "algo": label.algo,
+        "net": net,
+        "measured": measured,
+        "train_steps": train_steps,
+        "eval_steps": eval_steps,
+        "core_hours": (train_steps / row["train_steps_per_s"] + eval_steps / row["eval_steps_per_s"]) / 3600 if measured else float("nan"),
+        "snapshot_bytes": len(runs.kept_snapshots(points, keep)) * row["snapshot_bytes"] if measured else float("nan"),
+        "all_snapshot_bytes": len(points) * row["snapshot_bytes"] if measured else float("nan"),
+        "final_bytes": row["final_bytes"] if measured else float("nan"),
+        "table_bytes": len(points) * EPISODES_PER_EVALUATION * BYTES_PER_ROW,
+    }

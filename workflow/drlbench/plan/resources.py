@@ -1,0 +1,138 @@
+"""What a training job asks a cluster for: CPUs, time and memory, from the run's spec alone.
+
+- threads: the run's torch threads (its identity's `threads`).
+- runtime (minutes): the planner's per-run estimate (planning.run_cost, from the measured
+  single-thread throughput table), times RUNTIME_SAFETY, times the attempt, so that a job killed
+  by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES. More threads are
+  not counted as faster: the table was measured on one.
+- mem_mb: BASE_MB (interpreter, torch, Stable-Baselines3 and the model), the environment
+  library's imports (import_mb) and each of the job's environments (env_mb: a PyBullet
+  environment holds 29 MB, a DeepMind Control one 14 MB, a Gymnasium MuJoCo one 1 MB; a job has
+  protocol.eval_envs of them and n_envs for training), plus the replay buffer counted twice (the
+  buffer and a copy of its filled part, for saving or loading a checkpoint), times MEMORY_MARGIN.
+  `python workflow/benchmarks/performance.py --only memory` measures every algorithm's job on its
+  largest task against this.
+
+Sizes of observations and actions, and the environments' memory, come from
+workflow/resources/spaces.csv (measured by workflow/benchmarks/spaces.py), so that Snakemake
+never builds an environment to plan.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from drlbench.plan.config import WORKFLOW
+from drlbench.plan.planning import first_labels, run_cost, throughput_rows
+
+#: Measured spaces per configured environment (benchmarks/spaces.py).
+SPACES = WORKFLOW / "resources" / "spaces.csv"
+#: The throughput table is a median on an idle core; a cluster core may be slower or shared.
+RUNTIME_SAFETY = 2.0
+#: Start-up (imports, environments) and a scheduler's minute granularity.
+MIN_RUNTIME_MINUTES = 10
+#: Peak RSS of the thesis's SAC job on gym/ant with a 1000-row buffer, 511 MB (benchmarks/memory.py
+#: --buffer-size 1000, 17 December 2026), less its 17 environments and their imports (42 MB by
+#: spaces.csv), rounded up. Before the environments were counted apart, PyBullet's on-policy jobs
+#: peaked at 970 MB against a request of 578 MB.
+BASE_MB = 470
+#: Copies of the replay buffer budgeted: the buffer, and its filled part saved or loaded by a checkpoint.
+BUFFER_COPIES = 2
+#: Measured on-policy peaks are 0.95 of the request at 1.05 (PyBullet, 16 evaluation environments):
+#: a library version or allocator that takes a few percent more must not kill the job.
+MEMORY_MARGIN = 1.15
+#: SB3's ReplayBuffer: actions are stored as float32 (float64 is cast down); rewards, dones and
+#: timeouts as float32; observations in the observation space's own dtype.
+ACTION_BYTES = 4
+SCALAR_FIELDS_BYTES = 3 * 4
+
+
+def read_spaces(path: Path = SPACES) -> dict[str, dict[str, float]]:
+    """{environment name: {obs_dim, obs_itemsize, act_dim (int), import_mb, env_mb}} from the measured table."""
+    with open(path, newline="") as handle:
+        return {
+            row["environment"]: {k: int(row[k]) for k in ("obs_dim", "obs_itemsize", "act_dim")} | {k: float(row[k]) for k in ("import_mb", "env_mb")}
+            for row in csv.DictReader(handle)
+        }
+
+
+def replay_buffer_bytes(algorithm: Mapping[str, Any], space: Mapping[str, int]) -> int:
+    """Bytes of SB3's ReplayBuffer once full; 0 for on-policy algorithms (no `buffer_size`).
+    Its buffer_size is divided among n_envs, so the total is buffer_size rows."""
+    hyper = algorithm["hyperparameters"]
+    if "buffer_size" not in hyper:
+        return 0
+    observation_copies = 1 if hyper.get("optimize_memory_usage", False) else 2  # observations and next_observations
+    row = observation_copies * space["obs_dim"] * space["obs_itemsize"] + space["act_dim"] * ACTION_BYTES + SCALAR_FIELDS_BYTES
+    return int(hyper["buffer_size"]) * row
+
+
+def mem_mb(algorithm: Mapping[str, Any], space: Mapping[str, float], eval_envs: int) -> int:
+    """A job's request: its base, environments (eval_envs for evaluation, n_envs for training)
+    and two copies of its replay buffer, with the margin."""
+    environments = space["import_mb"] + (eval_envs + algorithm.get("n_envs", 1)) * space["env_mb"]
+    return math.ceil((BASE_MB + environments + BUFFER_COPIES * replay_buffer_bytes(algorithm, space) / 2**20) * MEMORY_MARGIN)
+
+
+def core_hours(cost: Mapping[str, Any], rows: Mapping[tuple[str, str, str], Mapping[str, Any]]) -> float:
+    """planning.run_cost's core_hours; for a run the table has not measured (a task or algorithm
+    added since), the slowest rates measured for its algorithm and network, else the slowest of all.
+    rows: planning.throughput_rows."""
+    if cost["measured"]:
+        return float(cost["core_hours"])
+    same = [row for (_, algo, net), row in rows.items() if (algo, net) == (cost["algo"], cost["net"])]
+    rates = same or list(rows.values())
+    slowest = {name: min(row[name] for row in rates) for name in ("train_steps_per_s", "eval_steps_per_s")}
+    return (cost["train_steps"] / slowest["train_steps_per_s"] + cost["eval_steps"] / slowest["eval_steps_per_s"]) / 3600
+
+
+def runtime_minutes(hours: float, attempt: int = 1) -> int:
+    """Minutes asked for attempt `attempt` (1, 2, ...) of a run estimated at `hours` core-hours."""
+    return max(MIN_RUNTIME_MINUTES, math.ceil(hours * 60 * RUNTIME_SAFETY * attempt))
+
+
+class JobResources:
+    """The train rule's resources per run key, from the plan; tables read once, on first use."""
+
+    def __init__(self, config: Mapping[str, Any], plan: Any):
+        self.config, self.plan = config, plan
+        self._first = None
+        self._rows = None
+        self._core_hours: dict[str, float] = {}
+        self._spaces = None
+
+    def _label(self, key: str):
+        if self._first is None:
+            self._first = first_labels(self.plan)
+        return self._first[key]
+
+    def _hours(self, key: str) -> float:
+        """The planner's core-hours for the run, computed once per run."""
+        if key not in self._core_hours:
+            if self._rows is None:
+                self._rows = throughput_rows()
+            cost = run_cost(key, self.plan.specs[key], self._label(key), self._rows, self.config["protocol"]["snapshots"])
+            self._core_hours[key] = core_hours(cost, self._rows)
+        return self._core_hours[key]
+
+    def runtime(self, key: str, attempt: int = 1) -> int:
+        return runtime_minutes(self._hours(key), attempt)
+
+    def seconds(self, key: str) -> float:
+        """The planner's estimate of the run on one thread (its scheduling priority)."""
+        return round(self._hours(key) * 3600, 1)
+
+    def mem_mb(self, key: str) -> int:
+        if self._spaces is None:
+            self._spaces = read_spaces()
+        environment = self._label(key).environment
+        if environment not in self._spaces:
+            raise ValueError(f"environments.{environment}: no measured spaces in {SPACES.name}; run python workflow/benchmarks/spaces.py")
+        return mem_mb(self.plan.specs[key]["identity"]["algorithm"], self._spaces[environment], self.config["protocol"]["eval_envs"])
+
+    def threads(self, key: str) -> int:
+        return int(self.plan.specs[key]["identity"]["threads"])

@@ -1,0 +1,156 @@
+"""What a run is: its identity, key, paths, manifest and snapshots.
+
+A run is identified by what it computes, never by the study that asked for it. Its identity is
+the resolved configuration that changes its rows:
+
+- the environment's Gymnasium id and wrappers (not its name or its Table 2.1 row);
+- the resolved algorithm (class, n_envs, normalize, every hyperparameter given);
+- the evaluation numbers that change rows: the step budget, and for SAC the entropy estimate's
+  samples and seed (eval_envs does not: the batched evaluation is exact);
+- the torch threads (more than one changes the floating-point sums of the bigger networks:
+  SAC (400, 300) on Hopper differed after 600 steps with 2 threads; PPO (32, 32) did not);
+- the seed;
+- the total training steps, only where a schedule over training progress makes every update
+  depend on them (A2C's and PPO1's 'linear'). Elsewhere a shorter run is a prefix of a longer
+  one and is read from it.
+
+The run key `<environment id>/<Class>-<digest>/<seed>` names its directory under results/runs/;
+the digest is the SHA-256 of the identity's canonical JSON. Which evaluation points a run has and
+how long it trains (its schedule) follow from the studies that need it; they are Snakemake
+params of the train job, so a longer request trains the run again.
+
+Snapshots hold only what re-evaluation needs: the policy's weights (actor and critics; no target
+networks, no optimizer state) and the observation-normalization statistics.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+# Snakemake imports this module to plan; what trains, saves and loads models (torch, the
+# algorithm libraries) is imported inside the functions that need it, so that planning stays fast.
+
+RUNS_DIR = "results/runs"
+LOGS_DIR = "results/logs/train"
+#: The files of a run, by output name. `snapshots` and `final` are directories.
+OUTPUTS = {
+    "evaluation": "evaluation.parquet",
+    "training": "training.parquet",
+    "training_episodes": "training_episodes.parquet",
+    "snapshots": "snapshots",
+    "final": "final",
+    "manifest": "manifest.json",
+}
+#: Regular expression of a run key, for the train rule's wildcard.
+KEY_PATTERN = r"[A-Za-z0-9_.\-]+/[A-Za-z0-9_]+-[0-9a-f]{10}/[0-9]+"
+
+
+def canonical_json(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"))
+
+
+def digest(identity: Mapping[str, Any]) -> str:
+    """10 hex digits of the SHA-256 of the identity without its seed (seeds share a directory)."""
+    without_seed = {k: v for k, v in identity.items() if k != "seed"}
+    return hashlib.sha256(canonical_json(without_seed).encode()).hexdigest()[:10]
+
+
+def spec_digest(spec: Mapping[str, Any]) -> str:
+    """SHA-256 of what a train job computes (identity and schedule): a checkpoint resumes only
+    the job that wrote it."""
+    return hashlib.sha256(canonical_json({"identity": spec["identity"], "schedule": spec["schedule"]}).encode()).hexdigest()
+
+
+def run_key(identity: Mapping[str, Any]) -> str:
+    env = re.sub(r"[^A-Za-z0-9_.\-]", "-", identity["environment"]["id"])
+    cls = identity["algorithm"]["class"].rpartition(".")[2]
+    return f"{env}/{cls}-{digest(identity)}/{identity['seed']}"
+
+
+def configuration_of(key: str) -> str:
+    """The key without its seed: the runs that differ only in the seed share it."""
+    return key.rpartition("/")[0]
+
+
+def run_dir(key: str) -> str:
+    return f"{RUNS_DIR}/{key}"
+
+
+def key_of_output(path: str | Path) -> str:
+    """The run key of one of its outputs' paths (run_outputs' inverse)."""
+    parts = Path(path).parts
+    start = len(Path(RUNS_DIR).parts)
+    if parts[:start] != Path(RUNS_DIR).parts or len(parts) < start + 4:
+        raise ValueError(f"{path} is not an output of a run under {RUNS_DIR}/")
+    return "/".join(parts[start : start + 3])
+
+
+def run_outputs(key: str) -> dict[str, str]:
+    return {name: f"{run_dir(key)}/{file}" for name, file in OUTPUTS.items()}
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """When a run is evaluated and how long it trains.
+
+    evaluate: ((every, until), ...): evaluate at every multiple of `every` steps up to `until`
+    (0 included). Minimal: no pair's points are a subset of another's. total_steps: the largest
+    `until`."""
+
+    evaluate: tuple[tuple[int, int], ...]
+
+    @classmethod
+    def of(cls, requests: Sequence[tuple[int, int]]) -> Schedule:
+        unique = sorted(set(requests))
+        kept = [(every, until) for every, until in unique if not any((e, u) != (every, until) and every % e == 0 and until <= u for e, u in unique)]
+        return cls(tuple(kept))
+
+    @classmethod
+    def from_data(cls, data: Mapping[str, Any]) -> Schedule:
+        """From `as_data`'s spelling (a run spec's `schedule`, lists from JSON or YAML)."""
+        return cls(tuple(tuple(pair) for pair in data["evaluate"]))
+
+    @property
+    def total_steps(self) -> int:
+        return max(until for _, until in self.evaluate)
+
+    def points(self) -> list[int]:
+        """Every evaluation point, in steps, ascending (0 first)."""
+        return list(_points(self.evaluate))
+
+    def as_data(self) -> dict[str, Any]:
+        return {"total_steps": self.total_steps, "evaluate": [list(pair) for pair in self.evaluate]}
+
+
+@functools.cache
+def _points(evaluate: tuple[tuple[int, int], ...]) -> tuple[int, ...]:
+    # Thousands of runs share a few schedules: the planner, the status command and each job's
+    # runtime request would otherwise build the same few hundred points again for every run.
+    return tuple(sorted({t for every, until in evaluate for t in range(0, until + 1, every)}))
+
+
+def run_spec(key: str, identity: Mapping[str, Any], schedule: Schedule) -> dict[str, Any]:
+    """Everything a train job needs, as plain data: its Snakemake params."""
+    return {"key": key, "identity": dict(identity), "schedule": schedule.as_data()}
+
+
+def kept_snapshots(points: Sequence[int], keep: Any) -> list[int]:
+    """The evaluation points that keep a snapshot: `all`, `final`, or {every: k} (every k-th point,
+    counted from the untrained policy, and the final one)."""
+    if keep == "all":
+        return list(points)
+    if keep == "final":
+        return [points[-1]]
+    every = keep["every"]
+    return sorted(set(points[::every]) | {points[-1]})
+
+
+def snapshot_path(directory: Path, timesteps: int) -> Path:
+    return Path(directory) / f"{timesteps:010d}.pt"

@@ -1,0 +1,25 @@
+"""The thesis's own numbers, as data: its software versions (Section 3.1), protocol and studies
+(Sections 3.1 and 4.1-4.3). The config's values are compared with these, never replaced by them."""
+
+from __future__ import annotations
+
+#: Versions of Section 3.1.
+THESIS_VERSIONS = {
+    "python": "3.7.4",
+    "tensorflow-gpu": "1.15.0",
+    "stable-baselines": "2.10.0",
+    "gym": "0.17.2",
+    "pybullet": "3.0.4",
+    "dm-control": "0.0.322773188",
+}
+
+
+#: The thesis's protocol numbers: Section 3.1, and per study Sections 4.1-4.3.
+THESIS_PROTOCOL = {"epoch_steps": 32768, "eval_steps": 16384}
+
+
+THESIS_STUDIES = {
+    "general": {"epochs": 100, "epoch_steps": 32768, "seeds": 25},
+    "normalization": {"epochs": 350, "epoch_steps": 16384, "seeds": 25},
+    "network": {"epochs": 100, "epoch_steps": 32768, "seeds": 25},
+}

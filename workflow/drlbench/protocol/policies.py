@@ -1,0 +1,181 @@
+"""Greedy, frozen views of Stable-Baselines3 policies, batched, with the quantities Section 3.1
+measures: the greedy action, the value estimate at a state, and the policy's entropy.
+
+- On-policy (A2C, TRPO, PPO): action = mean of the diagonal Gaussian, clipped to the action
+  bounds as SB3's `predict` does; V = the critic's V(s); entropy = the Gaussian's exact entropy.
+- DDPG: action = mu(s); V = Q(s, mu(s)); no entropy.
+- TD3: action = mu(s); V = min(Q1, Q2)(s, mu(s)); no entropy.
+- SAC: action = tanh(mean); V = min(Q1, Q2)(s, tanh(mean)) (Section 3.1: "the minimum value of
+  the two Q-value functions"); entropy by the protocol's `sac_entropy`:
+  'gaussian': the exact entropy of the Gaussian before the tanh, sum_i (log std_i + 0.5 log(2 pi e)),
+  the `entropy` Stable Baselines 2's SAC policy exposes (sac/policies.py:218, formula :35);
+  'squashed': the entropy of the squashed Gaussian (in SB3's [-1, 1] action scale) by a
+  Monte-Carlo estimate -mean_k log pi(a_k | s) with a_k = tanh(mean + std * xi_k) for fixed
+  samples xi_k ~ N(0, I) drawn once from a seed.
+Critics see the action in the policy's own scale, as in training.
+With observation normalization, observations go through the snapshot's frozen statistics
+(ObservationNormalizer, VecNormalize's own transform).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import torch
+from stable_baselines3 import SAC, TD3
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.distributions import DiagGaussianDistribution
+from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+from stable_baselines3.common.policies import BaseModel
+
+from drlbench.protocol.evaluation import GreedyPolicy
+
+
+class ObservationNormalizer:
+    """The training normalizer's observation transform with frozen statistics:
+    clip((obs - mean) / sqrt(max(var, min_var) + epsilon), -clip_obs, clip_obs), as float32
+    (VecNormalize: min_var 0; Stable Baselines 2's DDPG: epsilon 0, min_var 1e-2)."""
+
+    def __init__(self, mean: np.ndarray, var: np.ndarray, clip_obs: float, epsilon: float, min_var: float = 0.0):
+        self.mean, self.var, self.clip_obs, self.epsilon, self.min_var = mean, var, clip_obs, epsilon, min_var
+
+    @classmethod
+    def from_state(cls, state: Mapping[str, Any] | None) -> ObservationNormalizer | None:
+        """From a snapshot's statistics (None: the run does not normalize)."""
+        if state is None:
+            return None
+        return cls(np.asarray(state["mean"]), np.asarray(state["var"]), state["clip_obs"], state["epsilon"], state.get("min_var", 0.0))
+
+    def normalize_obs(self, observations: np.ndarray) -> np.ndarray:
+        normalized = (observations - self.mean) / np.sqrt(np.maximum(self.var, self.min_var) + self.epsilon)
+        return np.clip(normalized, -self.clip_obs, self.clip_obs).astype(np.float32)
+
+
+class FrozenPolicy(GreedyPolicy):
+    def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None):
+        self.model = model
+        self.policy = model.policy
+        self.policy.set_training_mode(False)
+        self.normalizer = normalizer
+
+    def _tensor(self, observations: np.ndarray) -> torch.Tensor:
+        if self.normalizer is not None:
+            observations = self.normalizer.normalize_obs(observations)
+        return torch.as_tensor(np.asarray(observations, dtype=np.float32))
+
+    def act(self, observations: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        with torch.inference_mode():
+            return self._act(self._tensor(observations))
+
+    def value(self, observations: np.ndarray) -> np.ndarray:
+        with torch.inference_mode():
+            return self._value(self._tensor(observations)).reshape(-1).numpy()
+
+
+class OnPolicyGreedy(FrozenPolicy):
+    def _act(self, obs):
+        space = self.model.action_space
+        if isinstance(self.policy.action_dist, DiagGaussianDistribution):
+            # get_distribution's mode and entropy, bit for bit, without building the
+            # torch.distributions object, which cost more than the (32, 32) network.
+            policy = self.policy
+            latent = policy.mlp_extractor.forward_actor(BaseModel.extract_features(policy, obs, policy.pi_features_extractor))
+            actions = policy.action_net(latent).numpy()
+            entropy = (0.5 + 0.5 * math.log(2 * math.pi) + torch.log(policy.log_std.exp())).expand(len(actions), -1).sum(dim=1)
+        else:
+            distribution = self.policy.get_distribution(obs)
+            actions, entropy = distribution.mode().numpy(), distribution.entropy()
+        return np.clip(actions, space.low, space.high), entropy.numpy()
+
+    def _value(self, obs):
+        return self.policy.predict_values(obs)
+
+
+class DeterministicActorGreedy(FrozenPolicy):
+    """DDPG and TD3."""
+
+    def _act(self, obs):
+        return self.policy.unscale_action(self.policy.actor(obs).numpy()), None
+
+    def _value(self, obs):
+        return self._q(obs, self.policy.actor(obs))
+
+    def _q(self, obs, actions):
+        return torch.min(torch.cat(self.policy.critic(obs, actions), dim=1), dim=1).values
+
+    def step(self, observations, first):
+        with torch.inference_mode():
+            obs = self._tensor(observations)
+            actions = self.policy.actor(obs)
+            return self.policy.unscale_action(actions.numpy()), None, self._first_values(obs, actions, first)
+
+    def _first_values(self, obs, actions, first):
+        """Q at the greedy action of the rows where `first`, NaN elsewhere: the actor's pass for
+        the actions serves the value estimates too."""
+        values = np.full(len(obs), np.nan)
+        if first.any():
+            rows = torch.as_tensor(first)
+            values[first] = self._q(obs[rows], actions[rows]).numpy()
+        return values
+
+
+class SACGreedy(DeterministicActorGreedy):
+    def __init__(self, model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]):
+        super().__init__(model, normalizer)
+        self.noise = None  # None: the Gaussian's entropy before the tanh
+        if evaluation["sac_entropy"] == "squashed":
+            generator = torch.Generator().manual_seed(evaluation["entropy_seed"])
+            self.noise = torch.randn((evaluation["entropy_samples"], 1, model.action_space.shape[0]), generator=generator)
+
+    def _greedy(self, obs):
+        """The greedy action tanh(mean) in the policy's scale, and the entropy."""
+        mean, log_std, _ = self.policy.actor.get_action_dist_params(obs)
+        entropy = gaussian_entropy(log_std) if self.noise is None else squashed_gaussian_entropy(mean, log_std, self.noise)
+        return torch.tanh(mean), entropy
+
+    def _act(self, obs):
+        actions, entropy = self._greedy(obs)
+        return self.policy.unscale_action(actions.numpy()), entropy.numpy()
+
+    def _value(self, obs):
+        mean, _, _ = self.policy.actor.get_action_dist_params(obs)
+        return self._q(obs, torch.tanh(mean))
+
+    def step(self, observations, first):
+        with torch.inference_mode():
+            obs = self._tensor(observations)
+            actions, entropy = self._greedy(obs)
+            return self.policy.unscale_action(actions.numpy()), entropy.numpy(), self._first_values(obs, actions, first)
+
+
+def gaussian_entropy(log_std: torch.Tensor) -> torch.Tensor:
+    """Entropy of a diagonal Gaussian, log_std: (K, A) -> (K,): sum_i log_std_i + 0.5 log(2 pi e)."""
+    return (log_std + 0.5 * math.log(2 * math.pi * math.e)).sum(dim=-1)
+
+
+def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: torch.Tensor) -> torch.Tensor:
+    """Monte-Carlo entropy of a = tanh(u), u ~ N(mean, diag(exp(log_std)^2)).
+
+    mean, log_std: (K, A); noise: (S, 1, A) standard normal samples. Returns (K,):
+        -1/S sum_s log pi(a_s),  log pi(a) = sum_i [log N(u_i) - log(1 - tanh(u_i)^2)],
+    with log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), exact and stable.
+    """
+    u = mean + torch.exp(log_std) * noise  # (S, K, A)
+    log_normal = -0.5 * noise**2 - log_std - 0.5 * math.log(2 * math.pi)
+    log_det = 2.0 * (math.log(2.0) - u - torch.nn.functional.softplus(-2.0 * u))
+    return -(log_normal - log_det).sum(dim=-1).mean(dim=0)
+
+
+def greedy_policy(model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]) -> FrozenPolicy:
+    """evaluation: the run identity's evaluation entry (for SAC: sac_entropy, and the samples and
+    seed of the squashed estimate)."""
+    if isinstance(model, OnPolicyAlgorithm):
+        return OnPolicyGreedy(model, normalizer)
+    if isinstance(model, SAC):
+        return SACGreedy(model, normalizer, evaluation)
+    if isinstance(model, TD3):  # DDPG is a TD3 in SB3
+        return DeterministicActorGreedy(model, normalizer)
+    raise TypeError(f"no greedy evaluation for {type(model).__name__}")

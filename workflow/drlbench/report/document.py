@@ -1,0 +1,474 @@
+"""The thesis-style report: one self-contained HTML file (figures embedded as data URIs). It opens
+with what was found (a summary per study and the claims' verdicts), then a chapter per study, the
+thesis's claims tested, the comparisons, the aggregates across tasks and what the thesis only
+discussed; method, versions and hyperparameters close it. Chapters are data (chapter -> sections
+-> blocks), numbered here; reference data lives in `reference`, tables in `tables`, the page in
+`template.html.j2`."""
+
+from __future__ import annotations
+
+import base64
+import datetime
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import jinja2
+import pandas as pd
+
+from drlbench.jobs import outputs
+from drlbench.jobs.outputs import read_manifest
+from drlbench.plan.claims import VERDICTS
+from drlbench.plan.config import METRICS, epoch_steps_of, seeds_of
+from drlbench.report import tables
+from drlbench.report.labels import METRIC_LABELS
+from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, THESIS_FIGURES
+from drlbench.stats.hypothesis import MOST_SEEDS
+
+TEMPLATE = "template.html.j2"
+
+
+def html_table(frame: pd.DataFrame) -> str:
+    html = frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable")
+    for verdict in VERDICTS:  # a verdict reads at a glance
+        html = html.replace(f"<td>{verdict}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{verdict}</td>')
+    return html
+
+
+def embedded_png(path: str) -> str:
+    return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode()
+
+
+# Blocks of a section: the template renders each kind.
+def figure(path: str, caption: str) -> dict[str, Any]:
+    return {"kind": "figure", "src": embedded_png(path), "caption": caption}
+
+
+def table(frame: pd.DataFrame, caption: str, collapsed: bool = False) -> dict[str, Any]:
+    return {"kind": "table", "html": html_table(frame), "caption": caption, "collapsed": collapsed, "rows": len(frame)}
+
+
+def text(words: str, note: bool = False) -> dict[str, Any]:
+    return {"kind": "note" if note else "text", "text": words}
+
+
+def macro(name: str) -> dict[str, Any]:
+    """Fixed text of the template (its macro `name`)."""
+    return {"kind": "macro", "name": name}
+
+
+def section(title: str, *blocks: dict[str, Any] | None) -> dict[str, Any]:
+    return {"title": title, "blocks": [block for block in blocks if block]}
+
+
+def chapter(key: str, title: str, intro: Sequence[dict[str, Any]], sections: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    return {"id": key, "title": title, "intro": list(intro), "sections": [s for s in sections if s["blocks"]]}
+
+
+def numbered(chapters: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Chapter numbers 1.., section numbers c.s, and Figure / Table numbers in reading order."""
+    counts = {"figure": 0, "table": 0}
+    for c, chap in enumerate(chapters, start=1):
+        chap["number"] = str(c)
+        for s, sec in enumerate(chap["sections"], start=1):
+            sec["number"], sec["id"] = f"{c}.{s}", f"{chap['id']}-{s}"
+        for block in chap["intro"] + [b for sec in chap["sections"] for b in sec["blocks"]]:
+            if block["kind"] in counts:
+                counts[block["kind"]] += 1
+                block["label"] = f"{block['kind'].capitalize()} {counts[block['kind']]}"
+    return chapters
+
+
+def by_study(frame: pd.DataFrame, name: str) -> pd.DataFrame:
+    return frame[frame["study"] == name]
+
+
+def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
+    claims = stats["claims"]
+    evaluated = claims[claims["verdict"] != "not run here"]
+    counts = claims["verdict"].value_counts()
+    verdicts = ", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS)
+    sections = []
+    for name, study in config["studies"].items():
+        best = tables.best_table(aggregate[name], by_study(stats["comparisons"], name))
+        rankings = by_study(stats["rankings"], name).drop(columns="study").dropna(axis=1, how="all").round(2)
+        sections.append(
+            section(
+                study.get("title", name),
+                table(
+                    best,
+                    f"{study.get('title', name)}: per environment, the arm with the highest mean undiscounted return R at the "
+                    "final epoch, its 95% Student-t interval over seeds, and the arms that Welch's test (Holm-corrected within "
+                    "the environment's pairs) cannot tell from it at these seeds.",
+                )
+                if len(best)
+                else None,
+                table(
+                    rankings,
+                    "Rank per environment by the mean final R (1 = highest), the mean rank per library side by side and "
+                    "over all environments: the thesis's central finding is that rankings change between libraries.",
+                )
+                if len(rankings) and rankings.shape[1] > 3
+                else None,
+            )
+        )
+    intro = [
+        text(
+            f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: {verdicts} "
+            f"({len(evaluated)} could be evaluated here; the others need environments or algorithms this configuration "
+            "does not run). Chapter 'The thesis's claims, tested' gives each one with its test."
+        )
+    ]
+    decided = claims[claims["verdict"].isin(["confirmed", "contradicted"])]
+    sections.insert(
+        0,
+        section(
+            "The thesis's claims",
+            table(
+                tables.verdict_counts(claims),
+                "Claims per verdict and thesis section. Confirmed: significant in the claimed direction "
+                "after Holm's correction; contradicted: significant the other way; not significant: "
+                "neither, at these seeds.",
+            ),
+            table(
+                tables.claims_table(decided)[["claim", "where", "the thesis", "environment", "comparison", "epochs", "verdict", "n", "p (Holm)"]],
+                "The claims these results decide, confirmed or contradicted.",
+            )
+            if len(decided)
+            else None,
+        ),
+    )
+    return chapter("summary", "Summary: what was found", intro, sections)
+
+
+def study_chapter(name, config, index, aggregate, timing, comparisons, figures) -> dict[str, Any]:
+    study = config["studies"][name]
+    epoch_steps = epoch_steps_of(config, study)
+    intro = [
+        text(
+            f"Environments {', '.join(study['environments'])}; algorithms {', '.join(study['algorithms'])}; variants "
+            f"{', '.join(study['variants'])}"
+            + (" (others per environment and algorithm: see the figure captions)" if study.get("variants_for") else "")
+            + f"; seeds {', '.join(map(str, seeds_of(study)))}; {study['epochs']} epochs of {epoch_steps} steps "
+            f"({study['epochs'] * epoch_steps} training steps per run). {int(index['finished'].sum())} of {len(index)} runs asked "
+            f"for have finished; they are {index['run'].nunique()} distinct runs, shared with the other studies where their "
+            "configurations agree."
+        )
+    ]
+    if study.get("note"):
+        intro.append(text(study["note"], note=True))
+    completeness = tables.completeness_table(index)
+    nonfinite = tables.nonfinite_table(aggregate)
+    sections = [
+        section(
+            "Runs still missing, and non-finite values",
+            table(
+                completeness[completeness["missing"] > 0],
+                "Runs still missing (seeds finished of those asked for). partly: of the "
+                "missing, the runs that have finished but lack some of this study's epochs; their rows are used at the epochs they "
+                "have, so a curve's seed count can fall with the epoch.",
+            )
+            if (completeness["missing"] > 0).any()
+            else None,
+            table(nonfinite, "Non-finite values (kept: the mean at these epochs is inf or NaN, with no interval).") if len(nonfinite) else None,
+        )
+    ]
+    for task in dict.fromkeys(f["task"] for f in figures if f["study"] == name):
+        sections.append(
+            section(
+                task.capitalize(),
+                *[
+                    figure(
+                        f["file"],
+                        tables.figure_caption(
+                            f, index, study, epoch_steps, THESIS_FIGURES.get((name, f["task"], f["name"])), tables.bands_text(config["statistics"])
+                        ),
+                    )
+                    for f in figures
+                    if f["study"] == name and f["task"] == task
+                ],
+            )
+        )
+    arms = comparisons[(comparisons["kind"] == "arms") & (comparisons["window"] == "final")]
+    if study.get("contrast") and len(arms):
+        first, second = study["contrast"]
+        sections.append(
+            section(
+                f"{first} against {second}",
+                table(
+                    tables.comparison_table(arms),
+                    (
+                        f"Final epoch: {first} − {second} per environment, algorithm and metric, at the last epoch both arms have reached: the "
+                        "means over seeds, their difference with Welch's 95% interval, Welch's t-test and its p-value Holm-corrected within "
+                        "the family of one environment, metric and window (every algorithm's arms), Cohen's d and the seeds per arm the "
+                        "observed difference needs (power 0.8, α 0.05)."
+                    ),
+                ),
+            )
+        )
+    summaries = [
+        table(tables.summary_table(aggregate, metric), f"Final epoch: {METRIC_LABELS[metric]}, mean ± 95% CI half-width over seeds.")
+        for metric in METRICS
+        if (aggregate["metric"] == metric).any()
+    ]
+    sections.append(section("Final-epoch summaries", *summaries))
+    matrices = []
+    for library in dict.fromkeys(comparisons["library"]):
+        for metric in ("discounted_return", "return"):
+            matrix = tables.significance_matrix(comparisons, library, metric)
+            if len(matrix):
+                matrices.append(
+                    table(
+                        matrix,
+                        f"{library}, {METRIC_LABELS[metric]}, final epoch: ▲ the row's algorithm significantly "
+                        "above the column's (Welch, Holm-corrected within the task), ▼ below, · no significant "
+                        f"difference; one symbol per task, in the order {', '.join(matrix.attrs['tasks'])}.",
+                    )
+                )
+    sections.append(section("Which differences are significant", *matrices))
+    if len(timing):
+        sections.append(section("Compute", table(tables.compute_table(timing), "Compute per run, mean over seeds (seconds).")))
+    return chapter(f"study-{name}", study.get("title", name), intro, sections)
+
+
+def claims_chapter(claims: pd.DataFrame, config) -> dict[str, Any]:
+    alpha, power = config["statistics"]["alpha"], config["statistics"]["power"]
+    intro = [macro("claims_method"), text(f"Level α = {alpha}; seeds needed for power {power}.")]
+    evaluated = claims[claims["verdict"] != "not run here"]
+    rest = claims[claims["verdict"] == "not run here"]
+    return chapter(
+        "claims",
+        "The thesis's claims, tested",
+        intro,
+        [
+            section(
+                "Evaluated here",
+                table(
+                    tables.claims_table(evaluated),
+                    "Every claim this configuration can evaluate: the thesis's "
+                    "words, how they were read, the test, the deciding p-value before and after Holm's "
+                    "correction, the verdict, and the seeds per arm a conclusive answer would need.",
+                )
+                if len(evaluated)
+                else text("No claim can be evaluated on this configuration's finished runs."),
+            ),
+            section(
+                "Not run here",
+                table(
+                    tables.claims_table(rest)[["claim", "where", "the thesis", "environment", "comparison", "test, Holm family"]],
+                    "Claims on what this configuration does not run.",
+                    collapsed=True,
+                )
+                if len(rest)
+                else None,
+            ),
+        ],
+    )
+
+
+def comparisons_chapter(config, comparisons: pd.DataFrame) -> dict[str, Any]:
+    k = config["statistics"]["last_epochs"]
+    sections = []
+    for name, study in config["studies"].items():
+        rows = by_study(comparisons, name)
+        rows = rows[rows["metric"].isin(["discounted_return", "return"])]
+        if len(rows):
+            share = f"{int(rows['significant'].sum())} of {len(rows)} tests significant after Holm's correction"
+            sections.append(
+                section(
+                    study.get("title", name),
+                    table(
+                        tables.comparison_table(rows),
+                        (
+                            f"{study.get('title', name)}, J and R: every pair of algorithms (kind 'algorithms') and every algorithm's arms "
+                            f"(kind 'arms'), at the final epoch and over the last {k} epochs; {share}. Every metric is in "
+                            "results/statistics/comparisons.parquet."
+                        ),
+                        collapsed=len(rows) > 60,
+                    ),
+                )
+            )
+    return chapter("comparisons", "Comparisons that hold up", [macro("comparisons_method")], sections)
+
+
+def across_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    sections = []
+    for name, study in config["studies"].items():
+        files = {f["kind"]: f["file"] for f in analysis if f["study"] == name and f.get("task") is None}
+        scores = by_study(stats["score_intervals"], name)
+        if not len(scores):
+            continue
+        title = study.get("title", name)
+        sections.append(
+            section(
+                title,
+                figure(
+                    files["scores"],
+                    f"{title}: IQM, median, mean and optimality gap of the normalized final scores per algorithm, with 95% "
+                    "stratified bootstrap intervals, per library and over all of them.",
+                ),
+                table(tables.score_table(scores), f"{title}: the aggregates of the figure above as numbers."),
+                figure(
+                    files["profiles"],
+                    f"{title}: performance profiles, the fraction of runs scoring above τ (mean over tasks), with 95% stratified bootstrap bands.",
+                ),
+                table(
+                    tables.improvement_table(by_study(stats["improvement"], name)),
+                    f"{title}: probability of improvement P(X > Y) that a run of X scores above a run of Y on the same task, "
+                    "averaged over tasks, with its 95% stratified bootstrap interval.",
+                    collapsed=True,
+                ),
+            )
+        )
+    intro = [macro("across_method"), table(tables.reference_score_table(config), "The reference scores R1 (normalized score 1) per environment.")]
+    return chapter("across", "Aggregates across tasks", intro, sections)
+
+
+def discussed_chapter(config, timing, stats, analysis) -> dict[str, Any]:
+    sections = []
+    for name, study in config["studies"].items():
+        title = study.get("title", name)
+        bias = [
+            figure(f["file"], f"{title}, {f['task']}: value-estimate bias V − J per algorithm, 95% band over seeds.")
+            for f in analysis
+            if f["study"] == name and f.get("kind") == "bias"
+        ]
+        sections.append(section(f"Value-estimate bias: {title}", *bias))
+    for name, study in config["studies"].items():
+        title = study.get("title", name)
+        cost = [
+            figure(f["file"], f"{title}, {f['task']}: return R against the cumulative training time, wall-clock (top) and CPU (bottom) hours, mean over seeds.")
+            for f in analysis
+            if f["study"] == name and f.get("kind") == "cost"
+        ]
+        per_algorithm = tables.per_algorithm_cost(timing[name]) if len(timing[name]) else pd.DataFrame()
+        sections.append(
+            section(
+                f"Cost: {title}",
+                *cost,
+                table(per_algorithm, f"{title}: the cost of a run per algorithm, mean over its runs on every environment of the study.")
+                if len(per_algorithm)
+                else None,
+            )
+        )
+    published = stats["published"]
+    sections.append(
+        section(
+            "Published numbers",
+            macro("published_method"),
+            table(
+                tables.published_display(published),
+                "This run's mean undiscounted return at the epoch nearest each "
+                "published number's training steps, beside it, with each source's protocol and every way the "
+                "protocols differ.",
+            )
+            if len(published)
+            else text("The general study runs none of the published tasks."),
+        )
+    )
+    return chapter("discussed", "What the thesis only discussed", [], sections)
+
+
+def method_chapter(config, environment_table, differing, scaled, hyperparameters) -> dict[str, Any]:
+    return chapter(
+        "method",
+        "Method and setup",
+        [],
+        [
+            section("Software", table(tables.versions(), "Library versions here and in the thesis (Section 3.1).")),
+            section(
+                "Environments",
+                macro("environments_intro"),
+                table(
+                    environment_table[
+                        ["environment", "id", "kwargs", "obs_dim", "act_dim", "episode_limit", "fixed_horizon", "thesis_id", "thesis_obs_dim", "thesis_act_dim"]
+                    ],
+                    "Table 2.1, measured: every dimension and limit read off the built environment.",
+                ),
+                *[
+                    text(
+                        f"{row.environment}: {row.obs_dim}/{row.act_dim} dimensions here, {row.thesis_obs_dim}/{row.thesis_act_dim} in "
+                        f"Table 2.1 ({row.thesis_id}). {row.note or 'No explanation is recorded in the config for this difference.'}",
+                        note=True,
+                    )
+                    for row in differing.itertuples()
+                ],
+            ),
+            section("Protocol (Section 3.1)", macro("protocol")),
+            section(
+                "What is scaled down, and what a miniature can show",
+                macro("scaled_intro"),
+                table(scaled, "Every value that differs from the thesis's.") if len(scaled) else None,
+                table(tables.updates_table(config), "Learning per run, here and at the thesis's scale.") if len(scaled) else None,
+            )
+            if len(scaled)
+            else section("Scale", text("This run is at the thesis's scale: nothing is scaled down.")),
+            section("Table 3.1 in this code base: the mapping", macro("mapping")),
+            section("Where Stable Baselines 2.10 and Stable-Baselines3 differ, and what runs here", macro("differences")),
+            section(
+                "Hyperparameters: every value the models ran with",
+                macro("hyperparameters_intro"),
+                table(hyperparameters, "Every hyperparameter of every algorithm and variant, read off the constructed models.")
+                if hyperparameters is not None
+                else text("No run has finished yet."),
+            ),
+        ],
+    )
+
+
+def build_report(
+    config: Mapping[str, Any],
+    environments: str,
+    indexes: Sequence[str],
+    aggregates: Sequence[str],
+    timings: Sequence[str],
+    figures: Sequence[Mapping[str, Any]],
+    manifests: Sequence[str],
+    partial: bool,
+    statistics: Mapping[str, str],
+    analysis: Sequence[Mapping[str, Any]],
+) -> str:
+    """Every argument is a path or data the pipeline produced; figures: planning.Figure data with
+    their `file`; statistics: table name -> path (the statistics rule's outputs); analysis: the
+    analysis figures as {study, task (None across tasks), kind, file}."""
+    studies = list(config["studies"])
+    index = {name: outputs.read_table(path) for name, path in zip(studies, indexes)}
+    aggregate = {name: outputs.read_table(path) for name, path in zip(studies, aggregates)}
+    timing = {name: outputs.read_table(path) for name, path in zip(studies, timings)}
+    stats = {name: outputs.read_table(path) for name, path in statistics.items()}
+    loaded = [read_manifest(path) for path in manifests]
+    all_index = pd.concat(index.values(), ignore_index=True)
+    environment_table = outputs.read_table(environments)
+    differing = environment_table[
+        (environment_table["obs_dim"] != environment_table["thesis_obs_dim"]) | (environment_table["act_dim"] != environment_table["thesis_act_dim"])
+    ]
+    hyperparameters = tables.hyperparameter_table({m["key"]: m for m in loaded}, all_index) if loaded else None
+    chapters = numbered(
+        [
+            summary_chapter(config, aggregate, stats),
+            *[study_chapter(name, config, index[name], aggregate[name], timing[name], by_study(stats["comparisons"], name), figures) for name in studies],
+            claims_chapter(stats["claims"], config),
+            comparisons_chapter(config, stats["comparisons"]),
+            across_chapter(config, stats, analysis),
+            discussed_chapter(config, timing, stats, analysis),
+            method_chapter(config, environment_table, differing, tables.scaling_rows(config), hyperparameters),
+        ]
+    )
+    env = jinja2.Environment(loader=jinja2.PackageLoader("drlbench.report", "."), autoescape=True, undefined=jinja2.StrictUndefined)
+    return env.get_template(TEMPLATE).render(
+        built=f"{datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC",
+        partial=partial,
+        runs={
+            "asked": len(all_index),
+            "distinct": all_index["run"].nunique(),
+            "finished": int(all_index.groupby("run")["finished"].all().sum()),
+        },  # finished for every study
+        protocol=config["protocol"],
+        statistics=config["statistics"],
+        most_seeds=MOST_SEEDS,
+        mapping=MAPPING,
+        differences=DIFFERENCES,
+        known_differences=KNOWN_DIFFERENCES,
+        chapters=chapters,
+        images=sum(1 for c in chapters for s in c["sections"] for b in c["intro"] + s["blocks"] if b["kind"] == "figure"),
+    )

@@ -1,0 +1,529 @@
+"""Figures in the thesis's style: a panel per library (LIBRARY_ORDER), a line per algorithm and
+variant (mean over seeds) with its 95% confidence band in a transparent version of its color.
+Each algorithm keeps its color in every figure (algorithm_colors); variants differ by line
+style. The legend stands outside the data on the right. A non-finite point (inf or NaN) is not
+drawn: the line breaks there and the panel names it. A panel without data says so.
+
+study_figure: a study's metrics over epochs, optionally with a band of the individual runs.
+bias_figure: the value estimate's bias V - J over epochs.
+cost_figure: the return against the cumulative training time (wall-clock and CPU hours).
+profile_figure: performance profiles of normalized scores per scope.
+score_interval_figure: IQM, median, mean and optimality gap with bootstrap intervals per scope."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import seaborn as sns
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from drlbench.analysis.comparisons import arm_names
+from drlbench.analysis.scores import ALL_LIBRARIES
+from drlbench.plan.config import (
+    LIBRARY_ORDER,
+    THESIS_ALGORITHMS,
+    spans,
+)
+from drlbench.report.labels import AXIS_LABELS, METRIC_LABELS
+from drlbench.stats.intervals import t_interval
+from drlbench.stats.scoring import AGGREGATES
+
+LINE_STYLES = ["-", "--", ":", "-."]
+EMPTY = "no finished runs yet"
+BANDS = ("confidence", "runs")
+KEYS = ["study", "library", "task", "algo", "variant", "seed", "epoch"]
+#: The band of the individual runs: thin dotted lines of the line's color at both percentiles.
+RUN_LINE = {"linestyle": (0, (1, 1.5)), "linewidth": 1.0, "alpha": 0.9}
+
+
+def save(fig: plt.Figure, path: str | Path) -> None:
+    """Write a figure as the pipeline's PNG and free it: one job draws a study's figures."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)  # constrained layout already fits legend and titles: "tight" would draw it all twice
+    plt.close(fig)
+
+
+def algorithm_order(algorithms: Sequence[str]) -> list[str]:
+    """The thesis's rows in its order, then any other registered algorithm by name."""
+    return [a for a in THESIS_ALGORITHMS if a in algorithms] + sorted(set(algorithms) - set(THESIS_ALGORITHMS))
+
+
+def algorithm_colors(algorithms: Sequence[str]) -> dict[str, tuple[float, float, float]]:
+    """A fixed color per algorithm of the registry, the same in every figure of every study."""
+    order = list(THESIS_ALGORITHMS) + sorted(set(algorithms) - set(THESIS_ALGORITHMS))
+    palette = sns.color_palette("tab10", n_colors=10) + sns.color_palette("husl", n_colors=max(0, len(order) - 10))
+    return {algo: palette[i] for i, algo in enumerate(order)}
+
+
+def ordered_libraries(libraries: Iterable[str]) -> list[str]:
+    """LIBRARY_ORDER first, then any other library by name."""
+    libraries = set(libraries)
+    return [lib for lib in LIBRARY_ORDER if lib in libraries] + sorted(libraries - set(LIBRARY_ORDER))
+
+
+def libraries_of(index: pd.DataFrame, task: str) -> list[str]:
+    return ordered_libraries(index.loc[index["task"] == task, "library"])
+
+
+# -- shared pieces -------------------------------------------------------------------------------
+
+Style = Callable[[Any], tuple[str, Any, str]]  # a line's key -> (legend label, color, line style)
+
+
+def _label_styles(wanted: pd.DataFrame, algorithms: Sequence[str]) -> Style:
+    """Per (algo, variant) of `wanted` (library, algo, variant): its label, its algorithm's color
+    and, where variants are labelled, a line style per variant."""
+    colors = algorithm_colors(algorithms)
+    labels = arm_names(wanted)
+    variants = list(dict.fromkeys(wanted["variant"]))
+    by_variant = any(label != algo for (algo, _), label in labels.items())  # else one style for all
+
+    def style(key: tuple[str, str]) -> tuple[str, Any, str]:
+        algo, variant = key
+        line = LINE_STYLES[variants.index(variant) % len(LINE_STYLES)] if by_variant and variant in variants else "-"
+        return labels.get(key, f"{algo} ({variant})"), colors.get(algo, "0.4"), line
+
+    return style
+
+
+def _arm_styles(arms: Iterable[str], algorithms: Sequence[str]) -> Style:
+    """Per arm ('sac', 'ppo2 (normalized)'): the arm, its first word's color, and a line style
+    per suffix where arms have several."""
+    colors = algorithm_colors(algorithms)
+    suffixes = list(dict.fromkeys(arm.partition(" ")[2] for arm in arms))
+
+    def style(arm: str) -> tuple[str, Any, str]:
+        line = LINE_STYLES[suffixes.index(arm.partition(" ")[2]) % len(LINE_STYLES)] if len(suffixes) > 1 else "-"
+        return arm, colors.get(arm.split(" ")[0], "0.4"), line
+
+    return style
+
+
+def _sort_arms(arms: Iterable[str], algorithms: Sequence[str]) -> list[str]:
+    """Labels whose first word is an algorithm, in the algorithms' order, then by name."""
+    order = algorithm_order(algorithms)
+    return sorted(set(arms), key=lambda arm: (order.index(arm.split(" ")[0]) if arm.split(" ")[0] in order else len(order), arm))
+
+
+def _grid(rows: int, columns: int, *, width: float = 4.6, height: float = 3.4, **share: Any) -> tuple[plt.Figure, np.ndarray]:
+    """The whitegrid panels, with room on the right for the legend (constrained layout)."""
+    sns.set_theme(style="whitegrid", context="notebook")
+    rows, columns = max(rows, 1), max(columns, 1)
+    return plt.subplots(rows, columns, figsize=(max(width * columns + 1.6, 7.5), height * rows + 0.9), squeeze=False, layout="constrained", **share)
+
+
+def _placeholder(ax: plt.Axes, text: str = EMPTY) -> None:
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes)
+
+
+def _note_nonfinite(ax: plt.Axes, flagged: Sequence[str], what: str = "mean") -> None:
+    """Names on the panel the points that are not drawn for being inf or NaN."""
+    if flagged:
+        ax.text(
+            0.02,
+            0.98,
+            f"non-finite {what}, not drawn: " + "; ".join(flagged),
+            ha="left",
+            va="top",
+            fontsize=7,
+            color="firebrick",
+            wrap=True,
+            transform=ax.transAxes,
+            zorder=5,
+            bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none", "pad": 1},
+        )
+
+
+def _where(column: str, values: Sequence[float]) -> str:
+    if column == "epoch":
+        return "at epochs " + spans(sorted(int(v) for v in values))
+    return f"at {column} = " + ", ".join(f"{v:g}" for v in values)
+
+
+def _fit_to_lines(ax: plt.Axes, lines: pd.Series, bands: pd.Series) -> None:
+    """With few seeds a 95% band can be many times wider than anything the runs did (t at 1 degree
+    of freedom is 12.7): then the axis fits the lines (means and run percentiles) with a margin,
+    the band is cut at the axis, and the panel says so."""
+    lines, bands = (values[np.isfinite(values.to_numpy(float))] for values in (lines, bands))
+    if lines.empty or bands.empty:
+        return
+    low, high = float(lines.min()), float(lines.max())
+    margin = max(high - low, abs(high), 1e-9) * 0.15
+    if bands.min() < low - 3 * margin or bands.max() > high + 3 * margin:
+        ax.set_ylim(low - margin, high + margin)
+        ax.text(0.99, 0.01, "95% band cut at the axis", ha="right", va="bottom", fontsize=7, color="0.35", transform=ax.transAxes)
+
+
+def _draw_lines(
+    ax: plt.Axes, lines: pd.DataFrame, keys: list[str], style: Style, *, x: str, where: str = "epoch", band: bool = True, keep: Sequence[pd.Series] = ()
+) -> list[str]:
+    """A line per key of `lines` (keys..., x, where, mean, low, high: one row per point) in its
+    style, with its band (low-high) filled unless not band, the axis fitted to the means and the
+    values of `keep` where the band is far wider (_fit_to_lines); returns the non-finite points'
+    names."""
+    if band:
+        _fit_to_lines(ax, pd.concat([lines["mean"], *keep]), lines[["low", "high"]].stack())
+    flagged = []
+    for key, line in lines.groupby(keys if len(keys) > 1 else keys[0], sort=False):
+        line = line.sort_values(where)
+        label, color, linestyle = style(key)
+        finite = np.isfinite(line["mean"].to_numpy(float)) & np.isfinite(line[x].to_numpy(float))
+        ax.plot(line[x].where(finite), line["mean"].where(finite), linestyle, color=color, label=label, linewidth=1.8)
+        if band:
+            ax.fill_between(line[x].where(finite), line["low"], line["high"], color=color, alpha=0.2, linewidth=0)
+        if not finite.all():
+            flagged.append(f"{label} {_where(where, line.loc[~finite, where].tolist())}")
+    return flagged
+
+
+def _legend(fig: plt.Figure, algorithms: Sequence[str], extra: Sequence[tuple[Any, str]] = ()) -> None:
+    """One entry per label over all panels, in algorithm order, then `extra` (what the bands
+    mean), outside the panels on the right."""
+    handles: dict[str, Any] = {}
+    for ax in fig.axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, handle)
+    labels = _sort_arms(handles, algorithms)
+    entries = [(handles[label], label) for label in labels] + list(extra)
+    if entries:
+        fig.legend(*zip(*entries), loc="outside right center", frameon=False, fontsize=9)
+
+
+def _present(frame: pd.DataFrame, metric: str) -> pd.Series:
+    """The per-seed rows that have the metric: a value, or a non-finite one (seed_means writes
+    NaN with a count of 0 for a metric the policy lacks, e.g. entropy of TD3)."""
+    counts = frame[f"{metric}_nonfinite"] if f"{metric}_nonfinite" in frame else pd.Series(0, index=frame.index)
+    return frame[metric].notna() | counts.gt(0)
+
+
+def _seed_interval(frame: pd.DataFrame, value: str, by: list[str], x: str | None = None) -> pd.DataFrame:
+    """Per `by` group: n, mean, low, high of the Student-t interval over its rows' `value` (one
+    per seed; a non-finite one makes the mean non-finite), and the plain mean of `x`."""
+    rows = []
+    for key, group in frame.groupby(by, sort=True):
+        n, mean, _, low, high = t_interval(group[value].to_numpy(float))
+        row = dict(zip(by, key)) | {"n": n, "mean": mean, "low": low, "high": high}
+        if x is not None:
+            row[x] = float(group[x].to_numpy(float).mean())
+        rows.append(row)
+    return pd.DataFrame(rows, columns=[*by, "n", "mean", "low", "high", *([x] if x else [])])
+
+
+def _task_frames(index: pd.DataFrame, task: str, algorithms: Sequence[str], *tables: pd.DataFrame) -> tuple[Any, ...]:
+    """The index rows of the task and algorithms, its libraries (or [None] without any), and each
+    table restricted to them."""
+    wanted = index[(index["task"] == task) & index["algo"].isin(algorithms)]
+    libraries = libraries_of(wanted, task) or [None]
+    return (wanted, libraries, *(t[(t["task"] == task) & t["algo"].isin(algorithms)] for t in tables))
+
+
+def _title(library: str | None, what: str) -> str:
+    return what if library is None else f"{library}: {what}"
+
+
+def _ordinal(p: float) -> str:
+    if float(p) != int(p):
+        return f"{p:g}th"
+    p = int(p)
+    return f"{p}{'th' if 10 <= p % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(p % 10, 'th')}"
+
+
+# -- study figure --------------------------------------------------------------------------------
+
+
+def run_band(seeds: pd.DataFrame, metric: str, percentiles: tuple[float, float] = (10, 90)) -> pd.DataFrame:
+    """Per (library, algo, variant, epoch): low and high, the two percentiles over seeds of the
+    per-seed means of `metric` (np.percentile, linear), both NaN where any seed's mean is
+    non-finite (never hidden by skipping it). seeds: metrics.seed_means's table."""
+    by = ["library", "algo", "variant", "epoch"]
+    rows = []
+    for key, group in seeds[_present(seeds, metric)].groupby(by, sort=True):
+        values = group[metric].to_numpy(float)
+        low, high = np.percentile(values, percentiles) if np.isfinite(values).all() else (np.nan, np.nan)
+        rows.append(dict(zip(by, key)) | {"low": float(low), "high": float(high)})
+    return pd.DataFrame(rows, columns=[*by, "low", "high"])
+
+
+def _draw_run_band(ax: plt.Axes, band: pd.DataFrame, style: Style) -> None:
+    """Thin dotted lines of the line's color at both percentiles (gid 'runs-low', 'runs-high');
+    an epoch without a band breaks them."""
+    for key, line in band.groupby(["algo", "variant"], sort=False):
+        line = line.sort_values("epoch")
+        _, color, _ = style(key)
+        for bound in ("low", "high"):
+            ax.plot(line["epoch"], line[bound], color=color, gid=f"runs-{bound}", label=f"_runs {bound}", **RUN_LINE)
+
+
+def _seed_count(data: pd.DataFrame, wanted: pd.DataFrame) -> str:
+    finished = data.groupby(["library", "algo", "variant"])["n"].max()
+    expected = int(wanted.groupby(["library", "algo", "variant"])["seed"].nunique().max()) if len(wanted) else 0
+    if finished.empty:
+        return f"0 of {expected}"
+    low, high = int(finished.min()), int(finished.max())
+    return f"{high if low == high else f'{low}-{high}'} of {expected}"
+
+
+def study_figure(
+    aggregate: pd.DataFrame,
+    index: pd.DataFrame,
+    figure: Mapping[str, Any],
+    algorithms: Sequence[str],
+    fixed_horizon: Mapping[str, bool],
+    *,
+    epoch_steps: int,
+    seeds: pd.DataFrame | None = None,
+    bands: Sequence[str] = BANDS,
+    run_percentiles: tuple[float, float] = (10, 90),
+) -> plt.Figure:
+    """A row per metric of `figure`, a panel per library, a line per label: its mean over seeds.
+
+    aggregate: metrics.aggregate's table (study, library, task, algo, variant, epoch, timesteps,
+    metric, n, mean, std, ci_low, ci_high, nonfinite_seeds, nonfinite_episodes). index: the
+    study's index (study, library, task, algo, variant, seed, run, epochs_done, finished; every
+    label, finished or not). figure: drlbench.planning.Figure as data (task, metrics, algorithms).
+    algorithms: the registry's order, which fixes the colors. fixed_horizon: per 'library/task',
+    whether its episodes all have one length (then the length panel says so). epoch_steps: the
+    training steps per epoch, for the x axis.
+
+    bands: "confidence", the filled 95% confidence band of the mean (ci_low-ci_high); "runs",
+    thin dotted lines at the run_percentiles over seeds of the per-seed means (run_band), which
+    needs seeds (metrics.seed_means's table: study, library, task, algo, variant, epoch, seed,
+    timesteps, episodes, the metrics and their `_nonfinite` counts) and is left out without it."""
+    if set(bands) - set(BANDS):
+        raise ValueError(f"bands must be among {BANDS}, not {sorted(set(bands) - set(BANDS))}")
+    task, metrics = figure["task"], list(figure["metrics"])
+    wanted, libraries, data = _task_frames(index, task, figure["algorithms"], aggregate)
+    data = data[data["metric"].isin(metrics)].rename(columns={"ci_low": "low", "ci_high": "high"})
+    runs = "runs" in bands and seeds is not None
+    if runs:
+        seeds = seeds[(seeds["task"] == task) & seeds["algo"].isin(figure["algorithms"])]
+    style = _label_styles(wanted, algorithms)
+    fig, axes = _grid(len(metrics), len(libraries), sharex=True)
+    for row, metric in enumerate(metrics):
+        band = run_band(seeds, metric, run_percentiles) if runs else None
+        for ax, library in zip(axes[row], libraries):
+            ax.set_title(_title(library, METRIC_LABELS[metric]), fontsize=10)
+            ax.xaxis.get_major_locator().set_params(integer=True)
+            if metric == "length" and fixed_horizon.get(f"{library}/{task}", False):
+                _placeholder(ax, "fixed horizon: not shown")
+                continue
+            panel = data[(data["library"] == library) & (data["metric"] == metric)]
+            if panel.empty:
+                _placeholder(ax)
+            runs_here = band[band["library"] == library] if runs else None
+            keep = [runs_here["low"], runs_here["high"]] if runs else []
+            _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x="epoch", band="confidence" in bands, keep=keep))
+            if runs:
+                _draw_run_band(ax, runs_here, style)
+        axes[row][0].set_ylabel(AXIS_LABELS[metric])
+    for ax in axes[-1]:
+        ax.set_xlabel(f"epoch (× {epoch_steps:,} training steps)")
+    explained = []
+    if "confidence" in bands:
+        explained.append((Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% CI of the mean"))
+    if runs:
+        low, high = (_ordinal(p) for p in run_percentiles)
+        explained.append((Line2D([], [], color="0.3", **RUN_LINE), f"dotted: {low}-{high}\npercentile of runs"))
+    _legend(fig, algorithms, explained)
+    bands_text = "; ".join(label.replace("\n", " ") for _, label in explained)
+    fig.suptitle(f"{task}: mean of {_seed_count(data, wanted)} seeds per line" + (f"\n{bands_text}" if bands_text else ""))
+    return fig
+
+
+# -- value-estimate bias -------------------------------------------------------------------------
+
+
+def bias_figure(seeds: pd.DataFrame, index: pd.DataFrame, task: str, algorithms: Sequence[str], *, epoch_steps: int) -> plt.Figure:
+    """The value estimate's bias V - J over epochs: a panel per library, a line per label, the
+    mean over seeds of each seed's (value_estimate - discounted_return) with its 95% Student-t
+    band (metrics.t_interval), and a zero line (gid 'zero').
+
+    seeds: metrics.seed_means's table (study, library, task, algo, variant, epoch, seed,
+    timesteps, episodes, the metrics and their `_nonfinite` counts). index: the study's index
+    (study, library, task, algo, variant, seed, run, epochs_done, finished). algorithms: the
+    registry's algorithms, whose order fixes the colors; labels of others are not drawn."""
+    wanted, libraries, seeds = _task_frames(index, task, algorithms, seeds)
+    seeds = seeds[_present(seeds, "value_estimate") & _present(seeds, "discounted_return")]
+    with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
+        seeds = seeds.assign(bias=seeds["value_estimate"] - seeds["discounted_return"])
+    lines = _seed_interval(seeds, "bias", ["library", "algo", "variant", "epoch"])
+    style = _label_styles(wanted, algorithms)
+    fig, axes = _grid(1, len(libraries), sharex=True)
+    for ax, library in zip(axes[0], libraries):
+        ax.set_title(_title(library, "value-estimate bias V − J"), fontsize=10)
+        ax.axhline(0.0, color="0.2", linewidth=0.8, gid="zero")
+        ax.xaxis.get_major_locator().set_params(integer=True)
+        ax.set_xlabel(f"epoch (× {epoch_steps:,} training steps)")
+        panel = lines[lines["library"] == library]
+        if panel.empty:
+            _placeholder(ax)
+        _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x="epoch"))
+    axes[0][0].set_ylabel("V − J (value estimate\nminus discounted return)")
+    _legend(fig, algorithms, [(Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% CI of the mean")])
+    fig.suptitle(f"{task}: bias of the value estimate at the initial state, mean over seeds")
+    return fig
+
+
+# -- cost ----------------------------------------------------------------------------------------
+
+COST_ROWS = {"train_wall_s": "cumulative training time\n(wall-clock hours)", "train_cpu_s": "cumulative training time\n(CPU-hours)"}
+
+
+def cumulative_hours(timing: pd.DataFrame) -> pd.DataFrame:
+    """timing (aggregation.study_timing) with train_wall_s and train_cpu_s replaced by the hours
+    of training up to each epoch, per label (epoch 0 at 0; a missing epoch time makes the later
+    ones NaN)."""
+    timing = timing.sort_values(KEYS, kind="stable")
+    labels = [timing[k] for k in KEYS if k != "epoch"]
+    hours = timing[list(COST_ROWS)].astype(float) / 3600.0
+    hours.loc[timing["epoch"].eq(0)] = 0.0
+    return timing.assign(**{c: hours[c].groupby(labels).transform(lambda s: np.cumsum(s.to_numpy())) for c in COST_ROWS})
+
+
+def cost_figure(seeds: pd.DataFrame, timing: pd.DataFrame, index: pd.DataFrame, task: str, algorithms: Sequence[str]) -> plt.Figure:
+    """The return R against the cumulative training time: a row per clock (wall-clock hours,
+    CPU-hours), a panel per library, a line per label with a point per epoch: x the mean over
+    seeds of the training time up to that epoch, y the mean over seeds of the per-seed return
+    with its 95% Student-t band. seeds and timing join on (study, library, task, algo, variant,
+    seed, epoch).
+
+    seeds: metrics.seed_means's table (study, library, task, algo, variant, epoch, seed,
+    timesteps, episodes, the metrics and their `_nonfinite` counts). timing:
+    aggregation.study_timing's table (study, library, task, algo, variant, seed, run, epoch,
+    timesteps, train_wall_s, train_cpu_s, eval_wall_s, eval_cpu_s, episodes; train_* the epoch's
+    training seconds, NaN at epoch 0). index: the study's index (study, library, task, algo,
+    variant, seed, run, epochs_done, finished). algorithms: the registry's algorithms, whose
+    order fixes the colors; labels of others are not drawn."""
+    wanted, libraries, seeds, timing = _task_frames(index, task, algorithms, seeds, timing)
+    joined = seeds[_present(seeds, "return")][[*KEYS, "return"]].merge(cumulative_hours(timing)[[*KEYS, *COST_ROWS]], on=KEYS)
+    style = _label_styles(wanted, algorithms)
+    fig, axes = _grid(len(COST_ROWS), len(libraries))
+    for row, (clock, xlabel) in enumerate(COST_ROWS.items()):
+        lines = _seed_interval(joined, "return", ["library", "algo", "variant", "epoch"], x=clock)
+        for ax, library in zip(axes[row], libraries):
+            ax.set_title(_title(library, "R against training time"), fontsize=10)
+            ax.set_xlabel(xlabel)
+            panel = lines[lines["library"] == library]
+            if panel.empty:
+                _placeholder(ax)
+            _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x=clock), "mean or time")
+        axes[row][0].set_ylabel(AXIS_LABELS["return"])
+    _legend(fig, algorithms, [(Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% CI of the mean")])
+    fig.suptitle(f"{task}: return against training time, a point per epoch, means over seeds")
+    return fig
+
+
+# -- normalized scores ---------------------------------------------------------------------------
+
+
+def _scopes(frame: pd.DataFrame) -> list[str]:
+    """Libraries in LIBRARY_ORDER, then others, then 'all libraries'; [None] without any."""
+    scopes = set(frame["scope"])
+    return (ordered_libraries(scopes - {ALL_LIBRARIES}) + [ALL_LIBRARIES] * (ALL_LIBRARIES in scopes)) or [None]
+
+
+def profile_figure(profiles: pd.DataFrame, algorithms: Sequence[str]) -> plt.Figure:
+    """Performance profiles: a panel per scope ('all libraries' last), a line per arm, the
+    fraction of runs with normalized score > tau against tau, with its 95% band.
+
+    profiles: scope (a library, or 'all libraries'), arm (legend label; its first word is the
+    algorithm, which fixes the color), tau, fraction, low, high. algorithms: the registry's
+    algorithms, whose order fixes the colors."""
+    scopes = _scopes(profiles)
+    lines = profiles.rename(columns={"fraction": "mean"})
+    style = _arm_styles(_sort_arms(profiles["arm"], algorithms), algorithms)
+    fig, axes = _grid(1, len(scopes), width=4.2, sharey=True)
+    for ax, scope in zip(axes[0], scopes):
+        ax.set_title(scope or "performance profile", fontsize=10)
+        ax.set_xlabel("normalized score τ")
+        ax.set_ylim(-0.02, 1.02)
+        panel = lines[lines["scope"] == scope]
+        if panel.empty:
+            _placeholder(ax)
+        _note_nonfinite(ax, _draw_lines(ax, panel, ["arm"], style, x="tau", where="tau"), "fraction")
+    axes[0][0].set_ylabel("fraction of runs with score > τ")
+    _legend(fig, algorithms, [(Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% confidence band")])
+    fig.suptitle("performance profiles of the normalized scores")
+    return fig
+
+
+def _statistics(frame: pd.DataFrame) -> list[str]:
+    present = set(frame["statistic"])
+    return [s for s in AGGREGATES if s in present] + sorted(present - set(AGGREGATES))
+
+
+def _counts(panel: pd.DataFrame, column: str) -> str:
+    values = sorted({int(v) for v in panel[column] if np.isfinite(v)})
+    return "?" if not values else str(values[0]) if len(values) == 1 else f"{values[0]}-{values[-1]}"
+
+
+HATCHES = {"-": None, "--": "//", ":": "..", "-.": "xx"}  # a variant's bars, after its line style
+
+
+def _draw_intervals(ax: plt.Axes, panel: pd.DataFrame, arms: list[str], style: Style) -> list[str]:
+    """Per arm of the panel, a bar from low to high at its row (hatched for a variant) and a
+    black tick at its value; returns the arms with a non-finite value or bound (not drawn)."""
+    flagged = []
+    for row in panel.itertuples(index=False):
+        label, color, linestyle = style(row.arm)
+        y = arms.index(row.arm)
+        if np.isfinite(row.low) and np.isfinite(row.high):
+            ax.barh(
+                y,
+                row.high - row.low,
+                left=row.low,
+                height=0.6,
+                color=color,
+                alpha=0.75,
+                label=label,
+                hatch=HATCHES.get(linestyle),
+                edgecolor="white",
+                linewidth=0,
+            )
+        if np.isfinite(row.value):
+            ax.plot([row.value, row.value], [y - 0.3, y + 0.3], color="black", linewidth=2, gid="estimate")
+        if not (np.isfinite(row.value) and np.isfinite(row.low) and np.isfinite(row.high)):
+            flagged.append(label)
+    return flagged
+
+
+def score_interval_figure(score_intervals: pd.DataFrame, algorithms: Sequence[str]) -> plt.Figure:
+    """Aggregate scores in the rliable style: a column per statistic (IQM, median, mean,
+    optimality gap), a row per scope ('all libraries' last), per arm (in algorithm order, top to
+    bottom) a bar over its 95% interval and a tick at its estimate.
+
+    score_intervals: scope (a library, or 'all libraries'), arm (legend label; its first word is
+    the algorithm, which fixes the color), statistic, value, low, high (95% stratified bootstrap
+    interval), tasks, runs. algorithms: the registry's algorithms, whose order fixes the colors."""
+    scopes, statistics = _scopes(score_intervals), _statistics(score_intervals) or ["IQM"]
+    arms = _sort_arms(score_intervals["arm"], algorithms)
+    style = _arm_styles(arms, algorithms)
+    fig, axes = _grid(len(scopes), len(statistics), width=3.3, height=0.3 * max(len(arms), 2) + 1.1, sharey=True, sharex="col")
+    for row, scope in enumerate(scopes):
+        for ax, statistic in zip(axes[row], statistics):
+            ax.set_title(_title(scope, statistic), fontsize=10)
+            panel = score_intervals[(score_intervals["scope"] == scope) & (score_intervals["statistic"] == statistic)]
+            if panel.empty:
+                _placeholder(ax)
+            _note_nonfinite(ax, _draw_intervals(ax, panel, arms, style), "estimate or interval")
+        here = score_intervals[score_intervals["scope"] == scope]
+        axes[row][0].set_ylabel(f"{_counts(here, 'tasks')} tasks, {_counts(here, 'runs')} runs" if len(here) else "")
+    for ax, statistic in zip(axes[-1], statistics):
+        ax.set_xlabel("optimality gap (lower is better)" if statistic == "optimality gap" else "normalized score")
+    for ax in axes.flat:
+        ax.set_yticks(range(len(arms)), arms)
+        ax.set_ylim(len(arms) - 0.5 if arms else 0.5, -0.5)  # the first arm on top
+        ax.grid(axis="y", visible=False)
+        ax.tick_params(labelbottom=True)  # every row its scale
+    _legend(fig, algorithms, [(Line2D([], [], color="black", linewidth=2), "tick: estimate;\nbar: 95% bootstrap interval")])
+    fig.suptitle("normalized scores: estimates with 95% stratified bootstrap intervals")
+    return fig
