@@ -105,6 +105,7 @@ studies:
 statistics:
   alpha: 0.05             # significance after Holm's correction; also the seeds-needed estimate's level
   power: 0.8              # seeds needed: seeds per arm for the observed difference to be found with this power
+  published_study: general   # the study whose runs the published numbers are set beside (Section 4.1's best settings per task)
   last_epochs: 2          # k of "the last k epochs": per seed, the mean over the study's last k epochs (thesis scale: 10)
   bands: [confidence, runs]   # figure bands: the 95% interval of the mean over seeds; the percentile band of the runs
   run_percentiles: [10, 90]

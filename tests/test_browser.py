@@ -25,6 +25,8 @@ from browser_checks import (
 
 from drlbench.report import browser
 
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
+
 if browser.find_chromium() is None and os.environ.get(REQUIRED) != "1":
     pytest.skip(NOT_FOUND, allow_module_level=True)
 

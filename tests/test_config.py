@@ -22,6 +22,11 @@ def test_unknown_algorithm(config):
     expect_error(config, "studies.general.algorithms[7]", "'dqn'", "'a2c'", "'sac'")
 
 
+def test_the_published_study_must_be_a_study(config):
+    config["statistics"]["published_study"] = "genral"
+    expect_error(config, "statistics.published_study", "'genral'", "'general'")
+
+
 def test_unknown_library_and_task(config):
     config["studies"]["general"]["environments"] = ["mujoco/hopper", "gym/swimmer"]
     expect_error(config, "studies.general.environments[0]", "unknown library", "studies.general.environments[1]", "'gym/walker'")

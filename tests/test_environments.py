@@ -6,6 +6,8 @@ import pytest
 
 from drlbench.protocol.envs import environment_table, make_env, random_episode_lengths, register_environments
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def table(default_config):

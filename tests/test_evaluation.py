@@ -5,6 +5,8 @@ import pytest
 from drlbench.protocol.evaluation import GreedyPolicy, episode_rows, episode_seed, evaluate_snapshot, run_episodes
 from drlbench.stats.episodes import discounted_return, episodes_within_budget
 
+pytestmark = pytest.mark.slow
+
 
 class ToyEnv(gym.Env):
     """Deterministic given the reset seed: the seed fixes the episode's length (3..40) and

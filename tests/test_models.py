@@ -8,6 +8,8 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from drlbench.protocol.models import build_model, make_training_env, resolved_hyperparameters
 
+pytestmark = pytest.mark.slow
+
 
 def model_of(config, algo, variant="default"):
     config["scaling"]["enabled"] = False  # the thesis's own values

@@ -21,6 +21,8 @@ from drlbench.plan.planning import figures_of
 from drlbench.plan.studies import plan_of
 from drlbench.stats.hypothesis import holm
 
+pytestmark = pytest.mark.slow
+
 TEST_CONFIG = ROOT / ".test" / "config.yaml"
 
 
@@ -206,6 +208,14 @@ def test_editing_one_hyperparameter_reruns_exactly_its_runs(workdir, config, tmp
     ddpg = {key for label, key in plan_of(edited).labels.items() if label.algo == "ddpg"}
     assert changed == ddpg
     assert job_counts(snakemake(workdir, "-n", "--quiet", "rules", overlay=overlay))["train"] == len(ddpg)
+
+
+def test_editing_an_execution_setting_reruns_nothing(workdir, tmp_path):
+    # protocol.eval_envs changes no row: neither the runs nor the statistics and report (whose
+    # params hold only the config they read) run again.
+    overlay = tmp_path / "eval_envs.yaml"
+    overlay.write_text(yaml.safe_dump({"protocol": {"eval_envs": 3}}))
+    assert job_counts(snakemake(workdir, "-n", "--quiet", "rules", overlay=overlay)) == {}
 
 
 def test_partial_report_trains_nothing_and_counts_what_is_missing(workdir, plan, tmp_path):

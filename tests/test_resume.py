@@ -20,6 +20,8 @@ from drlbench.jobs.outputs import read_manifest
 from drlbench.plan import runs
 from drlbench.protocol.models import algorithm_class
 
+pytestmark = pytest.mark.slow
+
 EPOCH, TOTAL = 512, 1536
 # The SIGKILL lands this long after the first checkpoint is complete: inside the next epoch.
 KILL_DELAY_S = 0.3

@@ -12,6 +12,8 @@ from drlbench.protocol.envs import make_env
 from drlbench.protocol.models import FlooredVecNormalize, build_model, make_training_env
 from drlbench.protocol.policies import ObservationNormalizer, gaussian_entropy, greedy_policy
 
+pytestmark = pytest.mark.slow
+
 LIMIT = 10  # a time limit short enough to end episodes inside one rollout
 
 

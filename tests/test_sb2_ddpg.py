@@ -5,6 +5,7 @@ import math
 
 import gymnasium as gym
 import numpy as np
+import pytest
 import torch
 from conftest import greedy_return
 from stable_baselines3 import TD3
@@ -15,6 +16,8 @@ from torch import nn
 
 from drlbench.protocol.sb2.ddpg import DDPG, SB2DDPGPolicy
 from drlbench.protocol.sb2.optim import MpiAdam
+
+pytestmark = pytest.mark.slow
 
 PENDULUM_SEEDS = (100, 101, 102)
 

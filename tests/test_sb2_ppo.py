@@ -11,6 +11,8 @@ from conftest import greedy_return, identity
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.sb2.ppo import PPO1, PPO2
 
+pytestmark = pytest.mark.slow
+
 N_STEPS, BATCH = 64, 32
 
 

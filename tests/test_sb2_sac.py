@@ -13,6 +13,8 @@ from stable_baselines3.common.buffers import ReplayBufferSamples
 
 from drlbench.protocol.sb2.sac import SAC
 
+pytestmark = pytest.mark.slow
+
 torch.set_num_threads(1)
 
 SMALL = {"net_arch": {"pi": [16], "qf": [32, 24]}, "activation_fn": torch.nn.ReLU}

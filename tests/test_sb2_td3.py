@@ -4,12 +4,15 @@
 import math
 
 import numpy as np
+import pytest
 import torch
 from conftest import greedy_return
 from stable_baselines3.common.noise import NormalActionNoise
 
 from drlbench.protocol.sb2.optim import MpiAdam
 from drlbench.protocol.sb2.td3 import TD3
+
+pytestmark = pytest.mark.slow
 
 
 def model(seed=0, **kwargs):

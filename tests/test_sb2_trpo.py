@@ -10,6 +10,8 @@ from torch.func import functional_call
 
 from drlbench.protocol.sb2.trpo import TRPO, accept_step, conjugate_gradient, mean_kl
 
+pytestmark = pytest.mark.slow
+
 torch.set_num_threads(1)
 
 NET = {"net_arch": {"pi": [32, 32], "vf": [32, 32]}, "activation_fn": torch.nn.ReLU}

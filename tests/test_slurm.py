@@ -31,10 +31,14 @@ from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
 from drlbench.plan.studies import plan_of
 
-pytestmark = pytest.mark.skipif(
-    os.environ.get("DRLBENCH_SLURM_TEST") != "1",
-    reason="the SLURM test installs and starts a cluster as root: set DRLBENCH_SLURM_TEST=1 to run it",
-)
+pytestmark = [
+    pytest.mark.cluster,
+    pytest.mark.slow,
+    pytest.mark.skipif(
+        os.environ.get("DRLBENCH_SLURM_TEST") != "1",
+        reason="the SLURM test installs and starts a cluster as root: set DRLBENCH_SLURM_TEST=1 to run it",
+    ),
+]
 
 CONFIGS = ["config.yaml", ".test/config.yaml", "tests/slurm/config.yaml"]
 #: Upper bounds only, so that nothing can hang: the whole run takes about two minutes.

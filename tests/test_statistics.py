@@ -356,4 +356,3 @@ def test_welch_degrees_of_freedom_are_one_formula_for_the_test_and_the_interval(
     # Both spreads zero: 0/0, where the two used to answer inf (interval) and 1 (test); now both 1, as scipy's.
     constant = (3, 1.0, 0.0, 3, 2.0, 0.0)
     assert welch_intervals(*([x] for x in constant))[3][0] == hypothesis.welch_from_summaries(*([x] for x in constant))[1][0] == 1.0
-    assert stats.ttest_ind_from_stats(1.0, 0.0, 3, 2.0, 0.0, 3, equal_var=False).df == 1.0

@@ -8,7 +8,7 @@ from pathlib import Path
 from drlbench.plan import runs  # noqa: E402
 from drlbench.plan.claims import CLAIMS_PATH, check_claims, load_claims  # noqa: E402
 from drlbench.plan.config import check_config, selected_studies  # noqa: E402
-from drlbench.plan.planning import figures_of  # noqa: E402
+from drlbench.plan.planning import STATISTICS_TABLES, figures_of  # noqa: E402
 from drlbench.plan.resources import JobResources  # noqa: E402
 from drlbench.plan.studies import plan_of, study_steps  # noqa: E402
 
@@ -20,7 +20,6 @@ config["studies"] = selected_studies(config)
 CLAIMS = str(CLAIMS_PATH)
 check_claims(load_claims(CLAIMS), config)
 PUBLISHED = str(Path(workflow.basedir) / "workflow" / "resources" / "published.yaml")
-STATISTICS_TABLES = ("comparisons", "claims", "scores", "score_intervals", "profiles", "improvement", "rankings", "published")
 
 ENVS = "../../envs/benchmark.yaml"
 # Every label of every study mapped onto the run that computes it; every run with its schedule.
@@ -147,3 +146,18 @@ def analysis_figures(study):
 
 
 ANALYSIS_FIGURES = [figure for study in config["studies"] for figure in analysis_figures(study)]
+
+
+def study_tables(name):
+    """{study: its table `name`}, for a rule's params; its input lists the same paths, so that a
+    table is never paired with its study by position."""
+    return {study: f"{OUT}/{study}/{name}.parquet" for study in config["studies"]}
+
+
+def config_read_by(*sections):
+    """The sections of the config a rule reads, and of the protocol only the numbers its tables
+    depend on (the epoch and the evaluation budget), as its params: editing anything else
+    (protocol.eval_envs, say) reruns nothing finished."""
+    part = {section: config[section] for section in sections}
+    part["protocol"] = {key: config["protocol"][key] for key in ("epoch_steps", "eval_steps")}
+    return part

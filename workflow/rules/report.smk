@@ -6,9 +6,9 @@ rule report:
     localrule: True
     input:
         environments="results/environments.parquet",
-        index=[f"{OUT}/{study}/index.parquet" for study in config["studies"]],
-        aggregate=[f"{OUT}/{study}/aggregate.parquet" for study in config["studies"]],
-        timing=[f"{OUT}/{study}/timing.parquet" for study in config["studies"]],
+        index=list(study_tables("index").values()),
+        aggregate=list(study_tables("aggregate").values()),
+        timing=list(study_tables("timing").values()),
         # The figures rule writes a study's figures as directories: the files are listed in params.
         figures=[f"{OUT}/{study}/{kind}" for study in config["studies"] for kind in ("figures", "analysis/bias", "analysis/cost")],
         # The hyperparameter table needs one run per configuration (seeds differ only in the seed).
@@ -22,10 +22,13 @@ rule report:
             category="Report",
         ),
     params:
-        config=config,
+        config=config_read_by("statistics", "studies", "environments", "algorithms", "variants", "scaling"),
+        indexes=study_tables("index"),
+        aggregates=study_tables("aggregate"),
+        timings=study_tables("timing"),
         figures=[figure.__dict__ | {"file": f"{OUT}/{figure.path}"} for study in config["studies"] for figure in study_figures(study)],
         partial=PARTIAL,
-        statistics=dict(zip(STATISTICS_TABLES, (f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES))),
+        statistics={name: f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES},
         analysis=ANALYSIS_FIGURES,
     log:
         f"{OUT}/logs/report.log",

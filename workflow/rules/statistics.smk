@@ -5,14 +5,16 @@ rule statistics:
     and the published numbers beside this run's."""
     localrule: True
     input:
-        seeds=[f"{OUT}/{study}/seeds.parquet" for study in config["studies"]],
-        aggregate=[f"{OUT}/{study}/aggregate.parquet" for study in config["studies"]],
+        seeds=list(study_tables("seeds").values()),
+        aggregate=list(study_tables("aggregate").values()),
         claims=CLAIMS,
         published=PUBLISHED,
     output:
         **{name: f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES},
     params:
-        config=config,
+        config=config_read_by("statistics", "studies", "environments"),
+        seeds=study_tables("seeds"),
+        aggregates=study_tables("aggregate"),
     priority: statistics_priority
     log:
         f"{OUT}/logs/statistics.log",

@@ -109,8 +109,9 @@ properties:
     description: "the report's tests and aggregates beyond the thesis's intervals (drlbench.analysis)"
     type: object
     additionalProperties: false
-    required: [alpha, power, last_epochs, bands, run_percentiles, bootstrap, reference_scores]
+    required: [alpha, power, published_study, last_epochs, bands, run_percentiles, bootstrap, reference_scores]
     properties:
+      published_study: {type: string, description: "the study whose runs the report sets beside the published numbers"}
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       last_epochs: {$ref: "#/$defs/positive_int"}

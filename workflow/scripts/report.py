@@ -7,9 +7,9 @@ with job_log(snakemake.log[0]):
     html = build_report(
         params.config,
         environments=inputs.environments,
-        indexes=list(inputs.index),
-        aggregates=list(inputs.aggregate),
-        timings=list(inputs.timing),
+        indexes=params.indexes,
+        aggregates=params.aggregates,
+        timings=params.timings,
         figures=params.figures,
         manifests=list(inputs.manifests),
         partial=params.partial,

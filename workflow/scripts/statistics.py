@@ -5,8 +5,8 @@ from drlbench.jobs.logs import job_log
 with job_log(snakemake.log[0]):
     tables = statistics_tables(
         snakemake.params.config,
-        seeds=list(snakemake.input.seeds),
-        aggregates=list(snakemake.input.aggregate),
+        seeds=snakemake.params.seeds,
+        aggregates=snakemake.params.aggregates,
         claims=snakemake.input.claims,
         published=snakemake.input.published,
     )

@@ -3,7 +3,7 @@ the thesis's claims, normalized scores and their aggregates, and the published n
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
 import pandas as pd
@@ -16,15 +16,18 @@ from drlbench.analysis.scores import improvement, normalized_scores, profiles, r
 from drlbench.jobs import outputs
 from drlbench.plan.claims import load_claims
 from drlbench.plan.config import epoch_steps_of, seeds_of
+from drlbench.plan.planning import STATISTICS_TABLES
 
 
-def statistics_tables(config: Mapping[str, Any], seeds: Sequence[str], aggregates: Sequence[str], claims: str, published: str) -> dict[str, pd.DataFrame]:
-    """Every table of the statistics rule, from the studies' per-seed and aggregate tables (paths,
-    in the order of config['studies']), the claims file and the published numbers."""
+def statistics_tables(
+    config: Mapping[str, Any], seeds: Mapping[str, str], aggregates: Mapping[str, str], claims: str, published: str
+) -> dict[str, pd.DataFrame]:
+    """Every table of the statistics rule (planning.STATISTICS_TABLES), from the studies' per-seed
+    and aggregate tables ({study: path}), the claims file and the published numbers."""
     options = config["statistics"]
     alpha, power, last_k = options["alpha"], options["power"], options["last_epochs"]
     resamples, seed = options["bootstrap"]["resamples"], options["bootstrap"]["seed"]
-    per_seed = {name: outputs.read_table(path) for name, path in zip(config["studies"], seeds)}
+    per_seed = {name: outputs.read_table(seeds[name]) for name in config["studies"]}
     compared = [comparisons(table, config["studies"][name].get("contrast"), alpha, power, last_k) for name, table in per_seed.items() if len(table)]
     scores = [normalized_scores(table, options["reference_scores"]) for table in per_seed.values() if len(table)]
     scores = pd.concat(scores, ignore_index=True) if scores else normalized_scores(next(iter(per_seed.values())), {})
@@ -44,14 +47,17 @@ def statistics_tables(config: Mapping[str, Any], seeds: Sequence[str], aggregate
         "rankings": each(rankings),
     }
     sources, results = load_published(published)
-    general = config["studies"].get("general")  # the study whose settings are each task's best (Section 4.1)
+    name = config["statistics"]["published_study"]
+    study = config["studies"].get(name)  # not among the selected studies: nothing to set beside them
     tables["published"] = published_table(
-        outputs.read_table(dict(zip(config["studies"], aggregates))["general"]) if general else pd.DataFrame(columns=AGGREGATE_COLUMNS),
+        outputs.read_table(aggregates[name]) if study else pd.DataFrame(columns=AGGREGATE_COLUMNS),
         results,
         sources,
-        epoch_steps=epoch_steps_of(config, general) if general else 1,
+        epoch_steps=epoch_steps_of(config, study) if study else 1,
         eval_steps=config["protocol"]["eval_steps"],
-        seeds_expected=len(seeds_of(general)) if general else 0,
+        seeds_expected=len(seeds_of(study)) if study else 0,
         our_versions={name: entry["id"] for name, entry in config["environments"].items()},
     )
+    if tuple(tables) != STATISTICS_TABLES:
+        raise RuntimeError(f"the statistics tables {list(tables)} are not planning.STATISTICS_TABLES {list(STATISTICS_TABLES)}")
     return tables

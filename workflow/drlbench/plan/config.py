@@ -147,6 +147,8 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
     low, high = config["statistics"]["run_percentiles"]
     if low >= high:
         errors.append(f"config key 'statistics.run_percentiles': {low} is not below {high}")
+    if config["statistics"]["published_study"] not in config["studies"]:
+        errors.append(_unknown("statistics.published_study", config["statistics"]["published_study"], config["studies"]))
     for index, name in enumerate(config.get("select_studies", [])):
         if name not in config["studies"]:
             errors.append(_unknown(f"select_studies[{index}]", name, config["studies"]))

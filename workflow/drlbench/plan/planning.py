@@ -18,6 +18,8 @@ from drlbench.plan.studies import Plan
 
 #: Measured throughput and sizes, per environment, algorithm and network (benchmarks/throughput.py).
 THROUGHPUT = WORKFLOW / "resources" / "throughput.csv"
+#: The statistics rule's tables, by name (drlbench.analysis.statistics builds exactly these).
+STATISTICS_TABLES = ("comparisons", "claims", "scores", "score_intervals", "profiles", "improvement", "rankings", "published")
 #: Assumed for the tables' disk estimate: episodes per evaluation and bytes per Parquet row.
 EPISODES_PER_EVALUATION = 64
 BYTES_PER_ROW = 40

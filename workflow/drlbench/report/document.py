@@ -20,6 +20,7 @@ from drlbench.jobs import outputs
 from drlbench.jobs.outputs import read_manifest
 from drlbench.plan.claims import VERDICTS
 from drlbench.plan.config import METRICS, epoch_steps_of, seeds_of
+from drlbench.plan.thesis import THESIS_PROTOCOL
 from drlbench.report import tables
 from drlbench.report.labels import METRIC_LABELS
 from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, THESIS_FIGURES
@@ -363,7 +364,7 @@ def discussed_chapter(config, timing, stats, analysis) -> dict[str, Any]:
                 "protocols differ.",
             )
             if len(published)
-            else text("The general study runs none of the published tasks."),
+            else text(f"The {config['statistics']['published_study']} study runs none of the published tasks."),
         )
     )
     return chapter("discussed", "What the thesis only discussed", [], sections)
@@ -419,22 +420,23 @@ def method_chapter(config, environment_table, differing, scaled, hyperparameters
 def build_report(
     config: Mapping[str, Any],
     environments: str,
-    indexes: Sequence[str],
-    aggregates: Sequence[str],
-    timings: Sequence[str],
+    indexes: Mapping[str, str],
+    aggregates: Mapping[str, str],
+    timings: Mapping[str, str],
     figures: Sequence[Mapping[str, Any]],
     manifests: Sequence[str],
     partial: bool,
     statistics: Mapping[str, str],
     analysis: Sequence[Mapping[str, Any]],
 ) -> str:
-    """Every argument is a path or data the pipeline produced; figures: planning.Figure data with
+    """Every argument is a path or data the pipeline produced (indexes, aggregates, timings:
+    {study: path}); figures: planning.Figure data with
     their `file`; statistics: table name -> path (the statistics rule's outputs); analysis: the
     analysis figures as {study, task (None across tasks), kind, file}."""
     studies = list(config["studies"])
-    index = {name: outputs.read_table(path) for name, path in zip(studies, indexes)}
-    aggregate = {name: outputs.read_table(path) for name, path in zip(studies, aggregates)}
-    timing = {name: outputs.read_table(path) for name, path in zip(studies, timings)}
+    index = {name: outputs.read_table(indexes[name]) for name in studies}
+    aggregate = {name: outputs.read_table(aggregates[name]) for name in studies}
+    timing = {name: outputs.read_table(timings[name]) for name in studies}
     stats = {name: outputs.read_table(path) for name, path in statistics.items()}
     loaded = [read_manifest(path) for path in manifests]
     all_index = pd.concat(index.values(), ignore_index=True)
@@ -463,7 +465,8 @@ def build_report(
             "distinct": all_index["run"].nunique(),
             "finished": int(all_index.groupby("run")["finished"].all().sum()),
         },  # finished for every study
-        protocol=config["protocol"],
+        protocol=tables.protocol_used(loaded),
+        thesis_protocol=THESIS_PROTOCOL,
         statistics=config["statistics"],
         most_seeds=MOST_SEEDS,
         mapping=MAPPING,

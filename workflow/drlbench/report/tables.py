@@ -435,3 +435,37 @@ def per_algorithm_cost(timing: pd.DataFrame) -> pd.DataFrame:
     table.columns = ["algo", "variant", "train CPU-h / run", "eval CPU-h / run", "train wall h / run", "eval wall h / run"]
     table["runs"] = grouped.size().to_numpy()
     return table
+
+
+def _used(values: Sequence[Any]) -> str:
+    """Distinct recorded values, in order: '1000' or '1000 and 2000'."""
+    distinct = sorted(set(values), key=str)
+    return " and ".join(map(str, distinct)) if distinct else "(no finished run)"
+
+
+def protocol_used(manifests: Sequence[Mapping[str, Any]]) -> dict[str, str]:
+    """The protocol's numbers as the runs recorded them in their manifests (identity.evaluation,
+    execution), not as the config says today: the method text states what the runs did.
+
+    Keys: eval_steps, eval_envs, and sac_entropy, a sentence per estimate the SAC runs used
+    (none where no SAC run finished)."""
+    evaluation = [m["identity"]["evaluation"] for m in manifests]
+    sac = [e for e in evaluation if "sac_entropy" in e]
+    sentences = []
+    if any(e["sac_entropy"] == "gaussian" for e in sac):
+        sentences.append(
+            "SAC's the entropy of its Gaussian before the tanh, in closed form (protocol.sac_entropy: gaussian; "
+            "the entropy Stable Baselines 2's SAC policy exposes)"
+        )
+    squashed = [e for e in sac if e["sac_entropy"] == "squashed"]
+    if squashed:
+        sentences.append(
+            "SAC's the entropy of its tanh-squashed Gaussian, a Monte-Carlo estimate of -E[log pi] with "
+            f"{_used([e['entropy_samples'] for e in squashed])} fixed samples per state from seed "
+            f"{_used([e['entropy_seed'] for e in squashed])}, in the [-1, 1] action scale (protocol.sac_entropy: squashed)"
+        )
+    return {
+        "eval_steps": _used([e["eval_steps"] for e in evaluation]),
+        "eval_envs": _used([m["execution"]["eval_envs"] for m in manifests]),
+        "sac_entropy": "; ".join(sentences) if sentences else "no SAC run has finished",
+    }
