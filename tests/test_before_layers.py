@@ -4,11 +4,16 @@ its key, and its files load: they pickle the old module paths (drlbench.sb2, drl
 which drlbench._moved maps onto the new ones."""
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
+import pytest
 from stable_baselines3.common.vec_env import VecNormalize
 
+from drlbench.jobs.outputs import read_manifest
+from drlbench.jobs.train import train
 from drlbench.plan import runs
 from drlbench.protocol.models import algorithm_class, make_training_env
 from drlbench.protocol.sb2.ddpg import DDPG
@@ -30,3 +35,22 @@ def test_a_finished_runs_model_and_normalizer_load_and_act():
     assert type(env).__module__ == "drlbench.protocol.models"  # pickled as drlbench.models.FlooredVecNormalize
     action, _ = model.predict(env.normalize_obs(env.reset()), deterministic=True)
     assert action.shape == (1, 3) and np.isfinite(action).all()
+
+
+@pytest.mark.slow
+def test_a_checkpoint_written_before_the_layers_resumes_to_the_same_rows(tmp_path):
+    # tests/data/before_layers/checkpoint: a tiny DDPG run (Hopper, 512-step epochs, 1536 steps)
+    # trained by commit acd08d2, its checkpoint at step 1024 and the rows that run finished with.
+    # Its state.pkl pickles drlbench.sb2.ddpg and drlbench.sb2.optim objects.
+    source = DATA / "checkpoint"
+    spec = json.loads((source / "spec.json").read_text())
+    directory = tmp_path / "checkpoints"
+    shutil.copytree(source / "epoch-0000001024", directory / "epoch-0000001024")
+    shutil.copytree(source / "snapshots", directory / "snapshots")
+    out = {name: tmp_path / "out" / file for name, file in runs.OUTPUTS.items()}
+    train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    assert read_manifest(out["manifest"])["execution"]["resumed_at"] == [1024]
+    for name in ("evaluation", "training_episodes"):
+        before, after = pd.read_parquet(source / f"{name}.parquet"), pd.read_parquet(out[name])
+        # Exact on the machine that wrote them; other CPUs round the resumed epoch's floats otherwise.
+        pd.testing.assert_frame_equal(before, after, check_exact=False, rtol=1e-5)

@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import json
-import platform
 import re
 from collections.abc import Mapping, Sequence
-from importlib import metadata
 from typing import Any
 
 import numpy as np
@@ -16,7 +14,7 @@ from drlbench.analysis.comparisons import arm_names
 from drlbench.plan.claims import VERDICTS
 from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of, spans
 from drlbench.plan.registry import is_on_policy
-from drlbench.plan.software import PACKAGES
+from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
 from drlbench.protocol.models import hyperparameter
 from drlbench.report.labels import METRIC_LABELS
@@ -30,12 +28,7 @@ def versions() -> pd.DataFrame:
         "dm-control": THESIS_VERSIONS["dm-control"],
         "stable-baselines3": "(Stable Baselines 2.10.0)",
     }
-    rows = [{"package": "python", "version": platform.python_version()}]
-    for package in PACKAGES:
-        try:
-            rows.append({"package": package, "version": metadata.version(package)})
-        except metadata.PackageNotFoundError:
-            rows.append({"package": package, "version": "not installed"})
+    rows = [{"package": package, "version": version} for package, version in software_versions().items()]
     rows += [{"package": p, "version": "(not used)"} for p in ("stable-baselines", "tensorflow-gpu", "gym")]
     for row in rows:
         row["thesis"] = thesis.get(row["package"], THESIS_VERSIONS.get(row["package"], ""))
