@@ -15,7 +15,7 @@ import pytest
 import torch
 from conftest import identity
 
-from drlbench.jobs import checkpoints, snapshots, train
+from drlbench.jobs import checkpoints, layout, snapshots, train
 from drlbench.jobs.outputs import read_manifest
 from drlbench.plan import runs
 from drlbench.protocol.models import algorithm_class
@@ -58,7 +58,7 @@ def start(spec, directory, tmp_path):
 
 def wait_for_checkpoint(process, directory, timeout=300):
     deadline = time.monotonic() + timeout
-    while not checkpoints.finished_checkpoints(directory / "checkpoints"):
+    while not layout.finished_checkpoints(directory / "checkpoints"):
         if process.poll() is not None:
             raise AssertionError(f"training ended before its first checkpoint: {process.stderr.read()}")
         if time.monotonic() > deadline:
@@ -101,7 +101,7 @@ def test_a_run_killed_with_sigkill_resumes_exactly(config, tmp_path, environment
     process.send_signal(signal.SIGKILL)
     assert process.wait() == -signal.SIGKILL
     assert not any(path.exists() for name, path in outputs(killed).items() if name != "snapshots")
-    ((boundary, path),) = checkpoints.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
+    ((boundary, path),) = layout.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
     assert steps_into_episode(path, spec) > 0
 
     train.train(spec, outputs(killed), eval_envs=2, keep_snapshots="all", checkpoint_dir=killed / "checkpoints")
@@ -120,13 +120,13 @@ def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_pat
     assert "TrainingStopped" in process.stderr.read()
     assert not any(path.exists() for path in outputs(stopped).values())  # no declared output, not even a partial one
     directory = stopped / "checkpoints"
-    failure = json.loads(checkpoints.failure_path(directory).read_text())
-    ((boundary, path),) = checkpoints.finished_checkpoints(directory)
+    failure = json.loads(layout.failure_path(directory).read_text())
+    ((boundary, path),) = layout.finished_checkpoints(directory)
     assert failure["signal"] == "SIGTERM" and failure["timesteps"] == boundary
     meta = json.loads((path / "meta.json").read_text())
     # The replay buffer's filled part only: one row per step taken, not the 100000 preallocated.
     assert np.load(path / "replay" / "observations.npy", mmap_mode="r").shape[0] == boundary == meta["timesteps"]
-    assert os.stat(checkpoints.heartbeat_path(directory)).st_mtime < time.time() - checkpoints.HEARTBEAT_STALE_SECONDS
+    assert os.stat(layout.heartbeat_path(directory)).st_mtime < time.time() - layout.HEARTBEAT_STALE_SECONDS
 
     train.train(spec, outputs(stopped), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     plain = outputs(tmp_path / "plain")
@@ -145,7 +145,7 @@ def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     monkeypatch.setattr(checkpoints, "save", save)
-    ((_, path),) = checkpoints.finished_checkpoints(directory)
+    ((_, path),) = layout.finished_checkpoints(directory)
     return path
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 import pytest
 from conftest import ROOT
 
-from drlbench.jobs import checkpoints
+from drlbench.jobs import layout
 from drlbench.jobs.status import run_states
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
@@ -142,7 +142,7 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
     plan = plan_of(config)
     victim = next(key for key in plan.specs if "/TRPO-" in key)
     log = repo / runs.LOGS_DIR / f"{victim}.log"
-    directory = checkpoints.checkpoint_dir(victim, repo)
+    directory = layout.checkpoint_dir(victim, repo)
 
     env = os.environ | {"SBATCH_ACCOUNT": cluster["ACCOUNT"], "SBATCH_PARTITION": cluster["PARTITION"]}
     command = [
@@ -172,8 +172,8 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
         killed = None
         deadline = time.monotonic() + KILL_WAIT_SECONDS
         while process.poll() is None and time.monotonic() < deadline:
-            if checkpoints.finished_checkpoints(directory):  # half-way: its first checkpoint is on disk
-                killed = job_of(victim, checkpoints.heartbeat_path(directory))
+            if layout.finished_checkpoints(directory):  # half-way: its first checkpoint is on disk
+                killed = job_of(victim, layout.heartbeat_path(directory))
                 if killed and kill_training(killed):
                     break
                 killed = None
@@ -193,6 +193,6 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
         assert (repo / runs.run_outputs(key)["manifest"]).exists(), key
     # The retry resumed from the checkpoint rather than starting again (the trainer's resume code).
     assert "resuming from checkpoint at step" in log.read_text(), log.read_text()[-3000:]
-    assert not (repo / checkpoints.CHECKPOINTS_DIR).exists() or not any((repo / checkpoints.CHECKPOINTS_DIR).rglob("epoch-*"))
+    assert not (repo / layout.CHECKPOINTS_DIR).exists() or not any((repo / layout.CHECKPOINTS_DIR).rglob("epoch-*"))
     assert {state.state for state in run_states(plan, repo).values()} == {"finished"}
     assert "Read in" in sh(python, "workflow/status.py", "--configfile", *CONFIGS[1:], cwd=repo)  # the command, on the same files

@@ -13,7 +13,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 
-from drlbench.jobs import checkpoints
+from drlbench.jobs import layout
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
 from drlbench.plan.studies import plan_of
@@ -26,15 +26,15 @@ def fabricate(root: Path, keys: list[str]) -> None:
             manifest.parent.mkdir(parents=True)
             manifest.write_text("{}")
         elif i % 5 == 1:
-            directory = checkpoints.checkpoint_dir(key, root)
+            directory = layout.checkpoint_dir(key, root)
             (directory / "snapshots").mkdir(parents=True)
-            checkpoints.epoch_dir(directory, 32768 * (i % 50)).mkdir()
-            beat = checkpoints.heartbeat_path(directory)
+            layout.epoch_dir(directory, 32768 * (i % 50)).mkdir()
+            beat = layout.heartbeat_path(directory)
             beat.write_text(json.dumps({"host": "node", "pid": i, "slurm_job_id": str(i)}))
             if i % 25 != 1:
                 os.utime(beat, (time.time() - 3600,) * 2)
             if i % 50 == 11:
-                checkpoints.failure_path(directory).write_text(json.dumps({"error": "RuntimeError", "signal": None, "timesteps": 0, "time": ""}))
+                layout.failure_path(directory).write_text(json.dumps({"error": "RuntimeError", "signal": None, "timesteps": 0, "time": ""}))
 
 
 def main() -> None:

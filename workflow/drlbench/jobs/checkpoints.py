@@ -1,84 +1,32 @@
-"""Where a run's resumable training state lives, outside everything Snakemake owns.
-
-Snakemake deletes a failed job's declared outputs, so the state a retry resumes from lives under
-results/checkpoints/<run key>/, which no rule declares:
-
-- `epoch-<timesteps:010d>/`: the checkpoint taken at that evaluation point (an epoch boundary).
-  Written as `.epoch-<timesteps>.<random>.tmp/` (every file fsynced), then renamed; a directory named
-  `epoch-*` is therefore complete. Once it is in place the older ones are removed, so at most
-  one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
-  and schedule) and each file's size.
-- `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
-  output is made from it when the run finishes.
-- `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
-  process refreshes every HEARTBEAT_SECONDS while it runs.
-- `failure.json`: written when a training process ends with an error: {"error", "signal",
-  "timesteps", "time"}; `signal` is the signal's name ("SIGTERM") when it was stopped by one.
-
-The whole directory is removed once the run's outputs are complete (its manifest is written).
-"""
+"""A run's resumable training state, written, checked and restored: the model's and optimizers'
+state dicts, every Python-side object of the model and its environments, the replay buffer's
+filled part, every random state, and the simulators' state (drlbench.jobs.simulators). Where it
+lives: drlbench.jobs.layout."""
 
 from __future__ import annotations
 
 import collections
+import copy
 import json
 import logging
 import os
 import random
-import re
 import shutil
 import tempfile
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
+import cloudpickle
+import gymnasium as gym
 import numpy as np
+import torch
+from stable_baselines3.common.buffers import BaseBuffer
+from stable_baselines3.common.save_util import recursive_getattr, recursive_setattr
+from stable_baselines3.common.vec_env import VecEnv
 
 from drlbench.jobs import simulators
-
-CHECKPOINTS_DIR = "results/checkpoints"
-#: How often a running job refreshes its heartbeat, and after how long one counts as stale.
-HEARTBEAT_SECONDS = 30
-HEARTBEAT_STALE_SECONDS = 120
-_EPOCH = re.compile(r"epoch-(\d{10})")
-
-
-def checkpoint_dir(key: str, root: str | Path = ".") -> Path:
-    return Path(root) / CHECKPOINTS_DIR / key
-
-
-def epoch_dir(directory: Path, timesteps: int) -> Path:
-    return Path(directory) / f"epoch-{timesteps:010d}"
-
-
-def checkpoint_steps(name: str) -> int | None:
-    """The timesteps of a complete checkpoint's directory name (`epoch-<timesteps>`), else None."""
-    match = _EPOCH.fullmatch(name)
-    return int(match.group(1)) if match else None
-
-
-def finished_checkpoints(directory: Path) -> list[tuple[int, Path]]:
-    """(timesteps, path) of the complete checkpoints in a run's checkpoint directory, newest
-    first. Reads directory names only."""
-    try:
-        entries = list(Path(directory).iterdir())
-    except FileNotFoundError:
-        return []
-    found = [(steps, entry) for entry in entries if (steps := checkpoint_steps(entry.name)) is not None]
-    return sorted(found, reverse=True)
-
-
-def heartbeat_path(directory: Path) -> Path:
-    return Path(directory) / "heartbeat"
-
-
-def failure_path(directory: Path) -> Path:
-    return Path(directory) / "failure.json"
-
-
-def snapshots_dir(directory: Path) -> Path:
-    return Path(directory) / "snapshots"
-
+from drlbench.jobs.layout import epoch_dir, finished_checkpoints
 
 # ---- Writing and reading a checkpoint -------------------------------------------------------
 
@@ -128,8 +76,6 @@ def _object_state(obj: Any) -> dict[str, Any]:
     """An object's own attributes that are plain data (copied), random generators (their state)
     and gymnasium spaces (their generator's state). Everything else is structure, rebuilt
     identically from the run's identity."""
-    import gymnasium as gym
-
     state: dict[str, Any] = {}
     for name, value in vars(obj).items():
         if _plain(value):
@@ -142,8 +88,6 @@ def _object_state(obj: Any) -> dict[str, Any]:
 
 
 def _set_object_state(obj: Any, state: Mapping[str, Any]) -> None:
-    import copy
-
     for name, (kind, data) in state.items():
         if kind == "value":
             setattr(obj, name, copy.deepcopy(data))
@@ -173,8 +117,6 @@ def _python_objects(model: Any) -> dict[str, Any]:
     the vectorized environment (normalization statistics included), every wrapper of every
     training environment, the environment itself and its library's own objects (dm_control's
     environment and task, PyBullet's robot and scene)."""
-    import gymnasium as gym
-
     objects: dict[str, Any] = {}
     layers = list(_vec_layers(model.env))
     for depth, layer in enumerate(layers):
@@ -202,11 +144,6 @@ def _model_attributes(model: Any) -> dict[str, Any]:
     """The model's attributes that Stable-Baselines3's own `save` pickles (its counters, last
     observation, schedules, action noise, ...), without spaces (their generators are kept in
     place) and without structure (networks, optimizers, environments, buffers)."""
-    import gymnasium as gym
-    import torch
-    from stable_baselines3.common.buffers import BaseBuffer
-    from stable_baselines3.common.vec_env import VecEnv
-
     excluded = set(model._excluded_save_params())
     state_dicts, variables = model._get_torch_save_params()
     excluded |= {name.split(".")[0] for name in state_dicts + variables}
@@ -240,15 +177,11 @@ def save(directory: Path, timesteps: int, identification: Mapping[str, Any], mod
     key and the digest of its spec); `extra`: the caller's own state (picklable).
 
     The replay buffer's filled part only is written, one .npy file per array."""
-    import cloudpickle
-    import torch
-
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=directory, prefix=f".epoch-{timesteps:010d}.", suffix=".tmp"))
     try:
         _, variables = model._get_torch_save_params()
-        from stable_baselines3.common.save_util import recursive_getattr
 
         torch.save(
             {
@@ -305,9 +238,6 @@ def save(directory: Path, timesteps: int, identification: Mapping[str, Any], mod
 def read(path: Path, identification: Mapping[str, Any]) -> dict[str, Any]:
     """Read a checkpoint directory written by `save`, checking that it is whole and belongs to
     the run; raise CheckpointError naming it otherwise."""
-    import cloudpickle
-    import torch
-
     path = Path(path)
     try:
         meta = json.loads((path / _META).read_text())
@@ -358,7 +288,6 @@ def restore(model: Any, state: Mapping[str, Any]) -> None:
     if set(objects) != set(state["objects"]):
         raise CheckpointError(f"checkpoint {state['path']} does not fit the run's environments")
     model.set_parameters(state["torch"]["parameters"], exact_match=True, device="cpu")
-    from stable_baselines3.common.save_util import recursive_setattr
 
     for name, value in state["torch"]["variables"].items():
         # In place, as SB3's load does: an optimizer holds the tensor itself (SAC's log_ent_coef).
@@ -377,6 +306,5 @@ def restore(model: Any, state: Mapping[str, Any]) -> None:
         buffer.pos, buffer.full = saved["pos"], saved["full"]
     random.setstate(state["python_random"])
     np.random.set_state(state["numpy_random"])
-    import torch
 
     torch.set_rng_state(state["torch"]["rng"])

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from drlbench.jobs import checkpoints
+from drlbench.jobs import layout
 from drlbench.plan import runs
 from drlbench.plan.studies import Plan, study_steps
 
@@ -47,14 +47,14 @@ class RunState:
 
 def _failure(directory: Path) -> dict[str, Any]:
     try:
-        return json.loads(checkpoints.failure_path(directory).read_text())
+        return json.loads(layout.failure_path(directory).read_text())
     except (OSError, ValueError) as error:  # being written, or corrupt: still a failure
         return {"error": f"unreadable failure.json ({error})", "signal": None}
 
 
 def _heartbeat(directory: Path) -> dict[str, Any]:
     try:
-        return json.loads(checkpoints.heartbeat_path(directory).read_text())
+        return json.loads(layout.heartbeat_path(directory).read_text())
     except (OSError, ValueError):  # being rewritten: who beats is only a note
         return {}
 
@@ -81,18 +81,18 @@ def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | N
     """The state of one run from its files under `root` (see the module's docstring)."""
     if os.path.exists(Path(root) / runs.run_outputs(key)["manifest"]):
         return RunState(key, "finished", total_steps)
-    directory = checkpoints.checkpoint_dir(key, root)
+    directory = layout.checkpoint_dir(key, root)
     try:
         names = set(os.listdir(directory))
     except FileNotFoundError:
         return RunState(key, "not started")
-    timesteps = max((steps for name in names if (steps := checkpoints.checkpoint_steps(name)) is not None), default=None)
+    timesteps = max((steps for name in names if (steps := layout.checkpoint_steps(name)) is not None), default=None)
     if "heartbeat" in names:
         try:
-            age = (time.time() if now is None else now) - checkpoints.heartbeat_path(directory).stat().st_mtime
+            age = (time.time() if now is None else now) - layout.heartbeat_path(directory).stat().st_mtime
         except FileNotFoundError:  # removed since the listing: the run just finished or stopped
             age = float("inf")
-        if age < checkpoints.HEARTBEAT_STALE_SECONDS:
+        if age < layout.HEARTBEAT_STALE_SECONDS:
             beat = _heartbeat(directory)
             if not _dead_here(beat):
                 return RunState(key, "running", timesteps, _where(beat))
@@ -134,7 +134,7 @@ def status_table(config: Mapping[str, Any], plan: Plan, states: Mapping[str, Run
     """One row per study and one for all: its distinct runs per state, its evaluation points done
     and in all (a study's: epoch 0..epochs of each of its runs; all: each run's schedule), and the
     core-hours left of its runs (NaN core-hours, unmeasured, are left out and counted)."""
-    import pandas as pd
+    import pandas as pd  # here, for start-up speed: the status command's text needs no pandas
 
     def row(name: str, keys: list[str], points_of) -> dict[str, Any]:
         counts = {s: sum(states[k].state == s for k in keys) for s in STATES}

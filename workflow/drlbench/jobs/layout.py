@@ -1,0 +1,73 @@
+"""Where a run's resumable training state lives, outside everything Snakemake owns.
+
+Snakemake deletes a failed job's declared outputs, so the state a retry resumes from lives under
+results/checkpoints/<run key>/, which no rule declares:
+
+- `epoch-<timesteps:010d>/`: the checkpoint taken at that evaluation point (an epoch boundary).
+  Written as `.epoch-<timesteps>.<random>.tmp/` (every file fsynced), then renamed; a directory named
+  `epoch-*` is therefore complete. Once it is in place the older ones are removed, so at most
+  one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
+  and schedule) and each file's size.
+- `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
+  output is made from it when the run finishes.
+- `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
+  process refreshes every HEARTBEAT_SECONDS while it runs.
+- `failure.json`: written when a training process ends with an error: {"error", "signal",
+  "timesteps", "time"}; `signal` is the signal's name ("SIGTERM") when it was stopped by one.
+
+The whole directory is removed once the run's outputs are complete (its manifest is written).
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+CHECKPOINTS_DIR = "results/checkpoints"
+
+
+#: How often a running job refreshes its heartbeat, and after how long one counts as stale.
+HEARTBEAT_SECONDS = 30
+
+
+HEARTBEAT_STALE_SECONDS = 120
+
+
+_EPOCH = re.compile(r"epoch-(\d{10})")
+
+
+def checkpoint_dir(key: str, root: str | Path = ".") -> Path:
+    return Path(root) / CHECKPOINTS_DIR / key
+
+
+def epoch_dir(directory: Path, timesteps: int) -> Path:
+    return Path(directory) / f"epoch-{timesteps:010d}"
+
+
+def checkpoint_steps(name: str) -> int | None:
+    """The timesteps of a complete checkpoint's directory name (`epoch-<timesteps>`), else None."""
+    match = _EPOCH.fullmatch(name)
+    return int(match.group(1)) if match else None
+
+
+def finished_checkpoints(directory: Path) -> list[tuple[int, Path]]:
+    """(timesteps, path) of the complete checkpoints in a run's checkpoint directory, newest
+    first. Reads directory names only."""
+    try:
+        entries = list(Path(directory).iterdir())
+    except FileNotFoundError:
+        return []
+    found = [(steps, entry) for entry in entries if (steps := checkpoint_steps(entry.name)) is not None]
+    return sorted(found, reverse=True)
+
+
+def heartbeat_path(directory: Path) -> Path:
+    return Path(directory) / "heartbeat"
+
+
+def failure_path(directory: Path) -> Path:
+    return Path(directory) / "failure.json"
+
+
+def snapshots_dir(directory: Path) -> Path:
+    return Path(directory) / "snapshots"
