@@ -2,7 +2,7 @@
 
 import pytest
 import torch
-from conftest import identity
+from helpers import identity
 from stable_baselines3 import DDPG as SB3DDPG
 from stable_baselines3.common.vec_env import VecNormalize
 

@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 from browser_checks import check_report, chromium_or_skip
-from conftest import ROOT, distinct_runs
+from helpers import ROOT, distinct_runs
 
 from drlbench.analysis.aggregation import plain
 from drlbench.plan import runs

@@ -1,28 +1,14 @@
 """The planner's numbers follow from the config and the throughput table; every thesis figure
 has its figure."""
 
-import pandas as pd
 import pytest
+from helpers import uniform_throughput
 
 from drlbench.plan import runs
-from drlbench.plan.planning import figures_of, net_of
+from drlbench.plan.planning import figures_of
 from drlbench.plan.studies import labels_of, plan_of, study_steps
 from drlbench.report.plan import plan_text, planned_costs
 from drlbench.report.reference import THESIS_FIGURES
-
-
-def uniform_throughput(config, plan, train_rate, eval_rate, snapshot_bytes):
-    """A table with one row per (environment, algorithm, network) the plan needs."""
-    rows = {}
-    for label, key in plan.labels.items():
-        net = net_of(plan.specs[key]["identity"]["algorithm"])
-        rows[(label.environment, label.algo, net)] = {
-            "train_steps_per_s": train_rate,
-            "eval_steps_per_s": eval_rate,
-            "snapshot_bytes": snapshot_bytes,
-            "final_bytes": 1000,
-        }
-    return pd.DataFrame(rows.values(), index=pd.MultiIndex.from_tuples(rows, names=["environment", "algo", "net"]))
 
 
 def test_steps_with_and_without_sharing(thesis_config):

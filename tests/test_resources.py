@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from test_planning import uniform_throughput
+from helpers import uniform_throughput
 
 from drlbench.plan import resources
 from drlbench.plan.planning import first_labels, run_cost

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
-from conftest import identity
+from helpers import identity
 
 from drlbench.jobs import checkpoints, layout, snapshots, train
 from drlbench.jobs.outputs import read_manifest

@@ -4,7 +4,7 @@ environments (the thesis configuration), against the `sb3` variant (SB3's own)."
 import numpy as np
 import pytest
 import torch
-from conftest import identity
+from helpers import identity
 from stable_baselines3.common.sb2_compat.rmsprop_tf_like import RMSpropTFLike
 
 from drlbench.jobs.snapshots import snapshot_state

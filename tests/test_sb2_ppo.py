@@ -6,7 +6,7 @@ import copy
 import numpy as np
 import pytest
 import torch
-from conftest import greedy_return, identity
+from helpers import greedy_return, identity
 
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.sb2.ppo import PPO1, PPO2

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import stable_baselines3
 import torch
-from conftest import greedy_return
+from helpers import greedy_return
 from stable_baselines3.common.buffers import ReplayBufferSamples
 
 from drlbench.protocol.sb2.sac import SAC

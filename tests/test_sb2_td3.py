@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 import torch
-from conftest import greedy_return
+from helpers import greedy_return
 from stable_baselines3.common.noise import NormalActionNoise
 
 from drlbench.protocol.sb2.optim import MpiAdam

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import torch
-from conftest import greedy_return
+from helpers import greedy_return
 from torch.func import functional_call
 
 from drlbench.protocol.sb2.trpo import TRPO, accept_step, conjugate_gradient, mean_kl

@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import ROOT
+from helpers import ROOT
 
 from drlbench.jobs import layout
 from drlbench.jobs.status import run_states

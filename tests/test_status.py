@@ -7,7 +7,7 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT
+from helpers import ROOT
 
 from drlbench.jobs import layout
 from drlbench.jobs.status import core_hours_left, run_states, status_table, status_text

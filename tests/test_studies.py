@@ -5,7 +5,7 @@ import copy
 
 import pandas as pd
 import pytest
-from conftest import distinct_runs
+from helpers import distinct_runs
 
 from drlbench.analysis.aggregation import study_rows, study_timing
 from drlbench.plan import runs

@@ -4,13 +4,15 @@ run is a prefix of a longer one, and a snapshot re-evaluates to the rows trainin
 import pandas as pd
 import pytest
 import torch
-from conftest import identity
+from helpers import identity
 
 from drlbench.jobs import outputs, snapshots
 from drlbench.jobs import train as train_job
 from drlbench.plan import runs
 from drlbench.plan.runs import Schedule
 from drlbench.protocol.models import algorithm_class
+
+pytestmark = pytest.mark.slow
 
 NAMES = tuple(runs.OUTPUTS)
 
