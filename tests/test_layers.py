@@ -30,3 +30,13 @@ def test_finished_runs_class_paths_import_from_where_the_classes_live_now():
 
     assert algorithm_class("drlbench.sb2.SAC") is SAC
     assert algorithm_class("drlbench.algorithms.DDPG") is DDPG
+
+
+def test_an_old_module_path_is_the_module_itself_not_a_copy():
+    import drlbench.models
+    import drlbench.protocol.models
+    import drlbench.protocol.sb2.trpo
+    import drlbench.sb2.trpo  # the path finder alone would load the file again as a second module
+
+    assert drlbench.sb2.trpo is drlbench.protocol.sb2.trpo and drlbench.models is drlbench.protocol.models
+    assert drlbench.protocol.sb2.trpo.__spec__.name == "drlbench.protocol.sb2.trpo"

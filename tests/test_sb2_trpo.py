@@ -160,7 +160,7 @@ def test_accepts_kl_between_max_kl_and_one_and_a_half(monkeypatch):
 
 
 def test_no_accepted_try_restores_the_actor(monkeypatch):
-    import drlbench.sb2.trpo as sb2_trpo
+    import drlbench.protocol.sb2.trpo as sb2_trpo
 
     model = build(n_steps=128, line_search_max_iter=4, line_search_shrinking_factor=0.5)
     tries = []

@@ -31,10 +31,14 @@ class _Alias(importlib.abc.Loader):
         self.target = target
 
     def create_module(self, spec):
-        return importlib.import_module(self.target)
+        module = importlib.import_module(self.target)
+        self.own_spec = module.__spec__
+        return module
 
-    def exec_module(self, module) -> None:  # the target module is already executed
-        pass
+    def exec_module(self, module) -> None:
+        # Already executed at its new path; the import system has just set the old path's spec on
+        # it: put its own back, so that the module stays what it is under its new name.
+        module.__spec__ = self.own_spec
 
 
 class MovedFinder(importlib.abc.MetaPathFinder):
@@ -48,4 +52,4 @@ class MovedFinder(importlib.abc.MetaPathFinder):
 
 def install() -> None:
     if not any(isinstance(finder, MovedFinder) for finder in sys.meta_path):
-        sys.meta_path.append(MovedFinder())
+        sys.meta_path.insert(0, MovedFinder())  # before the path finder, which would load a second copy of a moved module
