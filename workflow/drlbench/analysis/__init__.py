@@ -1,0 +1,1 @@
+"""Results to tables: a study's tables read off its runs, comparisons, the thesis's claims tested, normalized scores across tasks, the published numbers beside this run's, the statistics rule's tables."""

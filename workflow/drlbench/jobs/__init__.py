@@ -1,0 +1,1 @@
+"""A training job's machinery: the train job, its evaluation callback, snapshots, checkpoints and their layout, the simulators' state, signals and heartbeat, atomic outputs and manifests, logs, where each run stands."""

@@ -1,0 +1,1 @@
+"""What to run: the config loaded and checked, the registry's tables, studies as indexes over runs, a run's identity and key, the planner, cluster requests, the thesis's numbers and claims as data. No torch, numpy or pandas: Snakemake imports this to plan."""

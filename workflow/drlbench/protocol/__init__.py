@@ -1,0 +1,1 @@
+"""How a run is trained and evaluated: environments, models built from an identity, Stable Baselines 2.10's algorithms on SB3 (sb2/), greedy policies and their metrics, the evaluation protocol of Section 3.1."""
