@@ -15,11 +15,14 @@ rule environments:
 
 rule aggregate:
     """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries,
-    their per-seed means, and the 95% Student-t interval of the per-seed means of each metric."""
+    their per-seed means, and the 95% Student-t interval of the per-seed means of each metric;
+    it fails on runs of two protocol versions (their manifests say which)."""
     localrule: True
     input:
         # One file per run: its other tables (training.parquet) come from the same job.
         evaluation=lambda w: study_files(w.study, "evaluation"),
+        # Each run's protocol version: runs of two versions are never put in one table.
+        manifests=lambda w: study_files(w.study, "manifest"),
     output:
         index=f"{OUT}/{{study}}/index.parquet",
         episodes=f"{OUT}/{{study}}/episodes.parquet",

@@ -3,6 +3,8 @@ index, their aggregate, and the timing per epoch."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -87,15 +89,54 @@ def epochs_done(index: pd.DataFrame, episodes: pd.DataFrame, epochs: int, partia
     )
 
 
+def protocol_versions(manifests: Sequence[str | Path]) -> dict[str, int]:
+    """Run key -> the protocol version its manifest records (1 where it records none)."""
+    return {runs.key_of_output(path): runs.protocol_version_of(outputs.read_manifest(path)) for path in manifests}
+
+
+def check_protocol_versions(versions: Mapping[str, int], shown: int = 5) -> None:
+    """ValueError naming every version and which runs have it, if the runs are of more than one:
+    their rows were made by different code (drlbench.plan.runs.PROTOCOL_VERSION), and one table
+    would mix them."""
+    by_version: dict[int, list[str]] = {}
+    for key, version in sorted(versions.items()):
+        by_version.setdefault(version, []).append(key)
+    if len(by_version) < 2:
+        return
+    lines = []
+    for version, keys in sorted(by_version.items()):
+        more = f" and {len(keys) - shown} more" if len(keys) > shown else ""
+        lines.append(f"version {version}: {len(keys)} run{'s' if len(keys) > 1 else ''}: {', '.join(keys[:shown])}{more}")
+    raise ValueError(
+        f"the runs are of {len(by_version)} protocol versions ({', '.join(map(str, sorted(by_version)))}), whose rows were made by "
+        "different code and must not stand in one table:\n  "
+        + "\n  ".join(lines)
+        + f"\nThis code is version {runs.PROTOCOL_VERSION}: delete the results/runs/<run>/ of the runs of any other version and "
+        "rerun snakemake, which trains them with this code."
+    )
+
+
 def aggregate_study(
-    index_records: list[dict[str, Any]], evaluation: list[str], epoch_steps: int, epochs: int, partial: bool = False
+    index_records: list[dict[str, Any]],
+    evaluation: list[str],
+    epoch_steps: int,
+    epochs: int,
+    partial: bool = False,
+    manifests: Sequence[str | Path] | None = None,
 ) -> dict[str, pd.DataFrame]:
     """A study's tables from its runs' evaluation files (all of them, or with partial the finished
     ones) and the timing tables their jobs wrote beside them: its index with `epochs_done` (of the
     study's epochs 0..epochs, those its run has rows at) and `finished` (all of them) per label,
     its episodes, their per-seed means (metrics.seed_means), their aggregate, and the timing per
     epoch. Unless partial, a run lacking any of
-    the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has."""
+    the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has.
+
+    manifests: the runs' manifests (the aggregate rule's input). Runs of more than one protocol
+    version fail it (check_protocol_versions) before any rows are read. Without them, the
+    manifests beside the evaluation files are read where they exist."""
+    if manifests is None:
+        manifests = [path for path in (runs.run_outputs(runs.key_of_output(file))["manifest"] for file in evaluation) if Path(path).exists()]
+    check_protocol_versions(protocol_versions(manifests))
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     rows = outputs.read_run_tables([runs.key_of_output(path) for path in evaluation], evaluation, ["timesteps", *EPISODE_COLUMNS])
     training = [runs.run_outputs(key)["training"] for key in rows["run"].unique()]  # in order of appearance

@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 import torch
 
-from drlbench.jobs import checkpoints, outputs
+from drlbench.jobs import checkpoints, layout, outputs
 from drlbench.jobs.callback import EvaluationCallback
 from drlbench.jobs.logs import RunLog
 from drlbench.jobs.signals import heartbeat, stop_on_signals
@@ -34,10 +34,10 @@ def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep
 
     spec: runs.run_spec data. eval_envs and keep_snapshots are execution settings: they change
     neither the rows nor the identity. checkpoint_dir: where the run's checkpoints live
-    (default checkpoints.checkpoint_dir(key)); it is removed once the outputs are complete."""
-    directory = Path(checkpoint_dir) if checkpoint_dir is not None else checkpoints.checkpoint_dir(spec["key"])
+    (default layout.checkpoint_dir(key)); it is removed once the outputs are complete."""
+    directory = Path(checkpoint_dir) if checkpoint_dir is not None else layout.checkpoint_dir(spec["key"])
     directory.mkdir(parents=True, exist_ok=True)
-    checkpoints.failure_path(directory).unlink(missing_ok=True)
+    layout.failure_path(directory).unlink(missing_ok=True)
     progress = RunLog(log, {"run": spec["key"]})
     reached = {"timesteps": None}
     try:
@@ -51,13 +51,19 @@ def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep
             "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         }
         with contextlib.suppress(OSError):
-            outputs.write_text(json.dumps(failure), checkpoints.failure_path(directory))
+            outputs.write_text(json.dumps(failure), layout.failure_path(directory))
         raise
     shutil.rmtree(directory, ignore_errors=True)
 
 
 def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict) -> None:
     identity = spec["identity"]
+    if runs.protocol_version_of(identity) != runs.PROTOCOL_VERSION:
+        # Its rows would be this code's under a key that names another version's.
+        raise ValueError(
+            f"run {spec['key']} was planned for protocol version {runs.protocol_version_of(identity)}, and this code is version "
+            f"{runs.PROTOCOL_VERSION} (drlbench.plan.runs.PROTOCOL_VERSION): plan it again (its key changes with the version)"
+        )
     torch.set_num_threads(identity["threads"])
     env = make_training_env(identity)
     model = build_model(identity, env)
@@ -65,7 +71,7 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     schedule = runs.Schedule.from_data(spec["schedule"])
     points, total = schedule.points(), schedule.total_steps
     identification = {"run": spec["key"], "spec": runs.spec_digest(spec)}
-    snapshots = checkpoints.snapshots_dir(directory)
+    snapshots = layout.snapshots_dir(directory)
     keep = runs.kept_snapshots(points, keep_snapshots)
 
     def save(timesteps: int, state: Mapping[str, Any]) -> None:
@@ -114,6 +120,9 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     outputs.write_table(outputs.with_run_columns(episodes, spec), out["training_episodes"])
     manifest = {
         "key": spec["key"],
+        # The version of the code that made the rows (runs.PROTOCOL_VERSION); the aggregate puts
+        # no two in one table. A manifest without it is of version 1.
+        "protocol_version": runs.PROTOCOL_VERSION,
         "identity": identity,
         "schedule": spec["schedule"],
         # resumed_at: the checkpoints (steps) the run went on from after a kill; its rows are those

@@ -12,7 +12,9 @@ the resolved configuration that changes its rows:
 - the seed;
 - the total training steps, only where a schedule over training progress makes every update
   depend on them (A2C's and PPO1's 'linear'). Elsewhere a shorter run is a prefix of a longer
-  one and is read from it.
+  one and is read from it;
+- the protocol version (PROTOCOL_VERSION) of the code, from version 2 on: version 1 is left
+  out, so that the runs made before versions existed keep their keys.
 
 The run key `<environment id>/<Class>-<digest>/<seed>` names its directory under results/runs/;
 the digest is the SHA-256 of the identity's canonical JSON. Which evaluation points a run has and
@@ -51,14 +53,47 @@ OUTPUTS = {
 #: Regular expression of a run key, for the train rule's wildcard.
 KEY_PATTERN = r"[A-Za-z0-9_.\-]+/[A-Za-z0-9_]+-[0-9a-f]{10}/[0-9]+"
 
+#: The version of the code that makes a run's rows (docs/protocol.md, Protocol versions).
+#:
+#: Move it up by one with any change that changes a row of a run's tables for the same identity:
+#: the evaluation (budget rule, seeds, metrics, the entropy estimates), an environment's build or
+#: wrappers, a model's construction or update (the SB2 ports, the optimizers, the schedules,
+#: the normalizers, the time limits), the training loop. A refactor that changes no row leaves it.
+#: From version 2 on it is part of every identity, so every run key changes with it and no
+#: finished run of the old code is read beside the new ones (the old runs' directories are then
+#: stale: `python workflow/runs.py stale --remove`). Version 1, the rows made before versions
+#: existed, is left out of the identity: those runs keep their keys.
+#:
+#: Moving it means regenerating the golden rows with it (`python -m drlbench.jobs.golden
+#: --write`, which records the version in tests/golden/golden.json): tests/test_golden.py fails
+#: when rows change without it moving, and when it moves without new golden rows.
+PROTOCOL_VERSION = 1
+
+
+def protocol_version_of(record: Mapping[str, Any]) -> int:
+    """The protocol version an identity or a manifest records; 1 where it records none (every
+    identity of version 1, and the manifests written before versions existed)."""
+    return int(record.get("protocol_version", 1))
+
+
+def with_protocol_version(identity: Mapping[str, Any], version: int | None = None) -> dict[str, Any]:
+    """The identity with the protocol version (default PROTOCOL_VERSION) in it from version 2
+    on; version 1 is left out, so that its identities and keys stay those of before versions."""
+    version = PROTOCOL_VERSION if version is None else version
+    identity = {k: v for k, v in identity.items() if k != "protocol_version"}
+    if version > 1:
+        identity["protocol_version"] = version
+    return identity
+
 
 def canonical_json(value: Any) -> str:
     return json.dumps(value, sort_keys=True, separators=(",", ":"))
 
 
 def digest(identity: Mapping[str, Any]) -> str:
-    """10 hex digits of the SHA-256 of the identity without its seed (seeds share a directory)."""
-    without_seed = {k: v for k, v in identity.items() if k != "seed"}
+    """10 hex digits of the SHA-256 of the identity without its seed (seeds share a directory).
+    A protocol version of 1 spelled out counts as none (with_protocol_version leaves it out)."""
+    without_seed = {k: v for k, v in identity.items() if k != "seed" and not (k == "protocol_version" and v == 1)}
     return hashlib.sha256(canonical_json(without_seed).encode()).hexdigest()[:10]
 
 

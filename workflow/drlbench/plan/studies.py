@@ -56,7 +56,8 @@ def study_steps(config: Mapping[str, Any], study_name: str) -> tuple[int, int]:
 
 
 def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
-    """The resolved configuration that changes a label's rows (see drlbench.runs)."""
+    """The resolved configuration that changes a label's rows (see drlbench.runs), with the
+    protocol version from version 2 on (runs.with_protocol_version)."""
     algorithm = resolve_algorithm(config, label.algo, label.variant)
     protocol = config["protocol"]
     entry = config["environments"][label.environment]
@@ -74,7 +75,7 @@ def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
     }
     if depends_on_total_steps(algorithm):
         identity["total_steps"] = study_steps(config, label.study)[1]
-    return identity
+    return runs.with_protocol_version(identity)
 
 
 @dataclass

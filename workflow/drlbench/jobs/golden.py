@@ -1,0 +1,387 @@
+"""Golden rows: tiny runs through the real training and evaluation, kept in tests/golden/, that
+tests/test_golden.py reruns and compares, so that a change of a row is never silent.
+
+Each case is one label of a `golden` study over the embedded default (config.yaml) with tiny
+numbers (the OVERLAY): (8, 8) networks, one thread, TOTAL training steps evaluated every EVERY,
+EVAL_STEPS evaluation steps. Its run spec comes from drlbench.plan.studies and drlbench.plan.runs
+as a study's would, and drlbench.jobs.train.train runs it; the evaluation and training-episode
+tables are the golden rows. The cases cover every algorithm class on at least one library, every
+library with an on-policy and an off-policy class, and each switch that changes rows once:
+input normalization (VecNormalize, and SB2 DDPG's own), time limits (terminal against
+bootstrap; every task is cut at LIMIT steps, so that training episodes are truncated), SAC's
+entropy (gaussian and squashed) and the 'linear' schedules (A2C's learning rate, PPO1's learning
+rate and clip range).
+
+tests/golden/golden.json records the protocol version the rows were made with
+(drlbench.plan.runs.PROTOCOL_VERSION), the package versions, and per case what it is, its run key
+and its spec (identity and schedule): the test reruns the stored spec, so that editing
+config.yaml does not touch the golden rows; only the code that turns an identity into rows does.
+
+    python -m drlbench.jobs.golden --write            # regenerate all (after moving PROTOCOL_VERSION)
+    python -m drlbench.jobs.golden --check            # rerun and compare, with the largest differences
+    python -m drlbench.jobs.golden --check --case sac-squashed-gym
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from drlbench.jobs import outputs, train
+from drlbench.plan import runs
+from drlbench.plan.config import WORKFLOW, check_config, deep_merge, load_config
+from drlbench.plan.software import versions
+from drlbench.plan.studies import Label, identity_of
+
+ROOT = WORKFLOW.parent
+GOLDEN_DIR = ROOT / "tests" / "golden"
+GOLDEN_JSON = GOLDEN_DIR / "golden.json"
+#: The tables kept per case, by runs.OUTPUTS name.
+TABLES = ("evaluation", "training_episodes")
+#: Compared exactly: counts, indices, seeds and lengths (every integer column too).
+EXACT = ("timesteps", "episode", "episode_seed", "length")
+#: Floats agree within RTOL relatively and ATOL absolutely (numpy.isclose: |a - g| <= ATOL +
+#: RTOL |g|). Chosen by measurement (docs/protocol.md, Protocol versions): this machine
+#: reproduces every row bit for bit; torch's and MKL's other CPU code paths
+#: (ATEN_CPU_CAPABILITY=default, with MKL_ENABLE_INSTRUCTIONS=SSE4_2) move them by at most 2e-5
+#: relatively, 0.04 of this tolerance (TRPO's conjugate gradient and SAC's squashed entropy
+#: amplify float32 rounding most; the Monitor rounds training returns to 6 decimals, and value
+#: estimates lie near 0: hence ATOL), while flipping any one switch in SWITCHES moves them by 56
+#: tolerances or more (3e-2 relatively). 5e-4 lies about as far from both.
+RTOL = 5e-4
+ATOL = 1e-5
+#: How many tolerances a switch must move the rows by at least (tests/test_golden.py).
+SWITCH_MARGIN = 10
+
+#: Training steps, evaluation interval and evaluation budget of every case.
+TOTAL, EVERY, EVAL_STEPS = 256, 128, 300
+#: Every case's episodes end after at most this many steps (a time_limit wrapper): several
+#: evaluation episodes count within the budget, and training episodes are truncated.
+LIMIT = 50
+ON_POLICY_NETS = {"net_arch": {"pi": [8, 8], "vf": [8, 8]}}
+OFF_POLICY_NETS = {"net_arch": {"pi": [8, 8], "qf": [8, 8]}}
+OFF_POLICY = {"buffer_size": 2048, "batch_size": 32, "learning_starts": 64, "train_freq": 64, "gradient_steps": 16}
+#: Ten times the registry's learning rates: so few steps at the thesis's rates move the policy so
+#: little that a switch of the training (time limits, a schedule) changes the rows by less than
+#: the tolerance; at these it changes them by far more (tests/test_golden.py checks each switch).
+#: TRPO's cg_damping is 0.1 (sb3-contrib's default, Stable Baselines 2's is 0.01): at 0.01 its
+#: conjugate gradient amplified another CPU code path's rounding to 4e-4 of the returns.
+RATES = {
+    "a2c": {"learning_rate": {"schedule": "linear", "initial": 0.01}},
+    "trpo": {"learning_rate": 0.0025},
+    "ppo1": {"learning_rate": {"schedule": "linear", "initial": 0.003}},
+    "ppo2": {"learning_rate": 0.003},
+    "ddpg": {"learning_rate": 0.001, "critic_learning_rate": 0.01},
+    "td3": {"learning_rate": 0.01},
+    "sac": {"learning_rate": 0.003},
+}
+
+#: Over config.yaml: the tiny numbers (as scaling overrides, so that the variants apply on top),
+#: episodes of at most LIMIT steps, the `bootstrap` variant and the `golden` study.
+OVERLAY: dict[str, Any] = {
+    "protocol": {"eval_steps": EVAL_STEPS, "threads": 1, "entropy_samples": 16, "entropy_seed": 0, "sac_entropy": "gaussian"},
+    "environments": {
+        "gym/hopper": {"wrappers": [{"time_limit": {"max_episode_steps": LIMIT}}]},
+        "pybullet/hopper": {"wrappers": [{"time_limit": {"max_episode_steps": LIMIT}}]},
+        "dmc/cheetah": {"wrappers": ["flatten_observation", {"time_limit": {"max_episode_steps": LIMIT}}]},
+    },
+    "variants": {"bootstrap": {"time_limits": "bootstrap"}, "constant": {"hyperparameters": {"learning_rate": RATES["a2c"]["learning_rate"]["initial"]}}},
+    "scaling": {
+        "enabled": True,
+        "algorithms": {
+            "a2c": {"hyperparameters": RATES["a2c"] | {"n_steps": 32, "policy_kwargs": ON_POLICY_NETS}},
+            "trpo": {"hyperparameters": RATES["trpo"] | {"n_steps": 128, "cg_damping": 0.1, "policy_kwargs": ON_POLICY_NETS}},
+            "ppo1": {"hyperparameters": RATES["ppo1"] | {"n_steps": 128, "batch_size": 32, "n_epochs": 2, "policy_kwargs": ON_POLICY_NETS}},
+            "ppo2": {"n_envs": 2, "hyperparameters": RATES["ppo2"] | {"n_steps": 64, "batch_size": 32, "n_epochs": 2, "policy_kwargs": ON_POLICY_NETS}},
+            "ddpg": {"hyperparameters": RATES["ddpg"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
+            "td3": {"hyperparameters": RATES["td3"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
+            "sac": {"hyperparameters": RATES["sac"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
+        },
+        "variants": {},
+    },
+    "studies": {
+        "golden": {
+            "title": "Golden rows (drlbench.jobs.golden)",
+            "environments": ["gym/hopper", "pybullet/hopper", "dmc/cheetah"],
+            "algorithms": ["a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac"],
+            "variants": ["default"],
+            "epoch_steps": EVERY,
+            "epochs": TOTAL // EVERY,
+            "seeds": [0],
+        }
+    },
+}
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    environment: str
+    algo: str
+    variant: str
+    what: str
+    protocol: Mapping[str, Any] = field(default_factory=dict)  # protocol overrides of this case
+
+
+CASES = (
+    Case("a2c-gym", "gym/hopper", "a2c", "default", "stable_baselines3.A2C, TensorFlow's RMSProp, 'linear' learning rate, time limits terminal"),
+    Case("a2c-normalized-gym", "gym/hopper", "a2c", "normalized", "A2C with observation normalization (VecNormalize, clip 10)"),
+    Case("a2c-constant-gym", "gym/hopper", "a2c", "constant", "A2C with a constant learning rate: the 'linear' schedule's switch"),
+    Case("trpo-gym", "gym/hopper", "trpo", "default", "drlbench.sb2.TRPO"),
+    Case("trpo-sb3-gym", "gym/hopper", "trpo", "sb3", "sb3_contrib.TRPO, time limits bootstrapped"),
+    Case("ppo1-gym", "gym/hopper", "ppo1", "default", "drlbench.sb2.PPO1, 'linear' learning rate and clip range"),
+    Case("ppo1-sb3-gym", "gym/hopper", "ppo1", "sb3", "stable_baselines3.PPO (PPO1's sb3 variant)"),
+    Case("ppo2-gym", "gym/hopper", "ppo2", "default", "drlbench.sb2.PPO2, 2 training environments"),
+    Case("ddpg-gym", "gym/hopper", "ddpg", "default", "drlbench.sb2.DDPG with SB2 DDPG's own floored normalizer"),
+    Case("ddpg-sb3-gym", "gym/hopper", "ddpg", "sb3", "drlbench.algorithms.DDPG with VecNormalize and a random warm-up"),
+    Case("td3-gym", "gym/hopper", "td3", "default", "drlbench.sb2.TD3"),
+    Case("td3-sb3-gym", "gym/hopper", "td3", "sb3", "stable_baselines3.TD3"),
+    Case("sac-gym", "gym/hopper", "sac", "default", "drlbench.sb2.SAC, entropy of the Gaussian before the tanh (sac_entropy: gaussian)"),
+    Case(
+        "sac-squashed-gym",
+        "gym/hopper",
+        "sac",
+        "default",
+        "drlbench.sb2.SAC, Monte-Carlo entropy after the tanh (sac_entropy: squashed)",
+        {"sac_entropy": "squashed"},
+    ),
+    Case("sac-sb3-gym", "gym/hopper", "sac", "sb3", "stable_baselines3.SAC"),
+    Case("ppo2-pybullet", "pybullet/hopper", "ppo2", "default", "drlbench.sb2.PPO2 on PyBullet"),
+    Case("td3-pybullet", "pybullet/hopper", "td3", "default", "drlbench.sb2.TD3 on PyBullet"),
+    Case("a2c-dmc", "dmc/cheetah", "a2c", "default", "A2C on DeepMind Cheetah, time limits terminal (SB2)"),
+    Case("a2c-bootstrap-dmc", "dmc/cheetah", "a2c", "bootstrap", "the same with time limits bootstrapped (SB3): the time-limit switch"),
+    Case("sac-dmc", "dmc/cheetah", "sac", "default", "drlbench.sb2.SAC on DeepMind Cheetah, time limits terminal"),
+    Case("sac-bootstrap-dmc", "dmc/cheetah", "sac", "bootstrap", "the same with time limits bootstrapped (the replay buffer's timeouts)"),
+)
+BY_NAME = {case.name: case for case in CASES}
+#: Each switch that changes rows, as two cases that differ by it alone: their rows differ by far
+#: more than the tolerance (tests/test_golden.py), so that the comparison sees such a change.
+SWITCHES = {
+    "input normalization": ("a2c-gym", "a2c-normalized-gym"),
+    "time limits, on-policy rollout": ("a2c-dmc", "a2c-bootstrap-dmc"),
+    "time limits, replay buffer": ("sac-dmc", "sac-bootstrap-dmc"),
+    "SAC's entropy": ("sac-gym", "sac-squashed-gym"),
+    "the 'linear' schedule": ("a2c-gym", "a2c-constant-gym"),
+}
+
+
+def golden_config(case: Case) -> dict[str, Any]:
+    """config.yaml with the OVERLAY and the case's protocol overrides: a valid config."""
+    config = deep_merge(load_config(ROOT / "config.yaml"), OVERLAY)
+    config["protocol"] = deep_merge(config["protocol"], case.protocol)
+    check_config(config)
+    return config
+
+
+def spec_of(case: Case) -> dict[str, Any]:
+    """The case's run spec, as a study's plan makes it (plan.studies.identity_of, plan.runs)."""
+    library, task = case.environment.split("/")
+    identity = identity_of(golden_config(case), Label("golden", library, task, case.algo, case.variant, 0))
+    return runs.run_spec(runs.run_key(identity), identity, runs.Schedule.of([(EVERY, TOTAL)]))
+
+
+def run(spec: Mapping[str, Any], directory: str | Path | None = None) -> dict[str, pd.DataFrame]:
+    """Train the spec with drlbench.jobs.train.train (one evaluation environment, the final
+    snapshot: execution settings that change no row) in a temporary directory; its TABLES
+    without the `run` column."""
+    with tempfile.TemporaryDirectory(dir=directory) as tmp:
+        out = {name: Path(tmp) / "run" / file for name, file in runs.OUTPUTS.items()}
+        train.train(spec, out, eval_envs=1, keep_snapshots="final", checkpoint_dir=Path(tmp) / "checkpoint")
+        return {name: outputs.read_table(out[name]).drop(columns="run") for name in TABLES}
+
+
+def table_path(name: str, table: str) -> Path:
+    return GOLDEN_DIR / f"{name}.{table}.parquet"
+
+
+def read_golden() -> dict[str, Any]:
+    return json.loads(GOLDEN_JSON.read_text())
+
+
+def read_tables(name: str) -> dict[str, pd.DataFrame]:
+    return {table: pd.read_parquet(table_path(name, table)) for table in TABLES}
+
+
+def version_problem(golden: Mapping[str, Any]) -> str | None:
+    """Why the golden rows cannot be compared with this code's: they were made by another
+    protocol version (PROTOCOL_VERSION moved without new golden rows, or they were made by newer code)."""
+    made = golden["protocol_version"]
+    if made == runs.PROTOCOL_VERSION:
+        return None
+    return (
+        f"the golden rows in {GOLDEN_JSON.relative_to(ROOT)} were made with protocol version {made}, and "
+        f"drlbench.plan.runs.PROTOCOL_VERSION is {runs.PROTOCOL_VERSION}: regenerate them with the new version "
+        "(python -m drlbench.jobs.golden --write) and commit them with the change"
+    )
+
+
+def write(names: Sequence[str] | None = None, log=print) -> dict[str, Any]:
+    """Regenerate the golden rows of `names` (default all) and golden.json. Regenerating some
+    only is refused when golden.json is of another protocol version: then all are regenerated."""
+    GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
+    golden = {"protocol_version": runs.PROTOCOL_VERSION, "cases": {}}
+    if names is not None:
+        golden = read_golden()
+        if golden["protocol_version"] != runs.PROTOCOL_VERSION:
+            raise SystemExit(f"{version_problem(golden)}; with a new version every case is regenerated: leave out --case")
+    cases = [BY_NAME[name] for name in names] if names is not None else list(CASES)
+    for case in cases:
+        started = time.perf_counter()
+        spec = spec_of(case)
+        tables = run(spec)
+        for table, frame in tables.items():
+            outputs.write_table(frame, table_path(case.name, table))
+        golden["cases"][case.name] = {
+            "what": case.what,
+            "environment": case.environment,
+            "algo": case.algo,
+            "variant": case.variant,
+            "protocol": dict(case.protocol),
+            "key": spec["key"],
+            "rows": {table: len(frame) for table, frame in tables.items()},
+            "spec": spec,
+        }
+        log(
+            f"{case.name}: {len(tables['evaluation'])} evaluation rows, {len(tables['training_episodes'])} training episodes, {time.perf_counter() - started:.1f} s"
+        )
+    golden["cases"] = {case.name: golden["cases"][case.name] for case in CASES if case.name in golden["cases"]}
+    golden["made_with"] = versions()
+    golden["tolerance"] = {"rtol": RTOL, "atol": ATOL, "exact": list(EXACT) + ["every integer column"]}
+    golden["steps"] = {"total": TOTAL, "every": EVERY, "eval_steps": EVAL_STEPS}
+    outputs.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n", GOLDEN_JSON)
+    return golden
+
+
+@dataclass
+class Comparison:
+    """Rows against golden rows: what differs (empty when they agree), and the largest float
+    difference, relative (|a - g| / max(|g|, ATOL / RTOL)) and in units of the tolerance
+    (|a - g| / (ATOL + RTOL |g|): above 1 fails)."""
+
+    problems: list[str] = field(default_factory=list)
+    relative: float = 0.0
+    of_tolerance: float = 0.0
+
+    def add(self, other: Comparison, prefix: str = "") -> None:
+        self.problems += [prefix + problem for problem in other.problems]
+        self.relative, self.of_tolerance = max(self.relative, other.relative), max(self.of_tolerance, other.of_tolerance)
+
+
+def _floats(column: pd.Series) -> np.ndarray:
+    return column.to_numpy(np.float64, na_value=np.nan)
+
+
+def compare(expected: pd.DataFrame, actual: pd.DataFrame, rtol: float = RTOL, atol: float = ATOL, limit: int = 4) -> Comparison:
+    """Columns, dtypes and row counts must agree; the EXACT columns and every integer (or other
+    non-float) column exactly; nulls where they are; floats within rtol and atol."""
+    result = Comparison()
+    if list(expected.columns) != list(actual.columns):
+        result.problems.append(f"columns {list(actual.columns)}, golden {list(expected.columns)}")
+        return result
+    if len(expected) != len(actual):
+        result.problems.append(f"{len(actual)} rows, golden {len(expected)}")
+    rows = min(len(expected), len(actual))
+    for column in expected.columns:
+        golden, new = expected[column].iloc[:rows], actual[column].iloc[:rows]
+        if str(golden.dtype) != str(new.dtype):
+            result.problems.append(f"{column}: dtype {new.dtype}, golden {golden.dtype}")
+            continue
+        exact = column in EXACT or not pd.api.types.is_float_dtype(golden)
+        if exact:
+            bad = ~((golden.to_numpy() == new.to_numpy()) | (golden.isna().to_numpy() & new.isna().to_numpy()))
+        else:
+            g, a = _floats(golden), _floats(new)
+            both = np.isfinite(g) & np.isfinite(a)
+            difference = np.abs(a[both] - g[both])
+            if both.any():
+                result.relative = max(result.relative, float(np.max(difference / np.maximum(np.abs(g[both]), atol / rtol))))
+                result.of_tolerance = max(result.of_tolerance, float(np.max(difference / (atol + rtol * np.abs(g[both])))))
+            bad = ~(np.isclose(a, g, rtol=rtol, atol=atol) | (np.isnan(g) & np.isnan(a)) | (g == a))
+        if bad.any():
+            where = np.flatnonzero(bad)
+            shown = ", ".join(
+                f"row {i}: {value} (golden {was})" for i, value, was in zip(where, new.iloc[where[:limit]].tolist(), golden.iloc[where[:limit]].tolist())
+            )
+            beyond = "" if exact else f" beyond rtol {rtol:g}, atol {atol:g}"
+            result.problems.append(f"{column}: {len(where)} of {rows} rows differ{beyond}; {shown}")
+    return result
+
+
+def compare_tables(expected: Mapping[str, pd.DataFrame], actual: Mapping[str, pd.DataFrame], name: str) -> Comparison:
+    result = Comparison()
+    for table in TABLES:
+        result.add(compare(expected[table], actual[table]), f"{name} {table}: ")
+    return result
+
+
+def check_case(name: str, golden: Mapping[str, Any], directory: str | Path | None = None) -> Comparison:
+    """Rerun a case's stored spec and compare its rows with its golden rows."""
+    return compare_tables(read_tables(name), run(golden["cases"][name]["spec"], directory), name)
+
+
+def switch_differences() -> dict[str, tuple[str, str, Comparison]]:
+    """Per switch in SWITCHES: its two cases and how their golden rows differ (what the
+    comparison would report had the switch's code changed by as much)."""
+    return {switch: (a, b, compare_tables(read_tables(a), read_tables(b), f"{a} against {b}")) for switch, (a, b) in SWITCHES.items()}
+
+
+def failure_message(problems: Iterable[str]) -> str:
+    return (
+        f"rows differ from the golden rows (tests/golden/, protocol version {runs.PROTOCOL_VERSION}):\n  "
+        + "\n  ".join(problems)
+        + "\nA change that changes rows must move drlbench.plan.runs.PROTOCOL_VERSION (every run key then changes, so that no "
+        "finished run of the old code is read beside the new ones) and regenerate the golden rows with it: "
+        "python -m drlbench.jobs.golden --write. If no row should have changed, the change is a bug."
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    action = parser.add_mutually_exclusive_group(required=True)
+    action.add_argument("--write", action="store_true", help="regenerate the golden rows (all, or --case) and golden.json")
+    action.add_argument("--check", action="store_true", help="rerun the cases and compare, printing the largest relative difference")
+    action.add_argument("--list", action="store_true", help="list the cases")
+    parser.add_argument("--case", action="append", choices=list(BY_NAME), help="only this case (repeatable)")
+    args = parser.parse_args(argv)
+    if args.list:
+        for case in CASES:
+            print(f"{case.name:20} {case.environment:16} {case.algo:5} {case.variant:10} {case.what}")
+        return 0
+    started = time.perf_counter()
+    if args.write:
+        write(args.case)
+        print(f"wrote {GOLDEN_JSON.relative_to(ROOT)} (protocol version {runs.PROTOCOL_VERSION}) in {time.perf_counter() - started:.0f} s")
+        return 0
+    golden = read_golden()
+    if problem := version_problem(golden):
+        print(problem)
+        return 1
+    total = Comparison()
+    for name in args.case or list(golden["cases"]):
+        result = check_case(name, golden)
+        print(
+            f"{name}: {'DIFFERS' if result.problems else 'same'}; largest float difference {result.relative:.2g} relative, {result.of_tolerance:.2g} of the tolerance"
+        )
+        total.add(result)
+    print(
+        f"largest float difference {total.relative:.2g} relative, {total.of_tolerance:.2g} of the tolerance "
+        f"(rtol {RTOL:g}, atol {ATOL:g}), in {time.perf_counter() - started:.0f} s"
+    )
+    if total.problems:
+        print(failure_message(total.problems))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

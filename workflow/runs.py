@@ -1,0 +1,120 @@
+"""Run directories no study reads: `python workflow/runs.py stale [--configfile config/thesis.yaml] [--remove]`.
+
+`stale` lists the run directories under results/runs/ whose key is in no configured study's plan
+(config.yaml merged with the --configfile overlays, as snakemake --configfile does; every study,
+whatever select_studies says): runs left behind by a change of the configuration, of a run's
+identity, or of the protocol version (drlbench.plan.runs.PROTOCOL_VERSION), which changes every
+key. `--remove` deletes them, and nothing else: only directories three levels under
+results/runs/ (<environment>/<Class>-<digest>/<seed>) that are not planned runs, then the folders
+they leave empty. A plain Python entry point that reads files only, like workflow/status.py."""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+from drlbench.plan import runs  # noqa: E402
+from drlbench.plan.config import check_config, load_config  # noqa: E402
+from drlbench.plan.studies import plan_of  # noqa: E402
+
+
+def planned_keys(configfiles: Sequence[str | Path]) -> set[str]:
+    """The run keys every configured study reads (select_studies ignored: a selection runs some
+    studies, the others still read their runs)."""
+    config = load_config(ROOT / "config.yaml", *configfiles)
+    config.pop("select_studies", None)
+    check_config(config)
+    return set(plan_of(config).specs)
+
+
+def run_directories(directory: str | Path = ".") -> list[str]:
+    """The keys of the run directories under `directory`/results/runs/: every folder three levels
+    down (a symbolic link there counts as one)."""
+    base = Path(directory) / runs.RUNS_DIR
+    if not base.is_dir():
+        return []
+    found = []
+    for environment in sorted(base.iterdir()):
+        if not environment.is_dir():
+            continue
+        for configuration in sorted(environment.iterdir()):
+            if not configuration.is_dir():
+                continue
+            found += [f"{environment.name}/{configuration.name}/{seed.name}" for seed in sorted(configuration.iterdir()) if seed.is_dir()]
+    return found
+
+
+def stale_runs(planned: Iterable[str], directory: str | Path = ".") -> list[str]:
+    planned = set(planned)
+    return [key for key in run_directories(directory) if key not in planned]
+
+
+def size(path: Path) -> int:
+    if path.is_symlink():
+        return 0
+    return sum(entry.stat().st_size for entry in path.rglob("*") if entry.is_file() and not entry.is_symlink())
+
+
+def remove(keys: Iterable[str], planned: Iterable[str], directory: str | Path = ".") -> list[Path]:
+    """Delete the run directories of `keys` under `directory`/results/runs/ (a symbolic link is
+    unlinked, never followed), then the folders above them that this leaves empty; return what
+    was removed. Refuses a planned run, and any key that is not a run directory's."""
+    planned, base = set(planned), Path(directory) / runs.RUNS_DIR
+    existing = set(run_directories(directory))
+    removed = []
+    for key in keys:
+        if key in planned:
+            raise ValueError(f"{key} is a planned run: not removed")
+        if key not in existing:
+            raise ValueError(f"{key} is not a run directory under {base}/: not removed")
+        path = base / key
+        if path.is_symlink():
+            path.unlink()
+        else:
+            shutil.rmtree(path)
+        removed.append(path)
+        for parent in (path.parent, path.parent.parent):
+            if parent.is_dir() and not parent.is_symlink() and not any(parent.iterdir()):
+                parent.rmdir()
+    return removed
+
+
+def megabytes(n: int) -> str:
+    return f"{n / 1e6:.1f} MB"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    stale = commands.add_parser("stale", help="list (and with --remove delete) the run directories no configured study reads")
+    stale.add_argument("--configfile", nargs="*", default=[], help="merged over config.yaml, as snakemake --configfile does")
+    stale.add_argument("--directory", default=".", help="the directory holding results/ (snakemake --directory)")
+    stale.add_argument("--remove", action="store_true", help="delete them (never a planned run) and print what was removed")
+    args = parser.parse_args(argv)
+    planned = planned_keys(args.configfile)
+    keys = stale_runs(planned, args.directory)
+    base = Path(args.directory) / runs.RUNS_DIR
+    sources = ", ".join(["config.yaml", *args.configfile])
+    if not keys:
+        print(f"No stale runs under {base}/: every run directory there is read by a study of {sources} ({len(planned)} planned runs).")
+        return 0
+    sizes = {key: size(base / key) for key in keys}
+    if not args.remove:
+        print(f"{len(keys)} run directories under {base}/ that no study of {sources} reads ({megabytes(sum(sizes.values()))}):")
+        for key in keys:
+            print(f"  {base / key}  ({megabytes(sizes[key])})")
+        print("Remove them with --remove (the planned runs are never touched).")
+        return 0
+    for path in remove(keys, planned, args.directory):
+        print(f"removed {path}")
+    print(f"Removed {len(keys)} stale run directories ({megabytes(sum(sizes.values()))}); {len(planned)} planned runs kept.")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
