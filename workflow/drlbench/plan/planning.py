@@ -87,10 +87,15 @@ def figures_of(config: Mapping[str, Any], study: str) -> list[Figure]:
 
 
 def throughput_rows(path: Path = THROUGHPUT) -> dict[tuple[str, str, str], dict[str, Any]]:
-    """The measured throughput table as {(environment, algo, net): row}, numbers as floats."""
+    """The measured throughput table as {(environment, algo, net): row}: its one reader (the
+    report's DataFrame is made from it). Byte counts are ints and rates floats, as in the file."""
+
+    def number(text: str) -> int | float:
+        return int(text) if text.lstrip("-").isdigit() else float(text)
+
     with open(path, newline="") as handle:
         return {
-            (row.pop("environment"), row.pop("algo"), row.pop("net")): {k: v if k in ("cpu", "date") else float(v) for k, v in row.items()}
+            (row.pop("environment"), row.pop("algo"), row.pop("net")): {k: v if k in ("cpu", "date") else number(v) for k, v in row.items()}
             for row in csv.DictReader(handle)
         }
 

@@ -10,13 +10,14 @@ from typing import Any
 import pandas as pd
 
 from drlbench.plan.config import seeds_of
-from drlbench.plan.planning import EPISODES_PER_EVALUATION, THROUGHPUT, first_labels, run_cost
+from drlbench.plan.planning import EPISODES_PER_EVALUATION, THROUGHPUT, first_labels, run_cost, throughput_rows
 from drlbench.plan.studies import Plan, labels_of, study_steps
 
 
 def read_throughput(path: Path = THROUGHPUT) -> pd.DataFrame:
-    """The measured throughput table, indexed by (environment, algo, net)."""
-    return pd.read_csv(path).set_index(["environment", "algo", "net"])
+    """The measured throughput table (planning.throughput_rows), indexed by (environment, algo, net)."""
+    rows = throughput_rows(path)
+    return pd.DataFrame(list(rows.values()), index=pd.MultiIndex.from_tuples(list(rows), names=["environment", "algo", "net"]))
 
 
 def planned_costs(config: Mapping[str, Any], plan: Plan, throughput):
