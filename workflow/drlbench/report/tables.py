@@ -447,13 +447,13 @@ def protocol_used(manifests: Sequence[Mapping[str, Any]]) -> dict[str, str]:
     sentences = []
     if any(e["sac_entropy"] == "gaussian" for e in sac):
         sentences.append(
-            "SAC's the entropy of its Gaussian before the tanh, in closed form (protocol.sac_entropy: gaussian; "
+            "for SAC, the entropy of its Gaussian before the tanh, in closed form (protocol.sac_entropy: gaussian; "
             "the entropy Stable Baselines 2's SAC policy exposes)"
         )
     squashed = [e for e in sac if e["sac_entropy"] == "squashed"]
     if squashed:
         sentences.append(
-            "SAC's the entropy of its tanh-squashed Gaussian, a Monte-Carlo estimate of -E[log pi] with "
+            "for SAC, the entropy of its tanh-squashed Gaussian, a Monte-Carlo estimate of -E[log pi] with "
             f"{_used([e['entropy_samples'] for e in squashed])} fixed samples per state from seed "
             f"{_used([e['entropy_seed'] for e in squashed])}, in the [-1, 1] action scale (protocol.sac_entropy: squashed)"
         )
