@@ -203,7 +203,8 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
 
 def _divisibility_errors(config: Mapping[str, Any]) -> list[str]:
     errors = []
-    for study_name, study in config["studies"].items():
+    # The studies that run: a preset that selects its own may change the protocol's epoch under the others.
+    for study_name, study in selected_studies(config).items():
         epoch_steps = epoch_steps_of(config, study)
         key = f"studies.{study_name}.epoch_steps" if "epoch_steps" in study else "protocol.epoch_steps"
         checked = set()

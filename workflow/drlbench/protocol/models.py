@@ -19,6 +19,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper,
 
 from drlbench.plan.registry import ACTIVATIONS, ALGORITHM_CLASSES, OPTIMIZERS, SCHEDULED
 from drlbench.protocol.envs import make_env
+from drlbench.protocol.overhead import skip_dynamo_import
 
 
 class TimeLimitAsTerminal(VecEnvWrapper):
@@ -75,6 +76,7 @@ def build_model(identity: Mapping[str, Any], env: VecEnv) -> BaseAlgorithm:
     algorithm = identity["algorithm"]
     cls = algorithm_class(algorithm["class"])
     kwargs = model_kwargs(algorithm["hyperparameters"], env.action_space.shape[0])
+    skip_dynamo_import()
     return cls("MlpPolicy", env, seed=identity["seed"], device="cpu", verbose=0, **kwargs)
 
 

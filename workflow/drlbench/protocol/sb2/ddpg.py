@@ -40,7 +40,6 @@ from gymnasium import spaces
 from stable_baselines3.common.policies import BaseModel, BasePolicy, ContinuousCritic
 from stable_baselines3.common.preprocessing import get_action_dim
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, create_mlp
-from stable_baselines3.common.utils import polyak_update
 from stable_baselines3.td3.policies import Actor, TD3Policy
 from torch import nn
 from torch.nn import functional as F
@@ -48,6 +47,7 @@ from torch.nn import functional as F
 from drlbench.protocol import algorithms
 from drlbench.protocol.sb2.init import tf_dense_init, uniform_output_init
 from drlbench.protocol.sb2.optim import MpiAdam
+from drlbench.protocol.overhead import ModeOnce, polyak_update
 
 
 class SB2QNetwork(nn.Module):
@@ -93,7 +93,7 @@ class SB2Critic(ContinuousCritic):
             self.q_networks.append(q_net)
 
 
-class SB2DDPGPolicy(TD3Policy):
+class SB2DDPGPolicy(ModeOnce, TD3Policy):
     """SB2 DDPG's MlpPolicy: one critic, SB2's critic and initialisation, MpiAdam."""
 
     def __init__(

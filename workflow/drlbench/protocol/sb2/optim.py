@@ -21,6 +21,9 @@ class MpiAdam(th.optim.Optimizer):
     def step(self, closure=None):
         for group in self.param_groups:
             beta1, beta2 = group["betas"]
+            # The parameters at each step count, with foreach calls over them (the same arithmetic
+            # per tensor as one call per tensor: fewer Python calls at small networks' sizes).
+            by_step: dict[int, list[th.Tensor]] = {}
             for param in group["params"]:
                 if param.grad is None:
                     continue
@@ -30,8 +33,16 @@ class MpiAdam(th.optim.Optimizer):
                     state["exp_avg"] = th.zeros_like(param)
                     state["exp_avg_sq"] = th.zeros_like(param)
                 state["step"] += 1
-                t = state["step"]
+                by_step.setdefault(state["step"], []).append(param)
+            for t, params in by_step.items():
+                grads = [param.grad for param in params]
+                exp_avgs = [self.state[param]["exp_avg"] for param in params]
+                exp_avg_sqs = [self.state[param]["exp_avg_sq"] for param in params]
                 step_size = group["lr"] * math.sqrt(1 - beta2**t) / (1 - beta1**t)
-                state["exp_avg"].mul_(beta1).add_(param.grad, alpha=1 - beta1)
-                state["exp_avg_sq"].mul_(beta2).addcmul_(param.grad, param.grad, value=1 - beta2)
-                param.addcdiv_(state["exp_avg"], state["exp_avg_sq"].sqrt().add_(group["eps"]), value=-step_size)
+                th._foreach_mul_(exp_avgs, beta1)
+                th._foreach_add_(exp_avgs, grads, alpha=1 - beta1)
+                th._foreach_mul_(exp_avg_sqs, beta2)
+                th._foreach_addcmul_(exp_avg_sqs, grads, grads, value=1 - beta2)
+                denominators = th._foreach_sqrt(exp_avg_sqs)
+                th._foreach_add_(denominators, group["eps"])
+                th._foreach_addcdiv_(params, exp_avgs, denominators, value=-step_size)

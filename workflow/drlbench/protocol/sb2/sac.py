@@ -39,11 +39,11 @@ from stable_baselines3.common.buffers import ReplayBufferSamples
 from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BaseModel, BasePolicy
 from stable_baselines3.common.torch_layers import create_mlp
-from stable_baselines3.common.utils import polyak_update
 from stable_baselines3.sac.policies import SACPolicy
 from torch import nn
 
 from drlbench.protocol.sb2.init import tf_dense_init
+from drlbench.protocol.overhead import ModeOnce, polyak_update
 
 EPS = 1e-6  # SB2's sac/policies.py:8
 
@@ -68,7 +68,7 @@ class ValueNetwork(BaseModel):
         return self.vf(self.extract_features(obs, self.features_extractor))
 
 
-class SB2SACPolicy(SACPolicy):
+class SB2SACPolicy(ModeOnce, SACPolicy):
     """SB3's actor and twin critic, plus V (`value_net`) and V_target (`value_target`), no
     critic_target. `critic.optimizer` holds Q1, Q2 and V, as SB2's one value optimizer."""
 
@@ -88,8 +88,8 @@ class SB2SACPolicy(SACPolicy):
         values_params = [*self.critic.parameters(), *self.value_net.parameters()]
         self.critic.optimizer = self.optimizer_class(values_params, lr=lr_schedule(1), **self.optimizer_kwargs)
 
-    def set_training_mode(self, mode: bool) -> None:
-        super().set_training_mode(mode)
+    def switch_training_mode(self, mode: bool) -> None:
+        super().switch_training_mode(mode)
         self.value_net.set_training_mode(mode)
 
 
@@ -171,6 +171,7 @@ class SAC(SB3SAC):
         self._update_learning_rate([optimizer for optimizer, _ in steps])
 
         step = self.num_timesteps - 1  # SB2's loop index of the environment step just taken
+        params = {name: [p for group in optimizer.param_groups for p in group["params"]] for optimizer, name in steps}
         logs: dict[str, list[float]] = {}
         for grad_step in range(gradient_steps):
             data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
@@ -183,8 +184,7 @@ class SAC(SB3SAC):
             # All gradients first (each only into its optimizer's parameters), then the steps.
             for optimizer, name in steps:
                 optimizer.zero_grad()
-                params = [p for group in optimizer.param_groups for p in group["params"]]
-                totals[name].backward(inputs=params)
+                totals[name].backward(inputs=params[name])
             for optimizer, _ in steps:
                 optimizer.step()
             if (step + grad_step) % self.target_update_interval == 0:

@@ -1,0 +1,49 @@
+# See it learn: one task, the thesis's hyperparameters and networks (no scaling), three seeds,
+# about an hour of `snakemake --cores 2` on a 2-core machine. Over config.yaml:
+#   snakemake --cores 2 --configfile config.yaml config/learn.yaml
+# Its results go to results/ beside the embedded default's; the runs are keyed by what they
+# are, so neither overwrites the other.
+#
+# The protocol of Section 3.1 with smaller numbers: epochs of 4096 training steps (thesis:
+# 32768), after each the greedy policy evaluated over 4096 steps (thesis: 16384; a longer budget
+# than the thesis's half epoch, so that several episodes count once the policy stays up).
+# The algorithms and steps were chosen by their measured cost here (docs/performance.md, "See
+# it learn"): SAC and TD3 with the thesis's (400, 300) networks, 24576 steps; PPO2 and TRPO
+# with its (32, 32), 65536 steps.
+protocol:
+  epoch_steps: 4096
+  eval_steps: 4096
+  eval_envs: 4
+select_studies: [learning, learning_on_policy]
+studies:
+  learning:
+    title: See it learn, off-policy (Gym Hopper, the thesis's hyperparameters)
+    note: >-
+      Does each algorithm learn at all within an hour on a laptop? Gym Hopper, the thesis's
+      hyperparameters and (400, 300) networks, three seeds, 6 epochs of 4096 steps (24576 steps,
+      0.75% of the thesis's 3276800). Both start learning after the thesis's random warm-up
+      (learning_starts: SAC 10000, TD3 8192 steps), so their curves are flat until then.
+    environments: [gym/hopper]
+    algorithms: [td3, sac]
+    variants: [default]
+    seeds: 3
+    epochs: 6
+    figures: {one_per_metric: true}
+  learning_on_policy:
+    title: See it learn, on-policy (Gym Hopper, the thesis's hyperparameters)
+    note: >-
+      The on-policy rows need more steps and cost less per step: 8 epochs of 8192 steps (65536
+      steps, 32 updates of 2048 samples), the thesis's hyperparameters and (32, 32) networks,
+      three seeds. Input normalization as the thesis's Gym Hopper figures (Figure 4.1): on.
+    environments: [gym/hopper]
+    algorithms: [trpo, ppo2]
+    variants: [normalized]
+    epoch_steps: 8192
+    seeds: 3
+    epochs: 8
+    figures: {one_per_metric: true}
+scaling:
+  enabled: false
+statistics:
+  published_study: learning
+  last_epochs: 2
