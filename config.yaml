@@ -106,7 +106,7 @@ statistics:
   alpha: 0.05             # significance after Holm's correction; also the seeds-needed estimate's level
   power: 0.8              # seeds needed: seeds per arm for the observed difference to be found with this power
   published_study: general   # the study whose runs the published numbers are set beside (Section 4.1's best settings per task)
-  last_epochs: 2          # k of "the last k epochs": per seed, the mean over the study's last k epochs (thesis scale: 10)
+  last_fraction: 0.4      # "the later epochs": a study's last max(1, round(0.4 x epochs)), per seed their mean: 2 of 5 (general, network, port), 7 of 18 (normalization); thesis scale: 0.1
   bands: [confidence, runs]   # figure bands: the 95% interval of the mean over seeds; the percentile band of the runs
   run_percentiles: [10, 90]
   bootstrap: {resamples: 2000, seed: 0}   # stratified bootstrap: each task's runs resampled on their own

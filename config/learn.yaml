@@ -46,4 +46,4 @@ scaling:
   enabled: false
 statistics:
   published_study: learning
-  last_epochs: 2
+  last_fraction: 0.3      # "the later epochs": the last 2 of 6 (learning) and 2 of 8 (learning_on_policy)

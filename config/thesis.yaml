@@ -33,4 +33,4 @@ studies:
 scaling:
   enabled: false
 statistics:
-  last_epochs: 10         # k of "the last k epochs" (of 100 in the general study)
+  last_fraction: 0.1      # "the later epochs": the last 10 of 100 epochs (general, network, port), 35 of 350 (normalization)

@@ -1,6 +1,7 @@
 """drlbench.claims: the thesis's claims file against its schema and the thesis configuration, and
 verdicts on toy per-seed tables built so that the answer is known (confirmed, contradicted, not
-significant, not run here), with Holm's correction over a section's family."""
+significant, not reached yet, not run here), with Holm's correction over a section's family; the
+mapping of the thesis's epoch windows and the per-study k of "the later epochs"."""
 
 import copy
 from pathlib import Path
@@ -14,7 +15,7 @@ from scipy import stats
 from drlbench.analysis import claims as claims_module
 from drlbench.analysis.claims import claim_epochs, decide, evaluate
 from drlbench.plan.claims import VERDICTS, check_claims, load_claims
-from drlbench.plan.config import METRICS, ConfigError, load_config
+from drlbench.plan.config import METRICS, ConfigError, check_config, last_k_of, load_config
 from drlbench.stats import hypothesis
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -106,15 +107,70 @@ def test_check_claims_strict_requires_the_study_to_run_it(config):
 
 
 def test_claim_epochs():
-    # final: the last epoch reached; last_k: the last k up to it; {from, to}: the thesis's 100
-    # epochs of the general study (350 of the normalization study) mapped in proportion
+    # final: the last epoch reached; last_k: the last k up to it
     assert claim_epochs(claim(), 10, 7, 3) == [7]
     assert claim_epochs(claim(epochs="last_k"), 10, 7, 3) == [5, 6, 7]
     assert claim_epochs(claim(epochs="last_k"), 10, 2, 3) == [1, 2]  # never epoch 0
-    assert claim_epochs(claim(epochs={"from": 1, "to": 20}), 10, 10, 3) == [1, 2]
-    assert claim_epochs(claim(epochs={"from": 81, "to": 100}), 10, 10, 3) == [8, 9, 10]
-    # 70 / 350 of 18 epochs = 3.6 -> up to epoch 4
-    assert claim_epochs(claim(study="normalization", epochs={"from": 1, "to": 70}), 18, 18, 3) == [1, 2, 3, 4]
+
+
+@pytest.mark.parametrize(
+    "study, first, last, epochs, expected",
+    [
+        # thesis epoch k of E_T is training ((k-1)/E_T, k/E_T]; the window ((a-1)/E_T, b/E_T] reads
+        # the study epochs j of E with ((j-1)/E, j/E] overlapping it:
+        # floor((a-1)E/E_T) + 1 .. ceil(bE/E_T)
+        ("general", 81, 100, 10, [9, 10]),  # (0.8, 1]: floor(8) + 1 = 9 .. ceil(10) = 10; epoch 8 is (0.7, 0.8]
+        ("general", 81, 100, 5, [5]),  # floor(4) + 1 = 5 .. 5
+        ("general", 1, 20, 5, [1]),  # (0, 0.2]: epoch 1 of 5 is (0, 0.2] exactly
+        ("general", 1, 20, 10, [1, 2]),
+        ("general", 1, 10, 5, [1]),  # ceil(0.5) = 1
+        ("general", 1, 10, 18, [1, 2]),  # ceil(1.8) = 2: epoch 2 of 18 is (0.056, 0.111], overlapping (0, 0.1]
+        ("general", 41, 60, 18, [8, 9, 10, 11]),  # floor(7.2) + 1 = 8 .. ceil(10.8) = 11
+        ("general", 81, 100, 100, list(range(81, 101))),  # the thesis's own schedule: the window itself
+        ("normalization", 1, 70, 18, [1, 2, 3, 4]),  # (0, 0.2] of 350: ceil(3.6) = 4
+        ("normalization", 71, 140, 18, [4, 5, 6, 7, 8]),  # floor(3.6) + 1 = 4 .. ceil(7.2) = 8
+        ("normalization", 1, 70, 350, list(range(1, 71))),
+        ("general", 50, 50, 5, [3]),  # one thesis epoch, (0.49, 0.5]: floor(2.45) + 1 = 3 .. ceil(2.5) = 3
+        ("general", 101, 120, 10, [10]),  # beyond the thesis's epochs: clamped to the last
+    ],
+)
+def test_claim_epochs_map_intervals_onto_intervals(study, first, last, epochs, expected):
+    assert claim_epochs(claim(study=study, epochs={"from": first, "to": last}), epochs, epochs, 3) == expected
+
+
+def test_last_k_scales_with_the_study(default_config, thesis_config):
+    # k = max(1, round(last_fraction x epochs)), halves up
+    studies = thesis_config["studies"]
+    assert thesis_config["statistics"]["last_fraction"] == 0.1
+    assert last_k_of(thesis_config, studies["general"]) == 10  # 0.1 x 100
+    assert last_k_of(thesis_config, studies["normalization"]) == 35  # 0.1 x 350, not 10 of 350
+    studies = default_config["studies"]
+    assert default_config["statistics"]["last_fraction"] == 0.4
+    assert last_k_of(default_config, studies["general"]) == 2  # 0.4 x 5
+    assert last_k_of(default_config, studies["normalization"]) == 7  # 0.4 x 18 = 7.2
+    learn = load_config(ROOT / "config.yaml", ROOT / "config" / "learn.yaml")
+    assert [last_k_of(learn, learn["studies"][name]) for name in ("learning", "learning_on_policy")] == [2, 2]  # 0.3 x 6, 0.3 x 8
+    statistics = {"statistics": {"last_fraction": 0.35}}
+    assert last_k_of(statistics, {"epochs": 10}) == 4  # 3.5 exactly, up (in floats 0.35 x 10 is 3.4999...)
+    assert last_k_of({"statistics": {"last_fraction": 0.25}}, {"epochs": 6}) == 2  # 1.5, up
+    assert last_k_of({"statistics": {"last_fraction": 0.01}}, {"epochs": 5}) == 1  # at least one epoch
+    assert last_k_of({"statistics": {"last_fraction": 1}}, {"epochs": 5}) == 5
+
+
+def test_the_old_last_epochs_key_is_refused_by_name(config):
+    config["statistics"]["last_epochs"] = 2
+    with pytest.raises(ConfigError) as error:
+        check_config(config)
+    assert "config key 'statistics'" in str(error.value) and "'last_epochs' was unexpected" in str(error.value)
+    assert "statistics.last_fraction" in str(error.value)  # and says what replaced it
+    del config["statistics"]["last_fraction"]
+    with pytest.raises(ConfigError, match="'last_fraction' is a required property"):
+        check_config(config)
+    del config["statistics"]["last_epochs"]
+    for bad in (0, 1.5):
+        config["statistics"]["last_fraction"] = bad
+        with pytest.raises(ConfigError, match="statistics.last_fraction"):
+            check_config(config)
 
 
 # --- verdicts on toy data --------------------------------------------------------------------
@@ -209,7 +265,7 @@ def test_better_p_is_welchs_at_the_final_epoch(toy_config):
 
 
 def test_better_last_k_window(toy_config):
-    # last 2 epochs (config.yaml's statistics.last_epochs): per seed the mean of epochs 4 and 5
+    # the later epochs, the last 2 of 5 (config.yaml's statistics.last_fraction 0.4): per seed the mean of epochs 4 and 5
     row = evaluate([claim(id="late", epochs="last_k")], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
     assert row["window"] == "epochs 4-5"
     expected = stats.ttest_ind(60 + 4.5 + NOISE, 59 + 4.5 + 2 * NOISE[::-1], equal_var=False).pvalue
@@ -269,6 +325,32 @@ def test_not_run_here(toy_config):
     assert table.loc["sac-better-td3", "verdict"] == "confirmed"
     # a claim not run here takes no part in its section's family
     assert table.loc["sac-better-td3", "family"] == "section 4.1.1: 1 tests"
+
+
+def test_not_reached_yet(toy_config):
+    # partial results: every run has reached epoch 2 of 5
+    seeds = toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})
+    seeds = {"general": seeds["general"][seeds["general"]["epoch"] <= 2]}
+    late = claim(id="late", epochs={"from": 81, "to": 100})  # epoch 5 of 5
+    partly = claim(id="partly", epochs={"from": 21, "to": 60})  # epochs 2-3: partly beyond
+    early = claim(id="early", epochs={"from": 1, "to": 20})  # epoch 1: reached
+    table = evaluate([late, partly, early, BETTER], toy_config, seeds).set_index("id")
+    assert table.loc["late", "verdict"] == "not reached yet" and table.loc["late", "window"] == "epoch 5"
+    assert table.loc["late", "reason"] == "the window needs epoch 5 of 5; reached so far: sac (default) epoch 2, td3 (default) epoch 2"
+    assert table.loc["partly", "verdict"] == "not reached yet" and table.loc["partly", "window"] == "epochs 2-3"
+    assert "needs epoch 3 of 5" in table.loc["partly", "reason"]
+    assert table.loc["early", "verdict"] == "confirmed" and table.loc["early", "window"] == "epoch 1"
+    assert table.loc["sac-better-td3", "verdict"] == "confirmed" and table.loc["sac-better-td3", "window"] == "epoch 2"  # final: the last reached
+    # claims not reached take no part in the family
+    assert (table.loc[["early", "sac-better-td3"], "family"] == "section 4.1.1: 2 tests").all()
+    assert table.loc[["late", "partly"], "family"].isna().all()
+    # one arm behind: the reason names it alone; the window is read once both arms reach it
+    frame = toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})["general"]
+    frame = frame[(frame["algo"] != "td3") | (frame["epoch"] <= 3)]
+    table = evaluate([late, partly], toy_config, {"general": frame}).set_index("id")
+    assert table.loc["late", "reason"] == "the window needs epoch 5 of 5; reached so far: td3 (default) epoch 3"
+    assert table.loc["partly", "verdict"] == "confirmed"
+    assert set(table["verdict"]) <= set(VERDICTS)
 
 
 def test_holm_across_a_section(toy_config):

@@ -193,6 +193,20 @@ claims:
     versus: [a2c, ddpg]
     note: >-
       'third worst' of seven: above exactly two, read as A2C and DDPG (the worst on R per the thesis).
+  - id: hopper-gym-sac-worse-length-final
+    section: "4.1.1"
+    figure: "4.3"
+    quote: >-
+      SAC, however, in this case, learns a policy that focuses on maximizing the immediate (short-term) reward at each timestep (e.g. by trying to reach a very high forward velocity), which leads to shorter episodes, because out-of-bounds states are reached faster, and, consequently, less undiscounted cumulative reward.
+    study: general
+    environment: gym/hopper
+    metric: length
+    epochs: final
+    claim: worse
+    algorithm: sac
+    versus: [trpo, ppo1, ppo2, td3]
+    note: >-
+      explains why SAC 'ends up with the third worst final undiscounted return at the 100 epoch mark' on Gym Hopper, with the episode lengths of Figure 4.3: read as SAC's mean episode length at the final epoch below those of the four algorithms above it on R there (hopper-gym-sac-worse-r-final). Shorter than A2C and DDPG is not implied (SAC is above them on R), so they are not in versus.
   - id: hopper-pybullet-sac-best-r
     section: "4.1.1"
     figure: "4.2"

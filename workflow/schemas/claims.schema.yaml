@@ -24,10 +24,11 @@ properties:
         metric: {enum: [discounted_return, return, length, value_estimate, entropy]}
         epochs:
           description: >-
-            final: the study's last epoch; last_k: per seed, the mean over the study's last k
-            epochs (statistics.last_epochs); {from, to}: per seed, the mean over those epochs of
-            the thesis's schedule for the study (100 epochs; 350 in the normalization study),
-            mapped onto the study's epochs in proportion.
+            final: the study's last epoch; last_k: per seed, the mean over the study's later
+            epochs, its last k = max(1, round(statistics.last_fraction x its epochs)); {from, to}:
+            per seed, the mean over those epochs of the thesis's schedule for the study (100
+            epochs; 350 in the normalization study), read as an interval of training and mapped
+            onto the study's epochs whose intervals overlap it (81-100 of 100: epochs 9-10 of 10).
           oneOf:
             - {enum: [final, last_k]}
             - type: object

@@ -109,12 +109,19 @@ properties:
     description: "the report's tests and aggregates beyond the thesis's intervals (drlbench.analysis)"
     type: object
     additionalProperties: false
-    required: [alpha, power, published_study, last_epochs, bands, run_percentiles, bootstrap, reference_scores]
+    required: [alpha, power, published_study, last_fraction, bands, run_percentiles, bootstrap, reference_scores]
     properties:
       published_study: {type: string, description: "the study whose runs the report sets beside the published numbers"}
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-      last_epochs: {$ref: "#/$defs/positive_int"}
+      last_fraction:
+        description: >-
+          "the later epochs" of a study, as a fraction of its epochs: its last max(1, round(last_fraction x
+          epochs)) epochs (halves up; drlbench.plan.config.last_k_of), read by the comparisons' "last k" window,
+          the claims' last_k and the report; the thesis: 0.1 (10 of 100 epochs, 35 of the normalization study's 350)
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
       bands:
         type: array
         minItems: 1

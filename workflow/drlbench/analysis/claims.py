@@ -8,11 +8,15 @@ every test of every claim of that section that can be evaluated here. A claim is
 < alpha) in the claimed direction (an intersection-union test: all must hold), *contradicted*
 where any is significant the other way, and otherwise *not significant* at these seeds. Its seeds
 needed are the most that any of its tests needs for power `hypothesis.power` at level alpha / m
-(m tests in its family: Holm's strictest step, so the answer is conclusive whatever the ranks)."""
+(m tests in its family: Holm's strictest step, so the answer is conclusive whatever the ranks).
+
+A claim is *not run here* where this configuration's study does not run its environment or
+algorithms or has no runs of them, and *not reached yet* where its window lies (wholly or partly)
+beyond the last epoch that every one of its arms has reached (partial results); neither takes
+part in its section's family. In partial mode 'final' and 'last_k' read the last epoch reached."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -21,7 +25,7 @@ import pandas as pd
 
 from drlbench.analysis.comparisons import compare, window_values
 from drlbench.plan.claims import ARMS
-from drlbench.plan.config import variants_of
+from drlbench.plan.config import last_k_of, variants_of
 from drlbench.plan.thesis import THESIS_STUDIES
 from drlbench.stats import hypothesis
 
@@ -55,21 +59,24 @@ CLAIM_COLUMNS = [
 
 def claim_epochs(claim: Mapping[str, Any], epochs: int, last_epoch: int, last_k: int) -> list[int]:
     """The study epochs a claim reads: 'final' the last epoch reached (`last_epoch`), 'last_k'
-    the last k up to it, {from, to} the thesis's epochs of that study mapped in proportion onto
-    this study's `epochs` (at least epoch 1)."""
+    the last k up to it (never epoch 0), {from, to} the thesis's epochs of that study as an
+    interval of training mapped onto this study's `epochs`.
+
+    Of E_T thesis epochs, epoch k stands for the training interval ((k-1)/E_T, k/E_T], so the
+    window {from: a, to: b} is ((a-1)/E_T, b/E_T]; the study epochs read are those of the E whose
+    interval ((j-1)/E, j/E] overlaps it: floor((a-1)·E/E_T) + 1 to ceil(b·E/E_T) (at least the
+    first), within 1..E, in integer arithmetic. Thesis epochs 81-100 of 100 are epochs 9-10 of
+    10 and epoch 5 of 5; 1-70 of 350 are epochs 1-4 of 18."""
     window = claim["epochs"]
     if window == "final":
         return [last_epoch]
     if window == "last_k":
         return list(range(max(1, last_epoch - last_k + 1), last_epoch + 1))
 
-    scale = epochs / THESIS_STUDIES[claim["study"]]["epochs"]
-
-    def mapped(epoch: int) -> int:
-        return min(epochs, max(1, math.floor(epoch * scale + 0.5)))  # halves round up
-
-    first = mapped(window["from"])
-    return list(range(first, max(first, mapped(window["to"])) + 1))
+    thesis = THESIS_STUDIES[claim["study"]]["epochs"]
+    first = min(epochs, (window["from"] - 1) * epochs // thesis + 1)
+    last = min(epochs, max(first, -(-window["to"] * epochs // thesis)))  # -(-x // y): the ceiling
+    return list(range(first, last + 1))
 
 
 def directed_tests(claim: Mapping[str, Any], study: Mapping[str, Any]) -> list[tuple[tuple[str, str], tuple[str, str] | None]]:
@@ -110,7 +117,7 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
     correction within its section's family."""
 
     statistics_config = config["statistics"]
-    alpha, power, last_k = statistics_config["alpha"], statistics_config["power"], statistics_config["last_epochs"]
+    alpha, power = statistics_config["alpha"], statistics_config["power"]
     rows, tests = [], []  # tests: (section, claim row, the results of its tests)
     for claim in claims:
         row = {column: claim.get(column) for column in CLAIM_COLUMNS if column in claim}
@@ -143,8 +150,16 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
         if missing:
             row |= {"verdict": "not run here", "reason": f"no finished runs of {', '.join(missing)} here"}
             continue
-        epochs = claim_epochs(claim, study["epochs"], int(min(reached[arm] for arm in arms)), last_k)
+        last_epoch = int(min(reached[arm] for arm in arms))
+        epochs = claim_epochs(claim, study["epochs"], last_epoch, last_k_of(config, study))
         row["window"] = f"epoch {epochs[0]}" if len(epochs) == 1 else f"epochs {epochs[0]}-{epochs[-1]}"
+        if epochs[-1] > last_epoch:  # partial results: the window lies (partly) beyond what every arm has reached
+            short = sorted(f"{a} ({v}) epoch {int(reached[(a, v)])}" for a, v in arms if reached[(a, v)] < epochs[-1])
+            row |= {
+                "verdict": "not reached yet",
+                "reason": f"the window needs epoch {epochs[-1]} of {study['epochs']}; reached so far: {', '.join(short)}",
+            }
+            continue
         if claim["claim"] in ("overestimates", "underestimates"):
             v = window_values(here, "value_estimate", epochs).set_index(["algo", "variant", "seed"])["value"]
             j = window_values(here, "discounted_return", epochs).set_index(["algo", "variant", "seed"])["value"]

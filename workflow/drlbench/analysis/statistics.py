@@ -15,7 +15,7 @@ from drlbench.analysis.published import load_published, published_table
 from drlbench.analysis.scores import improvement, normalized_scores, profiles, rankings, score_intervals
 from drlbench.jobs import outputs
 from drlbench.plan.claims import load_claims
-from drlbench.plan.config import epoch_steps_of, seeds_of
+from drlbench.plan.config import epoch_steps_of, last_k_of, seeds_of
 from drlbench.plan.planning import STATISTICS_TABLES
 
 
@@ -25,10 +25,14 @@ def statistics_tables(
     """Every table of the statistics rule (planning.STATISTICS_TABLES), from the studies' per-seed
     and aggregate tables ({study: path}), the claims file and the published numbers."""
     options = config["statistics"]
-    alpha, power, last_k = options["alpha"], options["power"], options["last_epochs"]
+    alpha, power = options["alpha"], options["power"]
     resamples, seed = options["bootstrap"]["resamples"], options["bootstrap"]["seed"]
     per_seed = {name: outputs.read_table(seeds[name]) for name in config["studies"]}
-    compared = [comparisons(table, config["studies"][name].get("contrast"), alpha, power, last_k) for name, table in per_seed.items() if len(table)]
+    compared = [
+        comparisons(table, config["studies"][name].get("contrast"), alpha, power, last_k_of(config, config["studies"][name]))
+        for name, table in per_seed.items()
+        if len(table)
+    ]
     scores = [normalized_scores(table, options["reference_scores"]) for table in per_seed.values() if len(table)]
     scores = pd.concat(scores, ignore_index=True) if scores else normalized_scores(next(iter(per_seed.values())), {})
     by_study = [group for _, group in scores.groupby("study", sort=False)]

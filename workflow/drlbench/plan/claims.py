@@ -28,7 +28,10 @@ ARMS = {
 }
 
 
-VERDICTS = ("confirmed", "contradicted", "not significant", "not run here")
+#: A claim's verdicts (drlbench.analysis.claims): the three of its tests, then "not reached yet"
+#: (partial results: its window lies beyond the epochs its arms' runs have reached) and "not run
+#: here" (this configuration's study does not run its environment or algorithms, or has no runs of them).
+VERDICTS = ("confirmed", "contradicted", "not significant", "not reached yet", "not run here")
 
 
 def load_claims(path: str | Path = CLAIMS_PATH) -> list[dict[str, Any]]:

@@ -9,7 +9,9 @@ in fixed tables (drlbench.registry).
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Iterator, Mapping, Sequence
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -66,6 +68,14 @@ def _key(path: Iterator[Any]) -> str:
     return "".join(parts).lstrip(".") or "<top level>"
 
 
+#: Keys a configuration may still carry from before a rename: the schema refuses them, and the
+#: message says what replaced them.
+RENAMED_KEYS = {
+    ("statistics", "last_epochs"): "statistics.last_epochs, one k for every study, was replaced by statistics.last_fraction, "
+    "a fraction of each study's epochs: its later epochs are its last max(1, round(last_fraction x epochs)); the thesis's 10 of 100 is 0.1",
+}
+
+
 def _schema_errors(config: Mapping[str, Any]) -> list[str]:
     with open(SCHEMA_PATH) as handle:
         schema = yaml.load(handle, Loader=YAML_LOADER)
@@ -78,6 +88,9 @@ def _schema_errors(config: Mapping[str, Any]) -> list[str]:
             message = f"{error.instance!r} is not allowed; allowed values: {error.validator_value}"
         if error.validator == "type" and error.validator_value == "boolean" and isinstance(error.instance, str):
             message += f" (Snakemake's --config reads only True and False as booleans: {key}=True)"
+        if error.validator == "additionalProperties" and isinstance(error.instance, Mapping):
+            path = tuple(map(str, error.absolute_path))
+            message += "".join(f"; {hint}" for (*parent, name), hint in RENAMED_KEYS.items() if tuple(parent) == path and name in error.instance)
         messages.append(f"config key '{key}': {message}")
     return messages
 
@@ -94,6 +107,14 @@ def seeds_of(study: Mapping[str, Any]) -> list[int]:
 def epoch_steps_of(config: Mapping[str, Any], study: Mapping[str, Any]) -> int:
     """A study's epoch length: its own `epoch_steps`, else the protocol's."""
     return study.get("epoch_steps", config["protocol"]["epoch_steps"])
+
+
+def last_k_of(config: Mapping[str, Any], study: Mapping[str, Any]) -> int:
+    """k of a study's "later epochs": its last max(1, round(statistics.last_fraction x epochs))
+    epochs, halves rounded up, in exact arithmetic on the fraction as written (0.1 of the thesis's
+    100 epochs: 10; of 350: 35)."""
+    scaled = Fraction(str(config["statistics"]["last_fraction"])) * study["epochs"]
+    return max(1, math.floor(scaled + Fraction(1, 2)))
 
 
 def variants_of(study: Mapping[str, Any], environment: str, algo: str) -> list[str]:

@@ -19,7 +19,7 @@ import pandas as pd
 from drlbench.jobs import outputs
 from drlbench.jobs.outputs import read_manifest
 from drlbench.plan.claims import VERDICTS
-from drlbench.plan.config import METRICS, epoch_steps_of, seeds_of
+from drlbench.plan.config import METRICS, epoch_steps_of, last_k_of, seeds_of
 from drlbench.plan.thesis import THESIS_PROTOCOL
 from drlbench.report import tables
 from drlbench.report.labels import METRIC_LABELS
@@ -268,9 +268,9 @@ def claims_chapter(claims: pd.DataFrame, config) -> dict[str, Any]:
 
 
 def comparisons_chapter(config, comparisons: pd.DataFrame) -> dict[str, Any]:
-    k = config["statistics"]["last_epochs"]
     sections = []
     for name, study in config["studies"].items():
+        k = last_k_of(config, study)
         rows = by_study(comparisons, name)
         rows = rows[rows["metric"].isin(["discounted_return", "return"])]
         if len(rows):
@@ -468,6 +468,7 @@ def build_report(
         protocol=tables.protocol_used(loaded),
         thesis_protocol=THESIS_PROTOCOL,
         statistics=config["statistics"],
+        later_epochs=", ".join(f"{last_k_of(config, study)} of {study['epochs']} epochs ({name})" for name, study in config["studies"].items()),
         most_seeds=MOST_SEEDS,
         mapping=MAPPING,
         differences=DIFFERENCES,
