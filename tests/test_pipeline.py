@@ -3,6 +3,7 @@ studies): one train job per distinct run, a report with a chapter per study, exa
 deleted outputs rebuilt, an edited hyperparameter reruns exactly its runs, a partial report
 trains nothing, a bad config stops before any job, lint is clean."""
 
+import re
 import shutil
 import subprocess
 import sys
@@ -19,6 +20,7 @@ from drlbench.plan.claims import VERDICTS, load_claims
 from drlbench.plan.config import load_config
 from drlbench.plan.planning import figures_of
 from drlbench.plan.studies import plan_of
+from drlbench.report import browser
 from drlbench.stats.hypothesis import holm
 
 pytestmark = pytest.mark.slow
@@ -128,6 +130,29 @@ def test_report_in_a_browser(workdir, config, tmp_path):
     report = workdir / "results/report/report.html"
     problems = check_report(report, tmp_path, expected_images=report.read_text().count("data:image/png;base64,"))
     assert problems == []
+
+
+#: Records where the report's scale notice lies in the window, once the page has laid out.
+MEASURE_NOTICE = """<script>window.addEventListener("load", () => {
+  const box = document.getElementById("scale").getBoundingClientRect();
+  Object.assign(document.body.dataset, {noticeTop: box.top, noticeBottom: box.bottom, viewport: window.innerHeight});
+});</script>"""
+
+
+def test_the_first_screen_says_it_is_a_miniature(workdir, tmp_path):
+    """At 1280 x 800, the first screen of a scaled run's report holds the whole statement of
+    what a miniature is (the test configuration's report; the embedded default's says the same
+    in the same place)."""
+    chromium_or_skip()
+    html = (workdir / "results/report/report.html").read_text()
+    page = tmp_path / "report.html"
+    page.write_text(html.replace("</body>", MEASURE_NOTICE + "</body>"))
+    body = re.search(r"<body([^>]*)>", browser.dom(page, width=1280, height=800)).group(1)
+    measured = dict(re.findall(r'data-(notice-top|notice-bottom|viewport)="([^"]+)"', body))
+    assert float(measured["viewport"]) == 800
+    assert 0 <= float(measured["notice-top"]) < float(measured["notice-bottom"]) <= 800, measured
+    notice = re.search(r'<div id="scale".*?</div>', html, re.S).group(0)
+    assert "This is a miniature" in notice and "at this scale" in notice and "config/thesis.yaml" in notice
 
 
 def test_tables(workdir, plan):

@@ -18,8 +18,24 @@ THESIS_VERSIONS = {
 THESIS_PROTOCOL = {"epoch_steps": 32768, "eval_steps": 16384}
 
 
+_TASKS = ("hopper", "walker", "cheetah", "ant")
+_ALL_TASKS = tuple(f"{library}/{task}" for library in ("gym", "pybullet", "dmc") for task in _TASKS)
+
+#: Per study: its size and what it runs (environments as config names, algorithms as registry names).
 THESIS_STUDIES = {
-    "general": {"epochs": 100, "epoch_steps": 32768, "seeds": 25},
-    "normalization": {"epochs": 350, "epoch_steps": 16384, "seeds": 25},
-    "network": {"epochs": 100, "epoch_steps": 32768, "seeds": 25},
+    "general": {
+        "epochs": 100,
+        "epoch_steps": 32768,
+        "seeds": 25,
+        "environments": _ALL_TASKS,
+        "algorithms": ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac"),
+    },
+    "normalization": {"epochs": 350, "epoch_steps": 16384, "seeds": 25, "environments": _ALL_TASKS, "algorithms": ("a2c", "trpo", "ppo1", "ppo2")},
+    "network": {
+        "epochs": 100,
+        "epoch_steps": 32768,
+        "seeds": 25,
+        "environments": ("gym/hopper", "gym/cheetah", "gym/ant"),
+        "algorithms": ("ddpg", "td3", "sac"),
+    },
 }

@@ -92,10 +92,11 @@ def print_pdf(html: Path, pdf: Path, timeout: float = TIMEOUT) -> int:
         return pages
 
 
-def dom(html: Path, timeout: float = TIMEOUT) -> str:
-    """The page's DOM, serialized, once its scripts ran."""
+def dom(html: Path, timeout: float = TIMEOUT, width: int = 1280, height: int = 900) -> str:
+    """The page's DOM, serialized, once its scripts ran in a `width` x `height` window (what a
+    script measures of the layout, it measures there)."""
     with _profile() as tmp:
-        stdout, stderr = _run(html, tmp, ["--dump-dom"], timeout)
+        stdout, stderr = _run(html, tmp, [f"--window-size={width},{height}", "--dump-dom"], timeout)
         if "<html" not in stdout.lower():
             raise BrowserError(f"{find_chromium()} --dump-dom printed no page for {html}{_tail(stderr)}")
         return stdout

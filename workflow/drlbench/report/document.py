@@ -31,8 +31,9 @@ TEMPLATE = "template.html.j2"
 
 def html_table(frame: pd.DataFrame) -> str:
     html = frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable")
-    for verdict in VERDICTS:  # a verdict reads at a glance
-        html = html.replace(f"<td>{verdict}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{verdict}</td>')
+    for verdict in VERDICTS:  # a verdict reads at a glance, at this scale or not
+        for shown in (verdict, tables.scaled_verdict(verdict, thesis_scale=False)):
+            html = html.replace(f"<td>{shown}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{shown}</td>')
     return html
 
 
@@ -86,7 +87,7 @@ def by_study(frame: pd.DataFrame, name: str) -> pd.DataFrame:
 
 def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
     claims = stats["claims"]
-    evaluated = claims[claims["verdict"] != "not run here"]
+    evaluated = claims[claims["verdict"].isin(tables.TESTED)]
     counts = claims["verdict"].value_counts()
     verdicts = ", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS)
     sections = []
@@ -113,11 +114,19 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
                 else None,
             )
         )
+    below = [name for name in dict.fromkeys(evaluated["study"]) if name in config["studies"] and not tables.study_scale(config, name)["thesis_scale"]]
+    scale = (
+        f", {tables.AT_THIS_SCALE}: "
+        + "; ".join(f"the {name} study's at {tables.scale_text(tables.study_scale(config, name))}" for name in below)
+        + ". A verdict at this scale says what these runs show, not whether the thesis is right"
+        if below
+        else ""
+    )
     intro = [
         text(
-            f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: {verdicts} "
-            f"({len(evaluated)} could be evaluated here; the others need environments or algorithms this configuration "
-            "does not run). Chapter 'The thesis's claims, tested' gives each one with its test."
+            f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: {verdicts}{scale} "
+            f"({len(evaluated)} could be tested here; the others need environments or algorithms this configuration "
+            "does not run, or epochs its runs have not reached yet). Chapter 'The thesis's claims, tested' gives each one with its test."
         )
     ]
     decided = claims[claims["verdict"].isin(["confirmed", "contradicted"])]
@@ -126,13 +135,13 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
         section(
             "The thesis's claims",
             table(
-                tables.verdict_counts(claims),
+                tables.verdict_counts(claims, config),
                 "Claims per verdict and thesis section. Confirmed: significant in the claimed direction "
                 "after Holm's correction; contradicted: significant the other way; not significant: "
-                "neither, at these seeds.",
+                "neither, at these seeds" + (f"; '{tables.AT_THIS_SCALE}': at this run's steps and seeds, not the thesis's." if below else "."),
             ),
             table(
-                tables.claims_table(decided)[["claim", "where", "the thesis", "environment", "comparison", "epochs", "verdict", "n", "p (Holm)"]],
+                tables.claims_table(decided, config)[["claim", "where", "the thesis", "environment", "comparison", "epochs", "verdict", "n", "p (Holm)"]],
                 "The claims these results decide, confirmed or contradicted.",
             )
             if len(decided)
@@ -245,7 +254,7 @@ def claims_chapter(claims: pd.DataFrame, config) -> dict[str, Any]:
             section(
                 "Evaluated here",
                 table(
-                    tables.claims_table(evaluated),
+                    tables.claims_table(evaluated, config),
                     "Every claim this configuration can evaluate: the thesis's "
                     "words, how they were read, the test, the deciding p-value before and after Holm's "
                     "correction, the verdict, and the seeds per arm a conclusive answer would need.",
@@ -256,7 +265,7 @@ def claims_chapter(claims: pd.DataFrame, config) -> dict[str, Any]:
             section(
                 "Not run here",
                 table(
-                    tables.claims_table(rest)[["claim", "where", "the thesis", "environment", "comparison", "test, Holm family"]],
+                    tables.claims_table(rest, config)[["claim", "where", "the thesis", "environment", "comparison", "test, Holm family"]],
                     "Claims on what this configuration does not run.",
                     collapsed=True,
                 )
@@ -456,10 +465,15 @@ def build_report(
             method_chapter(config, environment_table, differing, tables.scaling_rows(config), hyperparameters),
         ]
     )
+    scales = {name: tables.study_scale(config, name) for name in studies}
+    miniature = [
+        {"study": config["studies"][name].get("title", name), "scale": tables.scale_text(size)} for name, size in scales.items() if not size["thesis_scale"]
+    ]
     env = jinja2.Environment(loader=jinja2.PackageLoader("drlbench.report", "."), autoescape=True, undefined=jinja2.StrictUndefined)
     return env.get_template(TEMPLATE).render(
         built=f"{datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC",
         partial=partial,
+        miniature=miniature,
         runs={
             "asked": len(all_index),
             "distinct": all_index["run"].nunique(),

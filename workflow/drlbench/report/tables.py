@@ -66,6 +66,16 @@ def scaling_rows(config: Mapping[str, Any]) -> pd.DataFrame:
             continue
         here = {"epochs": study["epochs"], "epoch_steps": epoch_steps_of(config, study), "seeds": len(seeds_of(study))}
         rows += [{"what": f"studies.{name}.{key}", "thesis": thesis[key], "here": here[key]} for key in here if here[key] != thesis[key]]
+        for key in ("environments", "algorithms"):  # what the miniature cut
+            if list(study[key]) != list(thesis[key]):
+                left_out = [item for item in thesis[key] if item not in study[key]]
+                rows.append(
+                    {
+                        "what": f"studies.{name}.{key}",
+                        "thesis": ", ".join(thesis[key]),
+                        "here": ", ".join(study[key]) + (f" (left out: {', '.join(left_out)})" if left_out else ""),
+                    }
+                )
     if config["scaling"]["enabled"]:
         for field, base_of in (("algorithms", lambda n: config["algorithms"][n]), ("variants", lambda n: deep_merge({}, config["variants"][n]))):
             for name, override in config["scaling"].get(field, {}).items():
@@ -74,6 +84,54 @@ def scaling_rows(config: Mapping[str, Any]) -> pd.DataFrame:
                     if thesis != value:
                         rows.append({"what": f"{name}.{'.'.join(path)}", "thesis": show(thesis), "here": show(value)})
     return pd.DataFrame(rows, columns=["what", "thesis", "here"]).astype(str)
+
+
+#: The thesis's size of a study it does not have (the port study, a preset's): its general study's.
+THESIS_DEFAULT_STUDY = "general"
+
+
+def study_scale(config: Mapping[str, Any], name: str) -> dict[str, Any]:
+    """A study's size here and in the thesis: training steps per run, seeds, the evaluation
+    budget, whether hyperparameters are scaled (`scaling.enabled`), and `thesis_scale`: all equal
+    to the thesis's (a study the thesis does not have is set against its general study)."""
+    study, thesis = config["studies"][name], THESIS_STUDIES.get(name, THESIS_STUDIES[THESIS_DEFAULT_STUDY])
+    size = {
+        "steps": study["epochs"] * epoch_steps_of(config, study),
+        "thesis_steps": thesis["epochs"] * thesis["epoch_steps"],
+        "seeds": len(seeds_of(study)),
+        "thesis_seeds": thesis["seeds"],
+        "eval_steps": config["protocol"]["eval_steps"],
+        "scaled_hyperparameters": bool(config["scaling"]["enabled"]),
+    }
+    size["thesis_scale"] = (
+        size["steps"] == size["thesis_steps"]
+        and size["seeds"] >= size["thesis_seeds"]
+        and size["eval_steps"] == THESIS_PROTOCOL["eval_steps"]
+        and not size["scaled_hyperparameters"]
+    )
+    return size
+
+
+def scale_text(size: Mapping[str, Any]) -> str:
+    """'5,120 of the thesis's 3,276,800 training steps per run, 2 of its 25 seeds' (and the
+    evaluation budget and hyperparameters where they differ)."""
+    parts = [f"{size['steps']:,} of the thesis's {size['thesis_steps']:,} training steps per run", f"{size['seeds']} of its {size['thesis_seeds']} seeds"]
+    if size["eval_steps"] != THESIS_PROTOCOL["eval_steps"]:
+        parts.append(f"evaluation over {size['eval_steps']:,} steps (thesis: {THESIS_PROTOCOL['eval_steps']:,})")
+    if size["scaled_hyperparameters"]:
+        parts.append("hyperparameters scaled down")
+    return ", ".join(parts)
+
+
+#: What a verdict reached below the thesis's scale is called: it says what this run shows.
+AT_THIS_SCALE = "at this scale"
+#: The verdicts a test reached (the others say why there is none).
+TESTED = ("confirmed", "contradicted", "not significant")
+
+
+def scaled_verdict(verdict: str, thesis_scale: bool) -> str:
+    """'contradicted at this scale' for a tested verdict reached below the thesis's scale."""
+    return verdict if thesis_scale or verdict not in TESTED else f"{verdict} {AT_THIS_SCALE}"
 
 
 def updates(algorithm: Mapping[str, Any], total_steps: int) -> str:
@@ -260,10 +318,13 @@ def best_table(aggregate: pd.DataFrame, comparisons: pd.DataFrame, metric: str =
     return pd.DataFrame(rows)
 
 
-def verdict_counts(claims: pd.DataFrame) -> pd.DataFrame:
-    """Claims per verdict, per thesis section and in all."""
+def verdict_counts(claims: pd.DataFrame, config: Mapping[str, Any]) -> pd.DataFrame:
+    """Claims per verdict, per thesis section and in all; a tested verdict's column says 'at
+    this scale' where any claim's study runs below the thesis's scale."""
     counts = claims.groupby(["section", "verdict"]).size().unstack(fill_value=0)
     counts = counts.reindex(columns=list(VERDICTS), fill_value=0)
+    thesis_scale = all(study_scale(config, name)["thesis_scale"] for name in set(claims["study"]) if name in config["studies"])
+    counts = counts.rename(columns={v: scaled_verdict(v, thesis_scale) for v in VERDICTS})
     counts.loc["all"] = counts.sum()
     counts["claims"] = counts.sum(axis=1)
     counts.columns.name = None
@@ -287,8 +348,10 @@ def plain(quote: str) -> str:
     return " ".join(re.sub(r"\*([^*]+)\*", r"\1", quote).split())
 
 
-def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
-    """Every claim with its reading, test and verdict, for the report."""
+def claims_table(claims: pd.DataFrame, config: Mapping[str, Any]) -> pd.DataFrame:
+    """Every claim with its reading, test and verdict, for the report; a verdict reached below
+    the thesis's scale says so ('contradicted at this scale')."""
+    thesis_scale = {name: study_scale(config, name)["thesis_scale"] for name in config["studies"]}
 
     def comparison(row) -> str:
         versus = f" than {row['versus']}" if row["versus"] else ""
@@ -304,7 +367,7 @@ def claims_table(claims: pd.DataFrame) -> pd.DataFrame:
             "metric": claims["metric"].map(lambda m: METRIC_LABELS[m].split(" (")[0]),
             "comparison": [comparison(row) for _, row in claims.iterrows()],
             "epochs": claims["window"].fillna("–"),
-            "verdict": claims["verdict"],
+            "verdict": [scaled_verdict(v, thesis_scale.get(study, True)) for v, study in zip(claims["verdict"], claims["study"])],
             "n": claims["n"].map(lambda n: "–" if pd.isna(n) else str(int(n))),
             "difference": claims["difference"].map(lambda v: number(v, 3)),
             "p": claims["p"].map(number),

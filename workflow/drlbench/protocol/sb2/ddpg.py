@@ -45,9 +45,9 @@ from torch import nn
 from torch.nn import functional as F
 
 from drlbench.protocol import algorithms
+from drlbench.protocol.overhead import ModeOnce, polyak_update
 from drlbench.protocol.sb2.init import tf_dense_init, uniform_output_init
 from drlbench.protocol.sb2.optim import MpiAdam
-from drlbench.protocol.overhead import ModeOnce, polyak_update
 
 
 class SB2QNetwork(nn.Module):

@@ -1,0 +1,70 @@
+"""A run below the thesis's scale says so: each study's size against the thesis's, hand-counted,
+and every verdict a test reached there labelled 'at this scale'; at the thesis's scale, nothing."""
+
+import pandas as pd
+import pytest
+from helpers import ROOT
+
+from drlbench.plan.config import deep_merge, load_config
+from drlbench.report import tables
+
+
+@pytest.fixture(scope="module")
+def miniature():
+    return load_config(ROOT / "config.yaml")
+
+
+@pytest.fixture(scope="module")
+def thesis(miniature):
+    return deep_merge(miniature, load_config(ROOT / "config" / "thesis.yaml"))
+
+
+def test_a_miniature_study_is_set_against_the_thesis(miniature):
+    study = miniature["studies"]["general"]
+    size = tables.study_scale(miniature, "general")
+    steps = study["epochs"] * miniature["protocol"]["epoch_steps"]
+    assert size["steps"] == steps and size["thesis_steps"] == 100 * 32768 == 3_276_800
+    assert size["seeds"] == study["seeds"] and size["thesis_seeds"] == 25 and not size["thesis_scale"]
+    text = tables.scale_text(size)
+    assert text.startswith(f"{steps:,} of the thesis's 3,276,800 training steps per run, {study['seeds']} of its 25 seeds")
+    assert "hyperparameters scaled down" in text and "(thesis: 16,384)" in text
+
+
+def test_the_normalization_study_is_set_against_its_own_thesis_length(miniature):
+    size = tables.study_scale(miniature, "normalization")
+    assert size["thesis_steps"] == 350 * 16384 == 5_734_400
+
+
+def test_at_the_thesis_scale_nothing_is_labelled(thesis):
+    assert all(tables.study_scale(thesis, name)["thesis_scale"] for name in thesis["studies"])
+    claims = pd.DataFrame({"study": ["general", "general"], "section": ["4.1.1", "4.1.1"], "verdict": ["contradicted", "not run here"]})
+    assert tables.scaled_verdict("contradicted", True) == "contradicted"
+    assert "contradicted" in tables.verdict_counts(claims, thesis).columns
+
+
+def test_every_tested_verdict_below_the_thesis_scale_says_so(miniature):
+    assert tables.scaled_verdict("contradicted", False) == "contradicted at this scale"
+    assert tables.scaled_verdict("not significant", False) == "not significant at this scale"
+    assert tables.scaled_verdict("not run here", False) == "not run here"
+    claims = pd.DataFrame({"study": ["general"], "section": ["4.1.1"], "verdict": ["confirmed"]})
+    counts = tables.verdict_counts(claims, miniature)
+    assert counts.loc[counts["thesis section"] == "all", "confirmed at this scale"].item() == 1
+    assert "not run here" in counts.columns and "confirmed" not in counts.columns
+
+
+def test_fewer_seeds_alone_is_below_the_thesis_scale(thesis):
+    fewer = deep_merge(thesis, {"studies": {"general": {"seeds": 5}}})
+    assert not tables.study_scale(fewer, "general")["thesis_scale"]
+    assert tables.study_scale(fewer, "network")["thesis_scale"]
+
+
+def test_the_thesis_configuration_runs_what_the_thesis_ran(thesis):
+    """config/thesis.yaml against the thesis's facts (drlbench.plan.thesis): no row of the
+    scaling table, so that every row a miniature prints is a real difference."""
+    assert tables.scaling_rows(thesis).empty
+
+
+def test_the_scaling_table_says_what_a_miniature_left_out(miniature):
+    rows = tables.scaling_rows(miniature).set_index("what")
+    general = rows.loc["studies.general.environments"]
+    assert general["thesis"].startswith("gym/hopper, gym/walker") and "left out: gym/walker" in general["here"]
