@@ -1,8 +1,10 @@
 # The embedded default: the thesis ("Benchmarking Deep Reinforcement Learning Algorithms") in
-# miniature. All 7 algorithm rows, one task from each of the three libraries, 3 seeds, with the
-# protocol's numbers scaled down so that `snakemake --cores 2` finishes in minutes. Every value
-# that was scaled is listed under `scaling` and printed in the report. The thesis-scale numbers
-# are in config/thesis.yaml (`snakemake --configfile config/thesis.yaml`).
+# miniature, to see the whole pipeline work while you wait (`snakemake --cores 2`, minutes on two
+# cores: README). The general study runs all 7 algorithm rows on one task of each of the three
+# libraries, 2 seeds; the other studies make their point on one task with fewer algorithms, and
+# share runs with it. The protocol's numbers are scaled down: every value that differs from the
+# thesis's, and what each study leaves out, is listed in the report's scaling table. Learning
+# itself takes longer: config/learn.yaml (about an hour). The thesis's scale: config/thesis.yaml.
 #
 # Every detail that changes results lives here (the registry below), not in code defaults.
 
@@ -10,9 +12,9 @@
 # and after every epoch the frozen greedy policy is evaluated over `eval_steps` environment steps,
 # counting only the episodes that complete within that budget. Thesis: 32768 and 16384.
 protocol:
-  epoch_steps: 1024
-  eval_steps: 1000
-  eval_envs: 2            # environments stepped side by side in evaluation; the counted episodes do not depend on it
+  epoch_steps: 512
+  eval_steps: 1000        # at least one DeepMind Control episode (1000 steps) must fit
+  eval_envs: 4            # environments stepped side by side in evaluation; the counted episodes do not depend on it
   sac_entropy: gaussian   # SAC's entropy: of the Gaussian before the tanh, which Stable Baselines 2's SAC policy exposes; squashed: after it
   entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy (sac_entropy: squashed)
   entropy_seed: 0         # seed of those samples (the same samples for every state)
@@ -42,7 +44,7 @@ studies:
       dmc/cheetah: *on_policy_normalized
       dmc/ant: *on_policy_normalized
     seeds: 2              # a count n means seeds 0..n-1; a list names them
-    epochs: 5
+    epochs: 2
     figures: {one_per_metric: true}   # Figures 4.1-4.19: one per task and metric
   normalization:
     title: Input normalization (Section 4.2)
@@ -54,10 +56,10 @@ studies:
       training steps, so this study's runs at 16384-step epochs and the general study's at
       32768-step epochs share their evaluations.
     environments: [gym/hopper]
-    algorithms: [a2c, trpo, ppo1, ppo2]
+    algorithms: [a2c, ppo2]   # the miniature's; thesis: the four on-policy rows (config/thesis.yaml)
     variants: [normalized, unnormalized]
-    epoch_steps: 512      # half the general study's epoch, as 16384 is of 32768
-    epochs: 18            # 9216 steps, 1.8 times the general study's (thesis: 1.75)
+    epoch_steps: 256      # half the general study's epoch, as 16384 is of 32768
+    epochs: 7             # 1792 steps, 1.75 times the general study's, as in the thesis
     seeds: 2
     contrast: [normalized, unnormalized]   # the report's final-epoch difference table
     figures:              # Figures 4.20-4.31: per task, A2C; TRPO; PPO1 and PPO2
@@ -67,10 +69,10 @@ studies:
   network:
     title: Network size (Section 4.3)
     environments: [gym/hopper]
-    algorithms: [ddpg, td3, sac]
+    algorithms: [td3, sac]    # the miniature's; thesis: DDPG too
     variants: [small, big]
     seeds: 2
-    epochs: 5
+    epochs: 2
     contrast: [big, small]
     figures:              # Figures 4.32-4.34: per task, the three with small and big networks
       groups: {off_policy: [ddpg, td3, sac]}
@@ -85,14 +87,16 @@ studies:
       behaviour (the thesis configuration), and `sb3`, Stable-Baselines3's own (each algorithm's
       `variants.sb3`: what this pipeline ran before the port). The arms differ by everything the
       mapping table lists for that algorithm, time limits included. Input normalization is each
-      algorithm's own (off for the on-policy four, DDPG's own normalizer on). DeepMind Cheetah
-      has a fixed horizon that shimmy reports as a truncation; Gym Hopper ends by falling, and
-      by its time limit once a policy stays up.
-    environments: [gym/hopper, dmc/cheetah]
-    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
+      algorithm's own (off for the on-policy four, DDPG's own normalizer on). The miniature runs
+      the on-policy and the off-policy row whose updates differ most between the arms, on one
+      task; the thesis-scale configuration runs all seven on Gym Hopper and Cheetah (which end
+      by falling or by their time limit) and DeepMind Cheetah (a fixed horizon that shimmy
+      reports as a truncation).
+    environments: [pybullet/hopper]
+    algorithms: [trpo, sac]
     variants: [default, sb3]
     seeds: 2
-    epochs: 5
+    epochs: 2
     contrast: [default, sb3]
     figures:              # one figure per algorithm: both arms
       groups: {a2c: [a2c], trpo: [trpo], ppo1: [ppo1], ppo2: [ppo2], ddpg: [ddpg], td3: [td3], sac: [sac]}
@@ -106,7 +110,7 @@ statistics:
   alpha: 0.05             # significance after Holm's correction; also the seeds-needed estimate's level
   power: 0.8              # seeds needed: seeds per arm for the observed difference to be found with this power
   published_study: general   # the study whose runs the published numbers are set beside (Section 4.1's best settings per task)
-  last_fraction: 0.4      # "the later epochs": a study's last max(1, round(0.4 x epochs)), per seed their mean: 2 of 5 (general, network, port), 7 of 18 (normalization); thesis scale: 0.1
+  last_fraction: 0.5      # "the later epochs": a study's last max(1, round(0.5 x epochs)), per seed their mean: 1 of 2 (general, network, port), 4 of 7 (normalization); thesis scale: 0.1
   bands: [confidence, runs]   # figure bands: the 95% interval of the mean over seeds; the percentile band of the runs
   run_percentiles: [10, 90]
   bootstrap: {resamples: 2000, seed: 0}   # stratified bootstrap: each task's runs resampled on their own
@@ -410,25 +414,25 @@ scaling:
   algorithms:
     trpo:
       hyperparameters:
-        n_steps: 512              # 2 updates per 1024-step epoch (thesis: 16 per 32768-step epoch)
+        n_steps: 512              # 1 update per 512-step epoch (thesis: 16 per 32768-step epoch)
     ppo1:
       hyperparameters:
         n_steps: 512              # as trpo; minibatches stay of 64 samples (8 per update)
     ppo2:
       hyperparameters:
-        n_steps: 64               # x 8 environments = 512
+        n_steps: 32               # x 8 environments = 256, the normalization study's epoch
     ddpg:
       hyperparameters:
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     td3:
       hyperparameters:
-        learning_starts: 256      # a quarter epoch, as 8192 is of 32768
-        train_freq: 1024          # one update of 1024 gradient steps per epoch, as in the thesis
-        gradient_steps: 1024
+        learning_starts: 128      # a quarter epoch, as 8192 is of 32768
+        train_freq: 512           # one update of an epoch's gradient steps per epoch, as in the thesis
+        gradient_steps: 512
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     sac:
       hyperparameters:
-        learning_starts: 312      # 10000 / 32768 of an epoch
+        learning_starts: 156      # 10000 / 32768 of an epoch
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
   variants:
     big:                          # the miniature's general study runs (64, 64): BigNet stays its run

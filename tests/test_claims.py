@@ -145,9 +145,10 @@ def test_last_k_scales_with_the_study(default_config, thesis_config):
     assert last_k_of(thesis_config, studies["general"]) == 10  # 0.1 x 100
     assert last_k_of(thesis_config, studies["normalization"]) == 35  # 0.1 x 350, not 10 of 350
     studies = default_config["studies"]
-    assert default_config["statistics"]["last_fraction"] == 0.4
-    assert last_k_of(default_config, studies["general"]) == 2  # 0.4 x 5
-    assert last_k_of(default_config, studies["normalization"]) == 7  # 0.4 x 18 = 7.2
+    assert default_config["statistics"]["last_fraction"] == 0.5
+    assert studies["general"]["epochs"] == 2 and studies["normalization"]["epochs"] == 7
+    assert last_k_of(default_config, studies["general"]) == 1  # 0.5 x 2
+    assert last_k_of(default_config, studies["normalization"]) == 4  # 0.5 x 7 = 3.5, halves up
     learn = load_config(ROOT / "config.yaml", ROOT / "config" / "learn.yaml")
     assert [last_k_of(learn, learn["studies"][name]) for name in ("learning", "learning_on_policy")] == [2, 2]  # 0.3 x 6, 0.3 x 8
     statistics = {"statistics": {"last_fraction": 0.35}}

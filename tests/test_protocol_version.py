@@ -13,9 +13,27 @@ from drlbench.analysis.aggregation import aggregate_study
 from drlbench.jobs import golden, outputs
 from drlbench.jobs import train as train_job
 from drlbench.plan import runs
+from drlbench.plan.config import deep_merge
 from drlbench.plan.studies import plan_of
 
-#: Keys of the embedded default's labels as they were before versions existed (and as the runs
+#: The embedded default as it was when versions were introduced (commit 0fb5d48): the values
+#: of config.yaml that entered those runs' identities, since changed to make the default faster.
+BEFORE = {
+    "protocol": {"epoch_steps": 1024},
+    "studies": {
+        "general": {"epochs": 5},
+        "normalization": {"algorithms": ["a2c", "trpo", "ppo1", "ppo2"], "epoch_steps": 512, "epochs": 18},
+    },
+    "scaling": {
+        "algorithms": {
+            "ppo2": {"hyperparameters": {"n_steps": 64}},
+            "td3": {"hyperparameters": {"learning_starts": 256, "train_freq": 1024, "gradient_steps": 1024}},
+            "sac": {"hyperparameters": {"learning_starts": 312}},
+        }
+    },
+}
+
+#: Keys of that default's labels as they were before versions existed (and as the runs
 #: finished then are named): (environment, algo, variant, seed, study) -> key.
 KNOWN_KEYS = {
     ("gym/hopper", "sac", "default", 0, "general"): "Hopper-v4/SAC-7e828d5346/0",
@@ -35,7 +53,7 @@ def test_the_version_is_1():
 @pytest.mark.parametrize("label", list(KNOWN_KEYS))
 def test_version_1_keeps_the_keys(config, label):
     environment, algo, variant, seed, study = label
-    run = identity(config, environment, algo, variant, seed=seed, study=study)
+    run = identity(deep_merge(config, BEFORE), environment, algo, variant, seed=seed, study=study)
     assert "protocol_version" not in run
     assert runs.run_key(run) == KNOWN_KEYS[label]
 
@@ -49,9 +67,10 @@ def test_a_spelled_out_version_1_is_no_version(config):
 def test_version_2_changes_every_key(config, monkeypatch):
     before = plan_of(config)
     monkeypatch.setattr(runs, "PROTOCOL_VERSION", 2)
-    run = identity(config, "gym/hopper", "sac")
+    run = identity(deep_merge(config, BEFORE), "gym/hopper", "sac")
     assert run["protocol_version"] == 2
     assert runs.run_key(run) != KNOWN_KEYS[("gym/hopper", "sac", "default", 0, "general")]
+    run = identity(config, "gym/hopper", "sac")
     after = plan_of(config)
     assert len(after.specs) == len(before.specs) and not set(after.specs) & set(before.specs)
     assert all(spec["identity"]["protocol_version"] == 2 for spec in after.specs.values())
