@@ -19,15 +19,18 @@ studies:
     epochs: 100
   normalization:           # Section 4.2, Figures 4.20-4.31 (see its note in config.yaml)
     environments: *all_twelve
+    algorithms: [a2c, trpo, ppo1, ppo2]
     seeds: 25
     epoch_steps: 16384
     epochs: 350
   network:                 # Section 4.3, Figures 4.32-4.34
     environments: [gym/hopper, gym/cheetah, gym/ant]
+    algorithms: [ddpg, td3, sac]
     seeds: 25
     epochs: 100
   port:                    # beyond the thesis: Stable Baselines 2.10 against Stable-Baselines3
     environments: [gym/hopper, gym/cheetah, dmc/cheetah]   # terminations; Gym's fixed horizon; shimmy's truncation
+    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     seeds: 25
     epochs: 100
 scaling:

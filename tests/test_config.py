@@ -115,10 +115,10 @@ def test_bad_enumerations(config):
 
 def test_epoch_not_a_multiple_of_the_rollout(config):
     config["protocol"]["epoch_steps"] = 3000
-    expect_error(config, "protocol.epoch_steps", "trpo (normalized)'s rollout of 512 steps")
+    expect_error(config, "protocol.epoch_steps", "trpo (normalized)'s rollout of 256 steps")
     config["protocol"]["epoch_steps"] = 1024
-    config["studies"]["normalization"]["epoch_steps"] = 128  # ppo2's 32 x 8 = 256 does not divide it
-    expect_error(config, "studies.normalization.epoch_steps", "128 (study normalization)", "ppo2 (normalized)'s rollout of 256")
+    config["studies"]["normalization"]["epoch_steps"] = 64  # ppo2's 16 x 8 = 128 does not divide it
+    expect_error(config, "studies.normalization.epoch_steps", "64 (study normalization)", "ppo2 (normalized)'s rollout of 128")
 
 
 def test_scaling_and_variants_merge_in_order(config):

@@ -35,6 +35,14 @@ def test_the_normalization_study_is_set_against_its_own_thesis_length(miniature)
     assert size["thesis_steps"] == 350 * 16384 == 5_734_400
 
 
+def test_the_first_screen_sentence(miniature, thesis):
+    text = tables.miniature_text(miniature)
+    steps = sorted({tables.study_scale(miniature, name)["steps"] for name in miniature["studies"]})
+    assert text.startswith(f"Each run trains {steps[0]:,} to {steps[-1]:,} steps (the thesis's: 3,276,800 and 5,734,400), over 2 seeds (the thesis's: 25)")
+    assert text.endswith("each evaluation over 1,000 steps (the thesis's: 16,384), with hyperparameters scaled down.")
+    assert tables.miniature_text(thesis) is None
+
+
 def test_at_the_thesis_scale_nothing_is_labelled(thesis):
     assert all(tables.study_scale(thesis, name)["thesis_scale"] for name in thesis["studies"])
     claims = pd.DataFrame({"study": ["general", "general"], "section": ["4.1.1", "4.1.1"], "verdict": ["contradicted", "not run here"]})

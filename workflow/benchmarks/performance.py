@@ -2,10 +2,13 @@
 invocation, so that a noisy, shared machine drifts both alike. Prints one table (and a line of
 detail per item) to quote with the machine it ran on.
 
-    python workflow/benchmarks/performance.py [--only evaluation,job,scaling,planning,reporting,memory]
+    python workflow/benchmarks/performance.py [--only startup,evaluation,job,scaling,planning,reporting,memory]
         [--repeats 3] [--job-epochs 2] [--synthetic DIR]
 
-Items (the goals are issue 9's):
+Items (the goals are issue 9's; startup's is issue 17's):
+  startup     a training job's start (its imports, the embedded default's SB2 SAC built with its three
+              optimizers) as it runs, against the same with torch._dynamo imported, as torch.optim's
+              first call would have done before drlbench.protocol.overhead.skip_dynamo_import.
   evaluation  one evaluation (16384 steps, 16 environments, the thesis's protocol) on gym/hopper,
               per policy, against stepping the same environments through the same episodes with the
               actions precomputed; and a sequential loop over SB3's `predict` against the same.
@@ -47,7 +50,7 @@ import yaml
 from drlbench.plan.config import load_config
 
 THESIS = [ROOT / "config.yaml", ROOT / "config" / "thesis.yaml"]
-ITEMS = ("evaluation", "job", "scaling", "planning", "reporting", "memory")
+ITEMS = ("startup", "evaluation", "job", "scaling", "planning", "reporting", "memory")
 # (algorithm, what its row measures) for the evaluation item: the thesis's networks.
 EVALUATED = (
     ("ppo1", "ppo1 (32,32)"),
@@ -93,6 +96,38 @@ def alternate(commands: dict[str, callable], repeats: int) -> dict[str, float]:
         for name, command in commands.items():
             times[name].append(command())
     return {name: statistics.median(values) for name, values in times.items()}
+
+
+# --- 0. a job's start ----------------------------------------------------------------------------
+
+#: A training job's start, in a fresh process: the imports, and the model with its optimizers.
+STARTUP = """
+{before}
+from pathlib import Path
+from drlbench.jobs import train
+from drlbench.plan.config import load_config
+from drlbench.plan.studies import Label, identity_of
+from drlbench.protocol.models import build_model, make_training_env
+identity = identity_of(load_config(Path({config!r})), Label("general", "gym", "hopper", "sac", "default", 0))
+build_model(identity, make_training_env(identity))
+"""
+
+
+def startup_item(repeats: int) -> list[Row]:
+    def start(before: str):
+        return lambda: timed([sys.executable, "-c", STARTUP.format(before=before, config=str(ROOT / "config.yaml"))])
+
+    times = alternate({"skipped": start(""), "imported": start("import torch._dynamo")}, repeats)
+    return [
+        Row(
+            "startup",
+            "a job's start (imports, SB2 SAC and its optimizers) / the same with torch._dynamo imported",
+            times["skipped"],
+            times["imported"],
+            0.8,
+            detail=f"median of {repeats}, alternating",
+        )
+    ]
 
 
 # --- 1. evaluation -------------------------------------------------------------------------------
@@ -533,6 +568,7 @@ def main() -> None:
         parser.error("the job item runs snakemake: install envs/requirements.txt first")
     print(f"machine: {machine()}", flush=True)
     measure = {
+        "startup": lambda: startup_item(args.repeats),
         "evaluation": lambda: evaluation_item(args.repeats),
         "job": lambda: job_item(args.job_epochs, args.job_epoch_steps or load_config(*THESIS)["protocol"]["epoch_steps"]),
         "scaling": lambda: scaling_item([path.resolve() for path in args.scaling_configfile]),

@@ -465,10 +465,7 @@ def build_report(
             method_chapter(config, environment_table, differing, tables.scaling_rows(config), hyperparameters),
         ]
     )
-    scales = {name: tables.study_scale(config, name) for name in studies}
-    miniature = [
-        {"study": config["studies"][name].get("title", name), "scale": tables.scale_text(size)} for name, size in scales.items() if not size["thesis_scale"]
-    ]
+    miniature = tables.miniature_text(config)
     env = jinja2.Environment(loader=jinja2.PackageLoader("drlbench.report", "."), autoescape=True, undefined=jinja2.StrictUndefined)
     return env.get_template(TEMPLATE).render(
         built=f"{datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC",

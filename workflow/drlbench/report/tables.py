@@ -123,6 +123,33 @@ def scale_text(size: Mapping[str, Any]) -> str:
     return ", ".join(parts)
 
 
+def miniature_text(config: Mapping[str, Any]) -> str | None:
+    """One sentence on how a configuration's studies fall short of the thesis's scale, or None
+    where every study is at it: 'Each run trains 512 to 896 steps (the thesis's: 3,276,800 and
+    5,734,400), over 2 seeds (25), ...'."""
+    sizes = [study_scale(config, name) for name in config["studies"]]
+    if all(size["thesis_scale"] for size in sizes):
+        return None
+
+    def span(values) -> str:
+        values = sorted(set(values))
+        return f"{values[0]:,}" if len(values) == 1 else f"{values[0]:,} to {values[-1]:,}"
+
+    def listed(values) -> str:
+        values = sorted(set(values))
+        return " and ".join(f"{v:,}" for v in values)
+
+    parts = [
+        f"Each run trains {span(s['steps'] for s in sizes)} steps (the thesis's: {listed(s['thesis_steps'] for s in sizes)})",
+        f"over {span(s['seeds'] for s in sizes)} seeds (the thesis's: {listed(s['thesis_seeds'] for s in sizes)})",
+    ]
+    if config["protocol"]["eval_steps"] != THESIS_PROTOCOL["eval_steps"]:
+        parts.append(f"each evaluation over {config['protocol']['eval_steps']:,} steps (the thesis's: {THESIS_PROTOCOL['eval_steps']:,})")
+    if config["scaling"]["enabled"]:
+        parts.append("with hyperparameters scaled down")
+    return ", ".join(parts) + "."
+
+
 #: What a verdict reached below the thesis's scale is called: it says what this run shows.
 AT_THIS_SCALE = "at this scale"
 #: The verdicts a test reached (the others say why there is none).
