@@ -12,7 +12,7 @@
 # and after every epoch the frozen greedy policy is evaluated over `eval_steps` environment steps,
 # counting only the episodes that complete within that budget. Thesis: 32768 and 16384.
 protocol:
-  epoch_steps: 512
+  epoch_steps: 256
   eval_steps: 1000        # at least one DeepMind Control episode (1000 steps) must fit
   eval_envs: 4            # environments stepped side by side in evaluation; the counted episodes do not depend on it
   sac_entropy: gaussian   # SAC's entropy: of the Gaussian before the tanh, which Stable Baselines 2's SAC policy exposes; squashed: after it
@@ -56,10 +56,10 @@ studies:
       training steps, so this study's runs at 16384-step epochs and the general study's at
       32768-step epochs share their evaluations.
     environments: [gym/hopper]
-    algorithms: [a2c, ppo2]   # the miniature's; thesis: the four on-policy rows (config/thesis.yaml)
+    algorithms: [ppo2]    # the miniature's; thesis: the four on-policy rows (config/thesis.yaml)
     variants: [normalized, unnormalized]
-    epoch_steps: 256      # half the general study's epoch, as 16384 is of 32768
-    epochs: 7             # 1792 steps, 1.75 times the general study's, as in the thesis
+    epoch_steps: 128      # half the general study's epoch, as 16384 is of 32768
+    epochs: 7             # 896 steps, 1.75 times the general study's, as in the thesis
     seeds: 2
     contrast: [normalized, unnormalized]   # the report's final-epoch difference table
     figures:              # Figures 4.20-4.31: per task, A2C; TRPO; PPO1 and PPO2
@@ -69,7 +69,7 @@ studies:
   network:
     title: Network size (Section 4.3)
     environments: [gym/hopper]
-    algorithms: [td3, sac]    # the miniature's; thesis: DDPG too
+    algorithms: [sac]     # the miniature's; thesis: DDPG and TD3 too
     variants: [small, big]
     seeds: 2
     epochs: 2
@@ -414,25 +414,25 @@ scaling:
   algorithms:
     trpo:
       hyperparameters:
-        n_steps: 512              # 1 update per 512-step epoch (thesis: 16 per 32768-step epoch)
+        n_steps: 256              # 1 update per 256-step epoch (thesis: 16 per 32768-step epoch)
     ppo1:
       hyperparameters:
-        n_steps: 512              # as trpo; minibatches stay of 64 samples (8 per update)
+        n_steps: 256              # as trpo; minibatches stay of 64 samples (4 per update)
     ppo2:
       hyperparameters:
-        n_steps: 32               # x 8 environments = 256, the normalization study's epoch
+        n_steps: 16               # x 8 environments = 128, the normalization study's epoch
     ddpg:
       hyperparameters:
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     td3:
       hyperparameters:
-        learning_starts: 128      # a quarter epoch, as 8192 is of 32768
-        train_freq: 512           # one update of an epoch's gradient steps per epoch, as in the thesis
-        gradient_steps: 512
+        learning_starts: 64       # a quarter epoch, as 8192 is of 32768
+        train_freq: 256           # one update of an epoch's gradient steps per epoch, as in the thesis
+        gradient_steps: 256
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
     sac:
       hyperparameters:
-        learning_starts: 156      # 10000 / 32768 of an epoch
+        learning_starts: 78       # 10000 / 32768 of an epoch
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
   variants:
     big:                          # the miniature's general study runs (64, 64): BigNet stays its run
