@@ -1,5 +1,5 @@
 # See it learn: one task, the thesis's hyperparameters and networks (no scaling), three seeds,
-# about an hour of `snakemake --cores 2` on a 2-core machine. Over config.yaml:
+# about 35 minutes of `snakemake --cores 2` on a 2-core machine (docs/performance.md). Over config.yaml:
 #   snakemake --cores 2 --configfile config.yaml config/learn.yaml
 # Its results go to results/ beside the embedded default's; the runs are keyed by what they
 # are, so neither overwrites the other.
@@ -22,7 +22,7 @@ studies:
   learning:
     title: See it learn, off-policy (Gym Hopper, the thesis's hyperparameters)
     note: >-
-      Does SAC learn within an hour on a laptop? Gym Hopper, the thesis's hyperparameters and
+      Does SAC learn within the hour on a laptop? Gym Hopper, the thesis's hyperparameters and
       (400, 300) networks, three seeds, 6 epochs of 4096 steps (24576 steps, 0.75% of the
       thesis's 3276800). It starts learning after the thesis's random warm-up (learning_starts:
       10000 steps), so the curve is flat until then.
