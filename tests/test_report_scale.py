@@ -25,9 +25,7 @@ def test_a_miniature_study_is_set_against_the_thesis(miniature):
     steps = study["epochs"] * miniature["protocol"]["epoch_steps"]
     assert size["steps"] == steps and size["thesis_steps"] == 100 * 32768 == 3_276_800
     assert size["seeds"] == study["seeds"] and size["thesis_seeds"] == 25 and not size["thesis_scale"]
-    text = tables.scale_text(size)
-    assert text.startswith(f"{steps:,} of the thesis's 3,276,800 training steps per run, {study['seeds']} of its 25 seeds")
-    assert "hyperparameters scaled down" in text and "(thesis: 16,384)" in text
+    assert size["eval_steps"] == 1000 and size["scaled_hyperparameters"]
 
 
 def test_the_normalization_study_is_set_against_its_own_thesis_length(miniature):

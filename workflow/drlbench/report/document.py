@@ -89,7 +89,6 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
     claims = stats["claims"]
     evaluated = claims[claims["verdict"].isin(tables.TESTED)]
     counts = claims["verdict"].value_counts()
-    verdicts = ", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS)
     sections = []
     for name, study in config["studies"].items():
         best = tables.best_table(aggregate[name], by_study(stats["comparisons"], name))
@@ -115,18 +114,16 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
             )
         )
     below = [name for name in dict.fromkeys(evaluated["study"]) if name in config["studies"] and not tables.study_scale(config, name)["thesis_scale"]]
-    scale = (
-        f", {tables.AT_THIS_SCALE}: "
-        + "; ".join(f"the {name} study's at {tables.scale_text(tables.study_scale(config, name))}" for name in below)
-        + ". A verdict at this scale says what these runs show, not whether the thesis is right"
-        if below
-        else ""
-    )
+    tested = ", ".join(f"{counts.get(v, 0)} {v}" for v in tables.TESTED)
+    untested = ", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS if v not in tables.TESTED)
     intro = [
         text(
-            f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: {verdicts}{scale} "
-            f"({len(evaluated)} could be tested here; the others need environments or algorithms this configuration "
-            "does not run, or epochs its runs have not reached yet). Chapter 'The thesis's claims, tested' gives each one with its test."
+            f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: "
+            + (f"{tables.AT_THIS_SCALE} (the note at the top), " if below else "")
+            + f"{tested}; {untested} ({len(evaluated)} could be tested here; the others need environments or algorithms this "
+            "configuration does not run, or epochs its runs have not reached yet). "
+            + ("A verdict at this scale says what these runs show, not whether the thesis is right. " if below else "")
+            + "Chapter 'The thesis's claims, tested' gives each one with its test."
         )
     ]
     decided = claims[claims["verdict"].isin(["confirmed", "contradicted"])]

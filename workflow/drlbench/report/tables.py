@@ -112,17 +112,6 @@ def study_scale(config: Mapping[str, Any], name: str) -> dict[str, Any]:
     return size
 
 
-def scale_text(size: Mapping[str, Any]) -> str:
-    """'5,120 of the thesis's 3,276,800 training steps per run, 2 of its 25 seeds' (and the
-    evaluation budget and hyperparameters where they differ)."""
-    parts = [f"{size['steps']:,} of the thesis's {size['thesis_steps']:,} training steps per run", f"{size['seeds']} of its {size['thesis_seeds']} seeds"]
-    if size["eval_steps"] != THESIS_PROTOCOL["eval_steps"]:
-        parts.append(f"evaluation over {size['eval_steps']:,} steps (thesis: {THESIS_PROTOCOL['eval_steps']:,})")
-    if size["scaled_hyperparameters"]:
-        parts.append("hyperparameters scaled down")
-    return ", ".join(parts)
-
-
 def miniature_text(config: Mapping[str, Any]) -> str | None:
     """One sentence on how a configuration's studies fall short of the thesis's scale, or None
     where every study is at it: 'Each run trains 512 to 896 steps (the thesis's: 3,276,800 and
