@@ -135,21 +135,22 @@ def test_report_in_a_browser(workdir, config, tmp_path):
 #: Records where the report's scale notice lies in the window, once the page has laid out.
 MEASURE_NOTICE = """<script>window.addEventListener("load", () => {
   const box = document.getElementById("scale").getBoundingClientRect();
-  Object.assign(document.body.dataset, {noticeTop: box.top, noticeBottom: box.bottom, viewport: window.innerHeight});
+  Object.assign(document.body.dataset, {noticeTop: box.top, noticeBottom: box.bottom, width: window.innerWidth});
 });</script>"""
 
 
 def test_the_first_screen_says_it_is_a_miniature(workdir, tmp_path):
     """At 1280 x 800, the first screen of a scaled run's report holds the whole statement of
     what a miniature is (the test configuration's report; the embedded default's says the same
-    in the same place)."""
+    in the same place). The layout is measured in a window 1280 wide; headless Chromium's
+    --dump-dom window is shorter than --window-size says, which moves nothing on the page."""
     chromium_or_skip()
     html = (workdir / "results/report/report.html").read_text()
     page = tmp_path / "report.html"
     page.write_text(html.replace("</body>", MEASURE_NOTICE + "</body>"))
     body = re.search(r"<body([^>]*)>", browser.dom(page, width=1280, height=800)).group(1)
-    measured = dict(re.findall(r'data-(notice-top|notice-bottom|viewport)="([^"]+)"', body))
-    assert float(measured["viewport"]) == 800
+    measured = dict(re.findall(r'data-(notice-top|notice-bottom|width)="([^"]+)"', body))
+    assert float(measured["width"]) == 1280
     assert 0 <= float(measured["notice-top"]) < float(measured["notice-bottom"]) <= 800, measured
     notice = re.search(r'<div id="scale".*?</div>', html, re.S).group(0)
     assert "This is a miniature" in notice and "at this scale" in notice and "config/thesis.yaml" in notice
