@@ -266,7 +266,8 @@ def test_better_p_is_welchs_at_the_final_epoch(toy_config):
 
 
 def test_better_last_k_window(toy_config):
-    # the later epochs, the last 2 of 5 (config.yaml's statistics.last_fraction 0.4): per seed the mean of epochs 4 and 5
+    # the later epochs, the last 2 of 5 (statistics.last_fraction 0.4): per seed the mean of epochs 4 and 5
+    toy_config["statistics"]["last_fraction"] = 0.4
     row = evaluate([claim(id="late", epochs="last_k")], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
     assert row["window"] == "epochs 4-5"
     expected = stats.ttest_ind(60 + 4.5 + NOISE, 59 + 4.5 + 2 * NOISE[::-1], equal_var=False).pvalue
