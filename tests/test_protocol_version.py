@@ -26,6 +26,8 @@ BEFORE = {
     },
     "scaling": {
         "algorithms": {
+            "trpo": {"hyperparameters": {"n_steps": 512}},
+            "ppo1": {"hyperparameters": {"n_steps": 512}},
             "ppo2": {"hyperparameters": {"n_steps": 64}},
             "td3": {"hyperparameters": {"learning_starts": 256, "train_freq": 1024, "gradient_steps": 1024}},
             "sac": {"hyperparameters": {"learning_starts": 312}},
