@@ -21,6 +21,7 @@ EPOCH = 1024
 def tiny(config):
     """a2c and td3 on gym/hopper, 3 seeds, 4 epochs; `short` reads td3's first 2 epochs."""
     base = {"environments": ["gym/hopper"], "variants": ["default"], "seeds": 3}
+    config["protocol"]["epoch_steps"] = EPOCH
     config["studies"] = {
         "long": base | {"algorithms": ["a2c", "td3"], "epochs": 4},
         "short": base | {"algorithms": ["td3"], "epochs": 2},
@@ -135,8 +136,10 @@ def test_a_fresh_heartbeat_of_a_dead_process_on_this_host_is_not_running(tiny, t
 
 def test_command_reads_only(half_finished, tmp_path):
     _, plan, _ = half_finished
+    overlay = tmp_path / "overlay.yaml"  # the general study at the tiny matrix's epochs, 5 of them
+    overlay.write_text(f"protocol: {{epoch_steps: {EPOCH}}}\nstudies: {{general: {{epochs: 5}}}}\n")
+    command = [sys.executable, str(ROOT / "workflow" / "status.py"), "--directory", str(tmp_path), "--select-studies", "general", "--configfile", str(overlay)]
     before = sorted(p for p in tmp_path.rglob("*"))
-    command = [sys.executable, str(ROOT / "workflow" / "status.py"), "--directory", str(tmp_path), "--select-studies", "general"]
     result = subprocess.run(command, capture_output=True, text=True, check=True)
     assert "| all (distinct runs) |" in result.stdout and "Read in" in result.stdout
     # The general study's td3 runs on gym/hopper are the tiny matrix's: the same identity
