@@ -28,10 +28,12 @@ ARMS = {
 }
 
 
+#: The verdicts a test reached; the others say why there is none.
+TESTED = ("confirmed", "contradicted", "not significant")
 #: A claim's verdicts (drlbench.analysis.claims): the three of its tests, then "not reached yet"
 #: (partial results: its window lies beyond the epochs its arms' runs have reached) and "not run
 #: here" (this configuration's study does not run its environment or algorithms, or has no runs of them).
-VERDICTS = ("confirmed", "contradicted", "not significant", "not reached yet", "not run here")
+VERDICTS = (*TESTED, "not reached yet", "not run here")
 
 
 def load_claims(path: str | Path = CLAIMS_PATH) -> list[dict[str, Any]]:

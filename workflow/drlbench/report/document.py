@@ -18,7 +18,7 @@ import pandas as pd
 
 from drlbench.jobs import outputs
 from drlbench.jobs.outputs import read_manifest
-from drlbench.plan.claims import VERDICTS
+from drlbench.plan.claims import TESTED, VERDICTS
 from drlbench.plan.config import METRICS, epoch_steps_of, last_k_of, seeds_of
 from drlbench.plan.thesis import THESIS_PROTOCOL
 from drlbench.report import tables
@@ -87,7 +87,7 @@ def by_study(frame: pd.DataFrame, name: str) -> pd.DataFrame:
 
 def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
     claims = stats["claims"]
-    evaluated = claims[claims["verdict"].isin(tables.TESTED)]
+    evaluated = claims[claims["verdict"].isin(TESTED)]
     counts = claims["verdict"].value_counts()
     sections = []
     for name, study in config["studies"].items():
@@ -114,8 +114,8 @@ def summary_chapter(config, aggregate, stats) -> dict[str, Any]:
             )
         )
     below = [name for name in dict.fromkeys(evaluated["study"]) if name in config["studies"] and not tables.study_scale(config, name)["thesis_scale"]]
-    tested = ", ".join(f"{counts.get(v, 0)} {v}" for v in tables.TESTED)
-    untested = ", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS if v not in tables.TESTED)
+    tested = ", ".join(f"{counts.get(v, 0)} {v}" for v in TESTED)
+    untested = ", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS if v not in TESTED)
     intro = [
         text(
             f"{len(claims)} comparative claims of the thesis's Chapter 4 were tested on these results: "

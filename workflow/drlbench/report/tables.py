@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from drlbench.analysis.comparisons import arm_names
-from drlbench.plan.claims import VERDICTS
+from drlbench.plan.claims import TESTED, VERDICTS
 from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of, spans
 from drlbench.plan.registry import is_on_policy
 from drlbench.plan.software import versions as software_versions
@@ -141,8 +141,6 @@ def miniature_text(config: Mapping[str, Any]) -> str | None:
 
 #: What a verdict reached below the thesis's scale is called: it says what this run shows.
 AT_THIS_SCALE = "at this scale"
-#: The verdicts a test reached (the others say why there is none).
-TESTED = ("confirmed", "contradicted", "not significant")
 
 
 def scaled_verdict(verdict: str, thesis_scale: bool) -> str:
