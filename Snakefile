@@ -30,6 +30,6 @@ include: "workflow/rules/pdf.smk"
 rule all:
     input:
         f"{OUT}/report/report.html",
-        # Every output of every run too, so that a deleted one is rebuilt (and what depends on it).
-        [] if PARTIAL else every_run_output(),
+        # Every run's manifest too, so that a missing or damaged run is rebuilt (and what depends on it).
+        [] if PARTIAL else every_manifest(),
     default_target: True

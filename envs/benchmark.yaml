@@ -24,6 +24,7 @@ dependencies:
       - numpy==2.4.6
       - pandas==3.1.2
       - pyarrow==26.0.1
+      - duckdb==2.0.1
       - scipy==1.17.1
       - matplotlib==3.11.2
       - seaborn==0.13.2

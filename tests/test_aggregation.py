@@ -1,10 +1,14 @@
 """A study's tables never silently drop a run: one lacking some of the study's epochs fails the
 aggregate, naming it, unless partial, where it is counted."""
 
+import re
+from pathlib import Path
+
+import numpy as np
 import pandas as pd
 import pytest
 
-from drlbench.analysis.aggregation import aggregate_study
+from drlbench.analysis.aggregation import aggregate_study, seed_means
 from drlbench.jobs import outputs
 from drlbench.plan import runs
 from drlbench.report.tables import completeness_table
@@ -85,8 +89,9 @@ def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeyp
     monkeypatch.chdir(tmp_path)
     files = [write_run(0, [0, 1, 2], returns={(1, 0): float("inf")}), write_run(1, [0, 1, 2], returns={(2, 0): float("nan")})]
     tables = aggregate_study(index_records(), files, EPOCH, 2)
-    episodes = tables["episodes"]
-    assert episodes["return"].isin([float("inf")]).sum() == 1 and episodes["return"].isna().sum() == 1  # kept in the raw rows
+    seeds = tables["seeds"].set_index(["seed", "epoch"])
+    assert seeds.loc[(0, 1), "return"] == float("inf") and seeds.loc[(0, 1), "return_nonfinite"] == 1  # each seed's mean keeps it
+    assert pd.isna(seeds.loc[(1, 2), "return"]) and seeds.loc[(1, 2), "return_nonfinite"] == 1
     returns = tables["aggregate"][tables["aggregate"]["metric"] == "return"].set_index("epoch")
     assert returns["mean"].tolist()[1:] == [float("inf"), pytest.approx(float("nan"), nan_ok=True)]
     assert returns["mean"].iloc[0] == pytest.approx(1.5)  # seeds' means 1 and 2
@@ -105,3 +110,46 @@ def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeyp
     assert [t for t in texts if t.startswith("non-finite")] == ["non-finite mean, not drawn: td3 at epochs 1-2"]
     plot.savefig(tmp_path / "figure.png")
     assert (tmp_path / "figure.png").stat().st_size > 1000
+
+
+def _cut(path):
+    path = Path(path)
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+
+
+@pytest.mark.parametrize("damage", ["truncated", "deleted"])
+def test_a_run_file_damaged_while_read_is_named_or_counted_missing(tmp_path, monkeypatch, damage):
+    monkeypatch.chdir(tmp_path)
+    files = [write_run(0, [0, 1, 2]), write_run(1, [0, 1, 2])]
+    _cut(files[1]) if damage == "truncated" else Path(files[1]).unlink()
+    with pytest.raises(outputs.CorruptOutput, match=re.escape(f"{files[1]} is {'truncated or corrupt' if damage == 'truncated' else 'missing'}")):
+        aggregate_study(index_records(), files, EPOCH, 2, manifests=[])
+    tables = aggregate_study(index_records(), files, EPOCH, 2, partial=True, manifests=[])
+    index = tables["index"].set_index("seed")
+    assert index["epochs_done"].tolist() == [3, 0] and index["finished"].tolist() == [True, False]
+    assert tables["seeds"]["seed"].unique().tolist() == [0]
+
+
+def test_the_tables_are_the_same_from_one_run_to_the_next(tmp_path, monkeypatch):
+    # Sums of many values in another order differ in their last bits: each run's sums are taken
+    # in its file's row order (one DuckDB thread), so the tables are equal to the bit.
+    monkeypatch.chdir(tmp_path)
+    rng = np.random.default_rng(0)
+    returns = {(e, i): float(x) for e in range(3) for i, x in enumerate(rng.normal(0, 1e6, 2))}
+    files = [write_run(0, [0, 1, 2], returns), write_run(1, [0, 1, 2])]
+    first, second = (aggregate_study(index_records(), files, EPOCH, 2, manifests=[]) for _ in range(2))
+    for name in first:
+        pd.testing.assert_frame_equal(first[name], second[name], check_exact=True)
+
+
+def test_the_per_seed_means_of_a_study_are_those_of_its_episodes(tmp_path, monkeypatch):
+    # One query and one formula (sums_query, means) for the files and for an episodes table.
+    monkeypatch.chdir(tmp_path)
+    files = [write_run(0, [0, 1, 2], {(1, 0): float("inf")}), write_run(1, [0, 1, 2], {(2, 1): float("nan")})]
+    tables = aggregate_study(index_records(), files, EPOCH, 2, manifests=[])
+    rows = pd.concat([outputs.read_table(path) for path in files]).merge(pd.DataFrame(index_records()), on="run")
+    episodes = rows.assign(epoch=rows["timesteps"] // EPOCH).drop(columns=["run"])
+    pd.testing.assert_frame_equal(tables["seeds"], seed_means(episodes), check_exact=True)
+    # Hand-computed: seed 0's returns at epoch 1 are inf and 12; seed 1's at epoch 1 are 11 and 13.
+    means = tables["seeds"].set_index(["seed", "epoch"])["return"]
+    assert means[(0, 1)] == float("inf") and means[(1, 1)] == 12.0 and pd.isna(means[(1, 2)])

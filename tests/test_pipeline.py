@@ -14,7 +14,6 @@ import yaml
 from browser_checks import check_report, chromium_or_skip
 from helpers import ROOT, distinct_runs
 
-from drlbench.analysis.aggregation import plain
 from drlbench.plan import runs
 from drlbench.plan.claims import VERDICTS, load_claims
 from drlbench.plan.config import load_config
@@ -157,12 +156,12 @@ def test_the_first_screen_says_it_is_a_miniature(workdir, tmp_path):
 
 
 def test_tables(workdir, plan):
-    episodes = pd.read_parquet(workdir / "results/general/episodes.parquet")
-    assert list(episodes.columns[:8]) == ["study", "library", "task", "algo", "variant", "seed", "run", "epoch"]
-    assert sorted(episodes["epoch"].unique()) == [0, 1, 2]
-    assert episodes.groupby(["library", "algo", "seed", "epoch"])["length"].sum().max() <= 1000
-    assert episodes.loc[episodes["algo"] == "ddpg", "entropy"].isna().all()
-    assert episodes.loc[episodes["algo"] == "sac", "entropy"].notna().all()
+    seeds = pd.read_parquet(workdir / "results/general/seeds.parquet")
+    assert list(seeds.columns[:7]) == ["study", "library", "task", "algo", "variant", "epoch", "seed"]
+    assert sorted(seeds["epoch"].unique()) == [0, 1, 2]
+    assert (seeds["length"] * seeds["episodes"]).max() <= 1000  # the counted episodes fit the budget
+    assert seeds.loc[seeds["algo"] == "ddpg", "entropy"].isna().all() and seeds.loc[seeds["algo"] == "ddpg", "entropy_nonfinite"].eq(0).all()
+    assert seeds.loc[seeds["algo"] == "sac", "entropy"].notna().all()
     index = pd.read_parquet(workdir / "results/network/index.parquet")
     assert index["finished"].all() and set(index["run"]) == set(plan.keys_of("network"))
     assert set(pd.read_parquet(workdir / "results/normalization/aggregate.parquet")["epoch"]) == set(range(7))
@@ -176,13 +175,15 @@ def test_a_prefix_shared_run_is_read_not_retrained(workdir, plan):
     normalization study's (6 epochs of 64): one run, read at every other point."""
     key = key_of(plan, "general", "gym/hopper", "trpo", "normalized")
     assert key == key_of(plan, "normalization", "gym/hopper", "trpo", "normalized")
-    # Each study's episodes have categorical labels of its own categories: compared as strings.
-    general = plain(pd.read_parquet(workdir / "results/general/episodes.parquet"))
-    normalization = plain(pd.read_parquet(workdir / "results/normalization/episodes.parquet"))
-    ours = general[general["run"] == key].drop(columns=["study", "epoch"]).reset_index(drop=True)
-    theirs = normalization[(normalization["run"] == key) & normalization["timesteps"].isin([0, 128, 256])]
-    pd.testing.assert_frame_equal(ours, theirs.drop(columns=["study", "epoch"]).reset_index(drop=True))
-    assert set(normalization.loc[normalization["run"] == key, "epoch"]) == set(range(7))
+    general, normalization = (pd.read_parquet(workdir / f"results/{study}/seeds.parquet") for study in ("general", "normalization"))
+
+    def of(seeds):
+        label = (seeds["library"] == "gym") & (seeds["task"] == "hopper") & (seeds["algo"] == "trpo") & (seeds["variant"] == "normalized")
+        return seeds[label].drop(columns=["study", "epoch"]).reset_index(drop=True)
+
+    theirs = of(normalization)
+    pd.testing.assert_frame_equal(of(general), theirs[theirs["timesteps"].isin([0, 128, 256])].reset_index(drop=True))
+    assert set(normalization.loc[normalization["timesteps"].isin(theirs["timesteps"]), "epoch"]) == set(range(7))
 
 
 def test_final_models_load(workdir, plan):
@@ -214,15 +215,47 @@ def test_rerun_seed_reproduces_rows_and_nothing_else(workdir, plan):
     assert {p: p.stat().st_mtime_ns for p in others} == mtimes
 
 
-@pytest.mark.parametrize("output", ["snapshots", "final", "training_episodes"])
-def test_a_deleted_output_is_rebuilt(workdir, plan, output):
-    path = workdir / runs.run_outputs(key_of(plan, "general", "gym/hopper", "sac", "default"))[output]
-    moved = path.with_name(path.name + ".moved")
-    path.rename(moved)
+def _truncated(path):
+    """Cut a file to half its bytes (the first file of a directory)."""
+    path = next(iter(sorted(path.iterdir()))) if path.is_dir() else path
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    return path
+
+
+@pytest.mark.parametrize(
+    "output, damage",
+    [
+        ("snapshots", "deleted"),
+        ("final", "deleted"),
+        ("training_episodes", "deleted"),
+        ("evaluation", "deleted"),
+        ("evaluation", "truncated"),
+        ("final", "truncated"),
+    ],
+)
+def test_a_deleted_or_damaged_output_is_rebuilt(workdir, plan, output, damage):
+    # Snakemake declares a run's manifest alone; the run's other files are checked against the
+    # sizes it records, and a run that no longer matches is set aside (its manifest renamed) and trained.
+    key = key_of(plan, "general", "gym/hopper", "sac", "default")
+    paths = {name: workdir / path for name, path in runs.run_outputs(key).items()}
+    saved = workdir.parent / f"saved-{output}-{damage}"
+    shutil.copytree(workdir / runs.run_dir(key), saved)
     try:
-        assert job_counts(snakemake(workdir, "-n", "--quiet", "rules"))["train"] == 1
+        if damage == "deleted":
+            shutil.rmtree(paths[output]) if paths[output].is_dir() else paths[output].unlink()
+        else:
+            _truncated(paths[output])
+        result = snakemake(workdir, "-n", "--quiet", "rules")
+        assert job_counts(result)["train"] == 1
+        said = result.stdout + result.stderr
+        assert f"{runs.run_dir(key)}: {runs.OUTPUTS[output]}" in said and "it is trained again" in said
+        assert not paths["manifest"].exists() and paths["manifest"].with_name(runs.DAMAGED_MANIFEST).exists()
+        assert job_counts(snakemake(workdir, "-n", "--quiet", "rules"))["train"] == 1  # still, once set aside
     finally:
-        moved.rename(path)
+        shutil.rmtree(workdir / runs.run_dir(key))
+        shutil.copytree(saved, workdir / runs.run_dir(key))
+        shutil.rmtree(saved)
+    assert "train" not in job_counts(snakemake(workdir, "-n", "--quiet", "rules"))  # restored: nothing to do
 
 
 def test_editing_one_hyperparameter_reruns_exactly_its_runs(workdir, config, tmp_path):

@@ -5,13 +5,15 @@ repeats and the ratio to the bare Snakefile.
 
     python workflow/benchmarks/dry_run.py [--configfile config.yaml config/thesis.yaml] [--finished 0.5] [--repeats 3]
 
-The finished runs are made by writing every output of a run (empty files and directories) with
-no Snakemake metadata: the dry run then stats and compares them as it would real ones.
+The finished runs are made by writing every file of a run (empty files and directories) and a
+manifest recording them, with no Snakemake metadata: the dry run then checks and compares them as
+it would real ones.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import subprocess
 import sys
@@ -41,8 +43,9 @@ rule train:
 
 
 def bare_snakefile(directory: Path, keys: list[str]) -> Path:
-    """A Snakefile with the pipeline's train jobs and outputs and nothing else."""
-    outputs = runs.run_outputs("{run}")
+    """A Snakefile with the pipeline's train jobs and their declared output (the manifest) and
+    nothing else."""
+    outputs = {"manifest": runs.run_outputs("{run}")["manifest"]}
     path = directory / "Snakefile"
     path.write_text(BARE.format(keys=keys, outputs=outputs, evaluation=outputs["evaluation"]))
     return path
@@ -63,13 +66,15 @@ def dry_run(workdir: Path, configfiles: list[Path], snakefile: Path = ROOT / "Sn
 
 def fake_finished(workdir: Path, keys: list[str]) -> None:
     for key in keys:
-        for name, path in runs.run_outputs(key).items():
-            target = workdir / path
+        paths = {name: workdir / path for name, path in runs.run_outputs(key).items()}
+        for name, target in paths.items():
             if name in ("snapshots", "final"):
                 target.mkdir(parents=True, exist_ok=True)
-            else:
+                (target / ("0000000000.pt" if name == "snapshots" else "model.zip")).touch()
+            elif name != "manifest":
                 target.parent.mkdir(parents=True, exist_ok=True)
                 target.touch()
+        paths["manifest"].write_text(json.dumps({"key": key, "files": runs.file_sizes(paths)}))
 
 
 def main() -> None:

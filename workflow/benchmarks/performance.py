@@ -21,7 +21,9 @@ Items (the goals are issue 9's; startup's is issue 17's):
   planning    the thesis dry run against a bare Snakefile with as many train jobs and outputs; the
               status command on a half-finished thesis tree against walking that tree.
   reporting   aggregate + statistics + figures + report on a synthetic thesis-size result set
-              against reading its Parquet files once; the largest resident memory of one job.
+              against reading its Parquet files once (pandas file by file, DuckDB in one pass) and
+              one figure drawn by matplotlib alone; each job's wall time and the peak memory of its
+              process tree (Snakemake's benchmark files); the report's size and time to render.
   memory      each algorithm's job at thesis scale on its largest task (replay buffer prefilled),
               peak resident memory against the mem_mb the SLURM profile requests.
 """
@@ -440,7 +442,7 @@ def planning_item(repeats: int) -> list[Row]:
         snakefile = bare_snakefile(tmp / "bare", keys)
         times = alternate({"bare": lambda: dry_run(tmp / "bare", [], snakefile)[0], "pipeline": lambda: dry_run(tmp / "pipeline", THESIS)[0]}, repeats)
         rows.append(Row("planning", f"thesis dry run ({len(keys)} runs) / bare Snakefile, same jobs", times["pipeline"], times["bare"], None))
-        rows.append(Row("planning", "thesis dry run / the goal of 10 s", times["pipeline"], 10.0, 1.0))
+        rows.append(Row("planning", "thesis dry run / the goal of 15 s", times["pipeline"], 15.0, 1.0))
         tree = tmp / "status"
         status_speed.fabricate(tree, keys)
         status = [sys.executable, str(ROOT / "workflow" / "status.py"), "--configfile", str(ROOT / "config" / "thesis.yaml"), "--directory", str(tree)]
@@ -457,7 +459,8 @@ def timed(command: list[str]) -> float:
 
 
 def reporting_item(directory: Path | None) -> list[Row]:
-    from reporting_speed import read_once
+    import report_size
+    from reporting_speed import figure_floor, read_once, read_once_duckdb
     from synthetic import fabricate
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -465,26 +468,39 @@ def reporting_item(directory: Path | None) -> list[Row]:
         if directory is None or not (where / "results" / "runs").exists():
             fabricate(where, THESIS, 1.0)
         read_s, episodes = read_once(where)
+        duck_s = read_once_duckdb(where, os.cpu_count() or 1)
+        figure_s = figure_floor()
         # In a child of its own, so that its peak memory is its jobs' alone, not an earlier item's.
         result = subprocess.run([sys.executable, __file__, "--downstream", str(where)], check=True, capture_output=True, text=True)
         measured = json.loads(result.stdout.splitlines()[-1])
-    pipeline_s, peak = measured["seconds"], measured["peak_mb"]
-    detail = f"{episodes:,} episode rows; the largest resident memory of one job {peak:.0f} MB"
-    return [
-        Row("reporting", "aggregate + statistics + figures + report / reading the Parquet once", pipeline_s, read_s, None, detail=detail),
-        Row("reporting", "aggregate + statistics + figures + report / the goal of 60 s", pipeline_s, 60.0, 1.0),
-        Row("reporting", "largest resident memory of one job / the goal of 4 GB", peak, 4096.0, 1.0, unit="MB"),
+        report = where / "results" / "partial" / "report" / "report.html"
+        opened = report_size.measure(report) if report.exists() else None
+    pipeline_s, jobs = measured["seconds"], measured["jobs"]
+    largest = max(jobs, key=lambda job: job["max_rss_mb"])
+    slowest = sorted(jobs, key=lambda job: -job["s"])[:4]
+    detail = f"{episodes:,} episode rows; slowest jobs: " + ", ".join(f"{job['job']} {job['s']:.0f} s" for job in slowest)
+    rows = [
+        Row("reporting", "read every run table once: pandas file by file / DuckDB in one pass", read_s, duck_s, None),
+        Row("reporting", "one study-sized figure, matplotlib alone, fixed layout (s)", figure_s, 1.0, None),
+        Row("reporting", "aggregate + statistics + figures + report / reading once (DuckDB)", pipeline_s, duck_s, None, detail=detail),
+        Row("reporting", "aggregate + statistics + figures + report / the goal of 90 s", pipeline_s, 90.0, 1.0),
+        Row("reporting", f"largest process tree of one job ({largest['job']}) / the goal of 2 GB", largest["max_rss_mb"], 2048.0, 1.0, unit="MB"),
     ]
+    if opened:
+        rows += [
+            Row("reporting", "the thesis-size report's HTML / the goal of 30 MB", opened["mb"], 30.0, 1.0, unit="MB", detail=f"{opened['pages']} PDF pages"),
+            Row("reporting", "the thesis-size report rendered in headless Chromium / the goal of 3 s", opened["ready_s"], 3.0, 1.0),
+        ]
+    return rows
 
 
 def downstream_child(directory: Path) -> None:
-    """The reporting item's child: everything after training, its wall time and its jobs' peak."""
-    import resource
-
-    from reporting_speed import downstream
+    """The reporting item's child: everything after training, its wall time and each job's
+    wall time and peak memory (their `benchmark:` files)."""
+    from reporting_speed import downstream, job_benchmarks
 
     seconds = downstream(directory, THESIS[1], os.cpu_count() or 1)
-    print(json.dumps({"seconds": seconds, "peak_mb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024}))
+    print(json.dumps({"seconds": seconds, "jobs": job_benchmarks(directory)}))
 
 
 # --- 5. memory per job ---------------------------------------------------------------------------

@@ -1,18 +1,19 @@
-"""Aggregation, statistics, figures and report at a configuration's full size, against reading
-the same Parquet files once: on a synthetic result set (synthetic.py) of every run of the
-configuration (by default the thesis's), `snakemake report --config partial=True` (the train rule
-is not even defined) beside one process that reads every run's evaluation and training tables.
-Prints both wall times, their ratio and the largest resident memory of any job.
+"""Aggregation, statistics, figures and report at a configuration's full size, against the floor:
+on a synthetic result set (synthetic.py) of every run of the configuration (by default the
+thesis's), `snakemake report --config partial=True` (the train rule is not even defined) beside
+reading every run's tables once (pandas file by file, and DuckDB in one pass) and drawing one
+figure of each kind with matplotlib alone. Prints the wall times, each job's wall time and peak
+resident memory of its process tree (Snakemake's `benchmark:` files), and their ratios.
 
     python workflow/benchmarks/reporting_speed.py [DIRECTORY] [--configfile config/thesis.yaml] [--cores 2]
 
-Without DIRECTORY the result set is written to a temporary one first (the thesis: about 31
-million episode rows, 1.7 GB, several minutes); with it, an existing one is used as it is."""
+Without DIRECTORY the result set is written to a temporary one first (the thesis: 24.5 million
+episode rows, 1.3 GB, about 2 minutes); with it, an existing one is used as it is."""
 
 from __future__ import annotations
 
 import argparse
-import resource
+import csv
 import shutil
 import subprocess
 import sys
@@ -25,15 +26,59 @@ ROOT = Path(__file__).resolve().parents[2]
 import pandas as pd
 from synthetic import fabricate
 
+from drlbench.plan.config import METRICS
+
+
+def evaluation_files(directory: Path) -> list[Path]:
+    return sorted(manifest.with_name("evaluation.parquet") for manifest in directory.glob("results/runs/**/manifest.json"))
+
 
 def read_once(directory: Path) -> tuple[float, int]:
-    """Seconds to read every run's evaluation and training table, and the episode rows."""
+    """Seconds to read every run's evaluation and training table with pandas, file by file, and
+    the episode rows."""
     started = time.perf_counter()
     rows = 0
-    for manifest in sorted(directory.glob("results/runs/**/manifest.json")):
-        rows += len(pd.read_parquet(manifest.with_name("evaluation.parquet")))
-        pd.read_parquet(manifest.with_name("training.parquet"))
+    for evaluation in evaluation_files(directory):
+        rows += len(pd.read_parquet(evaluation))
+        pd.read_parquet(evaluation.with_name("training.parquet"))
     return time.perf_counter() - started, rows
+
+
+def read_once_duckdb(directory: Path, threads: int) -> float:
+    """Seconds for DuckDB to read every run's metrics once (one pass summing each column)."""
+    import duckdb
+
+    files = [str(path) for path in evaluation_files(directory)]
+    started = time.perf_counter()
+    sums = ", ".join(f'sum(CAST("{metric}" AS DOUBLE))' for metric in METRICS)
+    duckdb.connect(config={"threads": threads}).execute(f"SELECT count(*), {sums} FROM read_parquet($files)", {"files": files}).fetchall()
+    return time.perf_counter() - started
+
+
+def figure_floor(panels: int = 15, lines: int = 7, points: int = 61) -> float:
+    """Seconds for matplotlib alone to draw and save one figure the size of a study figure (a
+    panel per library and metric, a line and band per algorithm) with a fixed layout."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    started = time.perf_counter()
+    fig, axes = plt.subplots(3, panels // 3, figsize=(4.6 * panels // 3 + 1.6, 3.4 * 3 + 0.9), squeeze=False)
+    x = np.arange(points)
+    for ax in axes.flat:
+        for line in range(lines):
+            y = np.cumsum(np.random.default_rng(line).normal(size=points))
+            ax.plot(x, y, label=str(line))
+            ax.fill_between(x, y - 1, y + 1, alpha=0.2)
+        ax.set_title("title")
+        ax.set_xlabel("epoch")
+    fig.legend(loc="outside right upper")
+    with tempfile.TemporaryDirectory() as tmp:
+        fig.savefig(Path(tmp) / "floor.png", dpi=110)
+    plt.close(fig)
+    return time.perf_counter() - started
 
 
 def downstream(directory: Path, configfile: Path, cores: int) -> float:
@@ -62,6 +107,23 @@ def downstream(directory: Path, configfile: Path, cores: int) -> float:
     return time.perf_counter() - started
 
 
+def job_benchmarks(directory: Path) -> list[dict[str, float | str]]:
+    """Each downstream job's wall seconds and peak resident memory of its process tree (MB), from
+    the `benchmark:` files Snakemake wrote (results/partial/benchmarks/)."""
+    jobs = []
+    for path in sorted((directory / "results" / "partial" / "benchmarks").rglob("*.tsv")):
+        with path.open() as handle:
+            row = next(csv.DictReader(handle, delimiter="\t"))
+        jobs.append(
+            {
+                "job": path.relative_to(directory / "results" / "partial" / "benchmarks").with_suffix("").as_posix(),
+                "s": float(row["s"]),
+                "max_rss_mb": float(row["max_rss"]),
+            }
+        )
+    return jobs
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("directory", type=Path, nargs="?")
@@ -73,13 +135,18 @@ def main() -> None:
         if args.directory is None:
             fabricate(directory, [ROOT / "config.yaml", args.configfile], 1.0)
         read_s, rows = read_once(directory)
+        duck_s = read_once_duckdb(directory, args.cores)
+        figure_s = figure_floor()
         pipeline_s = downstream(directory, args.configfile, args.cores)
-    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+        jobs = job_benchmarks(directory)
     print(f"{rows:,} episode rows")
-    print(f"{'what':<52} {'wall s':>8} {'x read':>7}")
-    print(f"{'read every run table once (one process)':<52} {read_s:8.1f} {1.0:7.2f}")
-    print(f"{f'aggregate + statistics + figures + report (--cores {args.cores})':<52} {pipeline_s:8.1f} {pipeline_s / read_s:7.2f}")
-    print(f"largest resident memory of one job: {peak_mb:.0f} MB")
+    print(f"{'what':<60} {'wall s':>8} {'x DuckDB':>9}")
+    print(f"{'read every run table once (pandas, file by file)':<60} {read_s:8.1f} {read_s / duck_s:9.2f}")
+    print(f"{'read every run metric once (DuckDB, one pass)':<60} {duck_s:8.1f} {1.0:9.2f}")
+    print(f"{'one study-sized figure, matplotlib alone':<60} {figure_s:8.2f}")
+    print(f"{f'aggregate + statistics + figures + report (--cores {args.cores})':<60} {pipeline_s:8.1f} {pipeline_s / duck_s:9.2f}")
+    for job in jobs:
+        print(f"  {job['job']:<58} {job['s']:8.1f}  {job['max_rss_mb']:7.0f} MB")
 
 
 if __name__ == "__main__":

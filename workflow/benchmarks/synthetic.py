@@ -31,33 +31,33 @@ from drlbench.protocol.evaluation import EPISODE_COLUMNS
 
 def evaluation_rows(key: str, points: list[int], budget: int, fixed: bool, entropy: bool, rng: np.random.Generator) -> pd.DataFrame:
     """Counted episodes per point: lengths summing to at most the budget; returns that grow with
-    training, V near J, entropy only for policies that have one."""
-    frames = []
+    training, V near J, entropy only for policies that have one. Drawn for all points at once."""
     level = rng.normal(1.0, 0.3)
-    for point in points:
-        lengths = np.full(budget // 1000, 1000) if fixed else rng.integers(100, 1001, size=budget // 100)
-        lengths = lengths[np.cumsum(lengths) <= budget]
-        n = len(lengths)
-        progress = level * point / max(points[-1], 1)
-        returns = 1000 * progress + rng.normal(0, 50, n)
-        discounted = returns / 10 + rng.normal(0, 5, n)
-        frames.append(
-            pd.DataFrame(
-                {
-                    "run": key,
-                    "timesteps": point,
-                    "episode": np.arange(n),
-                    "episode_seed": rng.integers(0, 2**31, n),
-                    "return": returns,
-                    "discounted_return": discounted,
-                    "length": lengths,
-                    "value_estimate": discounted + rng.normal(0, 10, n),
-                    "entropy": rng.normal(0, 1, n) if entropy else np.nan,
-                }
-            )
-        )
-    table = pd.concat(frames, ignore_index=True)[["run", "timesteps", *EPISODE_COLUMNS]]
-    return table.astype({"run": "string", "entropy": "Float64"})
+    if fixed:
+        lengths = np.full((len(points), budget // 1000), 1000)
+    else:
+        lengths = rng.integers(100, 1001, size=(len(points), budget // 100))
+    kept = np.cumsum(lengths, axis=1) <= budget
+    counts = kept.sum(axis=1)
+    n = int(counts.sum())
+    timesteps = np.repeat(np.asarray(points, dtype=np.int64), counts)
+    progress = np.repeat(level * np.asarray(points) / max(points[-1], 1), counts)
+    returns = 1000 * progress + rng.normal(0, 50, n)
+    discounted = returns / 10 + rng.normal(0, 5, n)
+    table = pd.DataFrame(
+        {
+            "run": pd.array([key] * n, dtype="string"),
+            "timesteps": timesteps,
+            "episode": np.arange(n) - np.repeat(np.cumsum(counts) - counts, counts),
+            "episode_seed": rng.integers(0, 2**31, n),
+            "return": returns,
+            "discounted_return": discounted,
+            "length": lengths[kept].astype(np.int64),
+            "value_estimate": discounted + rng.normal(0, 10, n),
+            "entropy": pd.array(rng.normal(0, 1, n) if entropy else [None] * n, dtype="Float64"),
+        }
+    )
+    return table[["run", "timesteps", *EPISODE_COLUMNS]]
 
 
 def training_rows(key: str, points: list[int], episodes: pd.Series, rng: np.random.Generator) -> pd.DataFrame:
@@ -75,9 +75,9 @@ def training_rows(key: str, points: list[int], episodes: pd.Series, rng: np.rand
     )
 
 
-def manifest(key: str, spec: dict) -> dict:
-    """What the report reads of a manifest: the identity and the model's values (here the
-    configured hyperparameters, flattened)."""
+def manifest(key: str, spec: dict, protocol: dict) -> dict:
+    """What the report reads of a manifest: the identity, the execution settings and the model's
+    values (here the configured hyperparameters, flattened)."""
     identity = spec["identity"]
     model = {name: json.dumps(value) if isinstance(value, (dict, list)) else value for name, value in identity["algorithm"]["hyperparameters"].items()}
     return {
@@ -88,7 +88,7 @@ def manifest(key: str, spec: dict) -> dict:
         "snapshot_bytes": {},
         "final_bytes": 0,
         "versions": {},
-        "execution": {"synthetic": True},
+        "execution": {"eval_envs": protocol["eval_envs"], "keep_snapshots": protocol["snapshots"], "resumed_at": [], "synthetic": True},
     }
 
 
@@ -114,7 +114,10 @@ def fabricate(directory: Path, configfiles: list[Path], fraction: float, seed: i
         evaluation = evaluation_rows(key, points, budget, fixed, entropy, rng)
         evaluation.to_parquet(outputs["evaluation"], index=False)
         training_rows(key, points, evaluation.groupby("timesteps").size(), rng).to_parquet(outputs["training"], index=False)
-        outputs["manifest"].write_text(json.dumps(manifest(key, spec)))
+        record = manifest(key, spec, config["protocol"])
+        # What the pipeline checks a finished run against (runs.damage): the files written here.
+        record["files"] = {outputs[name].name: outputs[name].stat().st_size for name in ("evaluation", "training")}
+        outputs["manifest"].write_text(json.dumps(record))
         rows += len(evaluation)
     return rows
 

@@ -14,18 +14,17 @@ rule environments:
 
 
 rule aggregate:
-    """A study's index (labels to runs), its episodes read off the runs at its epoch boundaries,
-    their per-seed means, and the 95% Student-t interval of the per-seed means of each metric;
-    it fails on runs of two protocol versions (their manifests say which)."""
+    """A study's index (labels to runs), the per-seed means of its runs' episodes at its epoch
+    boundaries, and the 95% Student-t interval of the per-seed means of each metric; it fails on
+    runs of two protocol versions (their manifests say which)."""
     localrule: True
     input:
-        # One file per run: its other tables (training.parquet) come from the same job.
-        evaluation=lambda w: study_files(w.study, "evaluation"),
-        # Each run's protocol version: runs of two versions are never put in one table.
+        # A run's manifest, written last, stands for its files (evaluation.parquet and
+        # training.parquet are read beside it) and records its protocol version: runs of two
+        # versions are never put in one table.
         manifests=lambda w: study_files(w.study, "manifest"),
     output:
         index=f"{OUT}/{{study}}/index.parquet",
-        episodes=f"{OUT}/{{study}}/episodes.parquet",
         seeds=f"{OUT}/{{study}}/seeds.parquet",
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         timing=f"{OUT}/{{study}}/timing.parquet",
@@ -37,6 +36,9 @@ rule aggregate:
     priority: aggregate_priority
     log:
         f"{OUT}/logs/aggregate/{{study}}.log",
+    # Wall time and peak memory of the job's process tree (workflow/benchmarks/reporting_speed.py reads them).
+    benchmark:
+        f"{OUT}/benchmarks/aggregate/{{study}}.tsv"
     conda:
         ENVS
     script:

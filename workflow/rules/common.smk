@@ -4,6 +4,9 @@ import re
 import sys
 from pathlib import Path
 
+from snakemake.common import get_function_params, overwrite_function_params
+from snakemake.logging import logger
+
 
 from drlbench.plan import runs  # noqa: E402
 from drlbench.plan.claims import CLAIMS_PATH, check_claims, load_claims  # noqa: E402
@@ -37,20 +40,35 @@ wildcard_constraints:
     study="|".join(re.escape(study) for study in config["studies"]),
 
 
+def per_job(function):
+    """A function Snakemake calls for every train job, its signature read once: Snakemake would
+    inspect it on each call (thousands of jobs times five functions: seconds of every dry run).
+    The same hook Snakemake's own snakemake.ioutils use."""
+    overwrite_function_params(function, get_function_params(function))
+    return function
+
+
+@per_job
 def spec_of(wildcards):
     if wildcards.run not in PLAN.specs:
         raise ValueError(f"results/runs/{wildcards.run} is not a run of this configuration")
     return PLAN.specs[wildcards.run]
 
 
-def train_outputs():
-    paths = runs.run_outputs("{run}")
-    return {name: directory(path) if name in ("snapshots", "final") else path for name, path in paths.items()}
+# A run declares its manifest alone (training writes it last, atomically, with every other file's
+# size): thousands of runs' other files would cost the plan more than the runs' jobs do. A finished
+# run whose files no longer match its manifest (one deleted, truncated or rewritten) is trained
+# again: its manifest is set aside here, before Snakemake plans (in partial mode it only counts
+# as missing).
+if not PARTIAL:
+    for key, problem in runs.set_aside_damaged(list(PLAN.specs)).items():
+        logger.warning(f"{runs.run_dir(key)}: {problem}; it is trained again (its manifest is now {runs.DAMAGED_MANIFEST})")
 
 
+@functools.cache
 def finished(key):
-    """A run is finished once its manifest exists: training writes it last, atomically."""
-    return os.path.exists(runs.run_outputs(key)["manifest"])
+    """A run is finished once its manifest exists and its files match it."""
+    return os.path.exists(runs.run_outputs(key)["manifest"]) and (not PARTIAL or runs.damage(key) is None)
 
 
 def study_keys(study):
@@ -70,9 +88,9 @@ def first_seed_manifests():
     return list(first.values())
 
 
-def every_run_output():
-    """Every output of every run, so that deleting any one of them rebuilds that run."""
-    return [path for key in PLAN.specs for path in runs.run_outputs(key).values()]
+def every_manifest():
+    """Every run's manifest: a run missing one, or with a file that does not match it, is trained."""
+    return [runs.run_outputs(key)["manifest"] for key in PLAN.specs]
 
 
 def study_figures(study):
@@ -86,19 +104,23 @@ def figure_of(wildcards):
     raise ValueError(f"no figure {wildcards.task}/{wildcards.figure} in study {wildcards.study}")
 
 
+@per_job
 def train_threads(wildcards):
     return JOB_RESOURCES.threads(wildcards.run)
 
 
+@per_job
 def train_runtime(wildcards, attempt):
     """Minutes; a retry (after a time limit or a preemption) asks for `attempt` times as long."""
     return JOB_RESOURCES.runtime(wildcards.run, attempt)
 
 
+@per_job
 def train_mem_mb(wildcards):
     return JOB_RESOURCES.mem_mb(wildcards.run)
 
 
+@per_job
 def train_priority(wildcards):
     """The planner's estimate of the run, in seconds: the longest runs start first, so that no long
     one is left to run alone at the end (Snakemake prefers the higher priority among ready jobs)."""

@@ -18,6 +18,8 @@ rule statistics:
     priority: statistics_priority
     log:
         f"{OUT}/logs/statistics.log",
+    benchmark:
+        f"{OUT}/benchmarks/statistics.tsv"
     conda:
         ENVS
     script:

@@ -4,7 +4,8 @@ rule train:
     in the same job, and a snapshot kept where protocol.snapshots says. The job sees only the run's
     identity and schedule, never the labels of the studies that read it."""
     output:
-        **train_outputs(),
+        # Its other files (runs.OUTPUTS) are written beside it; the manifest records their sizes.
+        manifest=runs.run_outputs("{run}")["manifest"],
     params:
         spec=spec_of,
     # What a cluster job asks for (drlbench.resources): its torch threads, the planner's time

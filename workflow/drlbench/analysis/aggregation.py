@@ -1,5 +1,7 @@
-"""A study's tables, read off its runs: the rows at its epoch boundaries, labelled through its
-index, their aggregate, and the timing per epoch."""
+"""A study's tables, read off its runs: the per-seed means of the episodes at its epoch
+boundaries, labelled through its index, their aggregate, and the timing per epoch. DuckDB reads
+the runs' files and sums each run's episodes per evaluation point in one pass (millions of rows
+at thesis scale, never held in memory); what is left per point is small and done in pandas."""
 
 from __future__ import annotations
 
@@ -13,41 +15,77 @@ import pandas as pd
 from drlbench.jobs import outputs
 from drlbench.plan import runs
 from drlbench.plan.config import LABELS, METRICS, spans
-from drlbench.protocol.evaluation import EPISODE_COLUMNS
 from drlbench.stats.intervals import t_half_width
 
+#: DuckDB's settings: one thread, so that each sum runs in the files' row order, the same from one
+#: run to the next (two threads were about 1.3 times faster; the studies' aggregates run side by
+#: side instead), and a memory limit past which it spills to disk rather than grow on a login node.
+DUCKDB = {"threads": 1, "memory_limit": "512MB"}
 #: A run's training.parquet after `run`: one row per evaluation point.
 TIMING_COLUMNS = ["timesteps", "train_wall_s", "train_cpu_s", "eval_wall_s", "eval_cpu_s", "episodes"]
 
 
-def study_rows(index: pd.DataFrame, rows: pd.DataFrame, epoch_steps: int, epochs: int) -> pd.DataFrame:
-    """A study's view of its runs' evaluation rows: the rows at its epoch boundaries
-    (timesteps = epoch x epoch_steps, epoch 0..epochs), labelled through its index.
+def sums_query(source: str, keys: Sequence[str], where: str = "") -> str:
+    """DuckDB SQL: per group of `keys` over `source` (a table, or read_parquet of the run files),
+    in key order: `episodes` (rows), and per metric m of METRICS, `m` its sum over the rows that
+    are not null (Kahan-compensated, DuckDB's fsum, as pandas' groupby sum is; NaN and inf
+    propagate, as they do in the mean), `m_nan` the rows where it is null or NaN, and
+    `m_nonfinite` those where it is null, NaN or +-inf. `means` turns them into per-seed means."""
+    columns = []
+    for metric in METRICS:
+        x = f'CAST("{metric}" AS DOUBLE)'
+        columns += [
+            f'fsum({x}) AS "{metric}"',
+            f'count(*) FILTER ({x} IS NULL OR isnan({x})) AS "{metric}_nan"',
+            f'count(*) FILTER ({x} IS NULL OR NOT isfinite({x})) AS "{metric}_nonfinite"',
+        ]
+    by = ", ".join(f'"{key}"' for key in keys)
+    return f"SELECT {by}, count(*) AS episodes, {', '.join(columns)} FROM {source} {where} GROUP BY {by} ORDER BY {by}"
 
-    index: (labels..., run); rows: (run, timesteps, ...). Returns labels, run, epoch, timesteps,
-    then the rows' other columns, labels and run categorical; labels whose run has no rows are absent."""
-    at_boundary = (rows["timesteps"] % epoch_steps == 0) & (rows["timesteps"] <= epochs * epoch_steps)
-    rows = rows[at_boundary]
-    # Millions of rows: a label or run key costs each one a code, not a copy of the string (the
-    # categories sort as the strings do, so the order below is theirs).
-    rows = rows.astype({"run": "category"})
-    index = index.astype({column: "category" for column in index.columns if column != "seed"})
-    # The order is (labels, epoch), stable: each label's rank in label order and the epoch are
-    # integers, whose lexsort is many times faster than sorting millions of rows by six columns.
-    rank = np.empty(len(index), dtype=np.int64)
-    rank[np.lexsort([index[column].to_numpy() for column in reversed(LABELS)])] = np.arange(len(index))
-    # The index in label order first: the merge keeps it, so the rows usually come out in order.
-    labelled = index.assign(_rank=rank).sort_values("_rank").merge(rows, on="run", how="inner", validate="many_to_many")
-    labelled.insert(len(index.columns), "epoch", (labelled["timesteps"] // epoch_steps).astype("int64"))
-    order = np.lexsort([labelled["epoch"].to_numpy(), labelled.pop("_rank").to_numpy()])
-    if (order == np.arange(len(order))).all():  # already in order: spare a copy of millions of rows
-        return labelled.reset_index(drop=True)
-    return labelled.take(order).reset_index(drop=True)
+
+def means(sums: pd.DataFrame, owner: Sequence[str]) -> pd.DataFrame:
+    """Per-seed means from `sums_query`'s table: per metric, its sum over `episodes` (NaN where
+    any value is null or NaN), and `<metric>_nonfinite`, how many values are inf or NaN, counted
+    only where the metric is present in some row of the same `owner` (the run): a metric that is
+    null in every row of a run is one its policy does not have (entropy of DDPG and TD3): its
+    mean is NaN with a count of 0, and `aggregate` leaves it out."""
+    table = sums.copy()
+    for metric in METRICS:
+        present = table["episodes"] - table[f"{metric}_nan"]  # neither null nor NaN
+        has = present.groupby([table[key] for key in owner], sort=False, observed=True).transform("sum") > 0
+        with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
+            table[metric] = (table[metric].astype("float64") / table["episodes"]).mask(table[f"{metric}_nan"] > 0)
+        table[f"{metric}_nonfinite"] = table[f"{metric}_nonfinite"].where(has, 0).astype("int64")
+    return table.drop(columns=[f"{m}_nan" for m in METRICS]).astype({"episodes": "int64"})
 
 
 def plain(frame: pd.DataFrame) -> pd.DataFrame:
     """Categorical columns back to strings: the tables the other steps read keep their dtypes."""
     return frame.astype({column: "str" for column in frame.columns if isinstance(frame[column].dtype, pd.CategoricalDtype)})
+
+
+def run_point_sums(paths: Sequence[str | Path], epoch_steps: int, epochs: int, partial: bool = False) -> pd.DataFrame:
+    """`sums_query` per (run, timesteps) over the runs' evaluation files, at the study's epoch
+    boundaries (timesteps = epoch x epoch_steps, epoch 0..epochs) only; millions of episode rows
+    are read by DuckDB in one pass and never held. A file that is missing or cannot be read
+    raises CorruptOutput naming it, or with partial its run is left out (counted missing)."""
+    import duckdb
+
+    where = f"WHERE timesteps % {int(epoch_steps)} = 0 AND timesteps <= {int(epochs) * int(epoch_steps)}"
+    connection = duckdb.connect(config=DUCKDB)
+    paths = [str(path) for path in paths]
+    while True:
+        if not paths:
+            return pd.DataFrame(columns=["run", "timesteps", "episodes"])
+        try:
+            return connection.execute(sums_query("read_parquet($paths)", ["run", "timesteps"], where), {"paths": paths}).df()
+        except duckdb.Error as error:
+            broken = outputs.unreadable(paths)
+            if not broken:
+                raise
+            if not partial:
+                raise outputs.corrupt_output(broken[0][0], broken[0][1]) from error
+            paths = [path for path in paths if path not in dict(broken)]
 
 
 def study_timing(index: pd.DataFrame, timing: pd.DataFrame, epoch_steps: int, epochs: int) -> pd.DataFrame:
@@ -127,9 +165,9 @@ def aggregate_study(
     """A study's tables from its runs' evaluation files (all of them, or with partial the finished
     ones) and the timing tables their jobs wrote beside them: its index with `epochs_done` (of the
     study's epochs 0..epochs, those its run has rows at) and `finished` (all of them) per label,
-    its episodes, their per-seed means (metrics.seed_means), their aggregate, and the timing per
-    epoch. Unless partial, a run lacking any of
-    the study's epochs fails it (epochs_done); with partial, its rows count at the epochs it has.
+    the per-seed means of its episodes (seed_means), their aggregate, and the timing per epoch.
+    Unless partial, a run lacking any of the study's epochs fails it (epochs_done); with partial,
+    its rows count at the epochs it has.
 
     manifests: the runs' manifests (the aggregate rule's input). Runs of more than one protocol
     version fail it (check_protocol_versions) before any rows are read. Without them, the
@@ -138,47 +176,67 @@ def aggregate_study(
         manifests = [path for path in (runs.run_outputs(runs.key_of_output(file))["manifest"] for file in evaluation) if Path(path).exists()]
     check_protocol_versions(protocol_versions(manifests))
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
-    rows = outputs.read_run_tables([runs.key_of_output(path) for path in evaluation], evaluation, ["timesteps", *EPISODE_COLUMNS])
-    training = [runs.run_outputs(key)["training"] for key in rows["run"].unique()]  # in order of appearance
-    timing = outputs.read_tables(training) if training else pd.DataFrame(columns=["run", *TIMING_COLUMNS])
-    episodes = study_rows(index[[*LABELS, "run"]], rows.astype({"timesteps": "int64"}), epoch_steps, epochs)
-    del rows  # millions of rows: free them before the per-seed means
-    index["epochs_done"] = epochs_done(index, episodes, epochs, partial).astype("int64")
+    points = run_point_sums(evaluation, epoch_steps, epochs, partial)
+    points["epoch"] = points["timesteps"] // epoch_steps
+    index["epochs_done"] = epochs_done(index, points, epochs, partial).astype("int64")
     index["finished"] = index["epochs_done"] == epochs + 1
-    seeds = plain(seed_means(episodes))
+    seeds = study_seeds(index[[*LABELS, "run"]], points)
+    training = [runs.run_outputs(key)["training"] for key in points["run"].unique()]
     return {
         "index": index,
-        "episodes": episodes,
         "seeds": seeds,
         "aggregate": aggregate_seeds(seeds),
-        "timing": study_timing(index[[*LABELS, "run"]], timing.astype({"timesteps": "int64"}), epoch_steps, epochs),
+        "timing": study_timing(index[[*LABELS, "run"]], read_timing(training), epoch_steps, epochs),
     }
 
 
+def read_timing(paths: Sequence[str | Path]) -> pd.DataFrame:
+    """The runs' training.parquet tables, concatenated (CorruptOutput naming one that cannot be read)."""
+    import duckdb
+
+    if not paths:
+        return pd.DataFrame(columns=["run", *TIMING_COLUMNS]).astype({"timesteps": "int64"})
+    connection = duckdb.connect(config=DUCKDB)
+    paths = [str(path) for path in paths]
+    try:
+        table = connection.execute(f"SELECT run, {', '.join(TIMING_COLUMNS)} FROM read_parquet($paths)", {"paths": paths}).df()
+    except duckdb.Error as error:
+        broken = outputs.unreadable(paths)
+        if broken:
+            raise outputs.corrupt_output(*broken[0]) from error
+        raise
+    return table.astype({"timesteps": "int64"})
+
+
 GROUP = [*(column for column in LABELS if column != "seed"), "epoch"]
+#: The per-seed table's columns (seed_means, the seeds.parquet of every study).
+SEED_COLUMNS = [*GROUP, "seed", *METRICS, "timesteps", "episodes", *(f"{metric}_nonfinite" for metric in METRICS)]
+
+
+def study_seeds(index: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
+    """The seeds table (SEED_COLUMNS) of a study: its index (labels, run) joined to the runs'
+    per-point sums (run_point_sums, with `epoch`), the means taken (`means`, per run), in label
+    and epoch order. Labels whose run has no rows are absent."""
+    labelled = index.merge(points, on="run", how="inner", validate="many_to_many")
+    return plain(means(labelled, ["run"]).sort_values([*GROUP, "seed"], kind="stable")[SEED_COLUMNS].reset_index(drop=True))
 
 
 def seed_means(episodes: pd.DataFrame) -> pd.DataFrame:
-    """Per (run, epoch): the mean of each metric over the counted episodes, and in
-    `<metric>_nonfinite` how many of those episodes' values are inf or NaN. Columns: GROUP + seed +
-    timesteps + episodes + METRICS + their `_nonfinite` counts.
+    """Per (labels, epoch): the mean of each metric over the counted episodes, and in
+    `<metric>_nonfinite` how many of those episodes' values are inf or NaN. Columns: SEED_COLUMNS.
+    The same query and means as a study's runs get (sums_query, means), over an episodes table
+    (labels, epoch, timesteps, the metrics).
 
     Non-finite values propagate: one makes its seed's mean inf, -inf or NaN. A metric that is NaN
     (null) in every row of a run is one its policy does not have (entropy of DDPG and TD3): its
     mean is NaN with a count of 0, and `aggregate` leaves it out."""
-    metrics = list(METRICS)
-    frame = episodes.astype({metric: "float64" for metric in metrics})
-    keys = GROUP + ["seed"]
-    has = frame[metrics].notna().groupby([frame[k] for k in keys if k != "epoch"], observed=True).transform("any")
-    flags = pd.concat([frame[metrics].isna().add_suffix("_nan"), (~np.isfinite(frame[metrics]) & has).add_suffix("_nonfinite")], axis=1)
-    grouped = frame.join(flags).groupby(keys, sort=True, observed=True)
-    size = grouped.size()
-    with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
-        means = grouped[metrics].sum().div(size, axis=0)  # sum skips NaN: masked below
-    means = means.mask(grouped[[f"{m}_nan" for m in metrics]].sum().set_axis(metrics, axis=1).gt(0))
-    means["timesteps"] = grouped["timesteps"].first()
-    means["episodes"] = size
-    return means.join(grouped[[f"{m}_nonfinite" for m in metrics]].sum()).reset_index()
+    import duckdb
+
+    keys = [*GROUP, "seed"]
+    connection = duckdb.connect(config=DUCKDB)
+    connection.register("episodes", plain(episodes))  # DuckDB reads strings, not categoricals
+    sums = connection.execute(sums_query("episodes", [*keys, "timesteps"])).df()
+    return plain(means(sums, [key for key in keys if key != "epoch"])[SEED_COLUMNS].astype({"seed": "int64", "timesteps": "int64"}))
 
 
 #: The aggregate table's columns.

@@ -23,8 +23,8 @@ class CorruptOutput(RuntimeError):
 
 def what_to_delete(path: str | Path) -> str:
     """What to delete so that `snakemake` rebuilds `path`, and what that rebuilds: a run's whole
-    directory for any file of a run (the `all` target lists every run output, so that run alone is
-    trained again), else the file. (A damaged checkpoint needs nothing: checkpoints.latest
+    directory for any file of a run (the `all` target lists every run's manifest, so that run alone
+    is trained again), else the file. (A damaged checkpoint needs nothing: checkpoints.latest
     removes it and the run starts over.)"""
     found = re.match(r"(.*?results/runs/[^/]+/[^/]+/[^/]+)/", Path(path).as_posix())
     if found:
@@ -100,6 +100,8 @@ def read_table(path: str | Path, columns: list[str] | None = None) -> pd.DataFra
     """A Parquet table; CorruptOutput naming the file and what to delete if it cannot be read."""
     try:
         return pd.read_parquet(path, columns=columns)
+    except MemoryError:  # the machine's limit, not the file's fault
+        raise
     except Exception as error:  # pyarrow raises several types for truncated or corrupt files
         raise corrupt_output(path, error) from error
 
@@ -115,6 +117,21 @@ def read_run_tables(keys: Sequence[str], paths: Sequence[str | Path], columns: l
     table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=columns)
     table.insert(0, "run", pd.Categorical.from_codes(codes, categories=pd.Index(present, dtype="string")))
     return table
+
+
+def unreadable(paths: Sequence[str | Path]) -> list[tuple[str, Exception]]:
+    """The Parquet files among `paths` that are missing or whose footer cannot be read (a
+    truncated file has none), each with its error: after a reader failed on many files, which
+    one it was."""
+    import pyarrow.parquet as pq
+
+    broken = []
+    for path in paths:
+        try:
+            pq.read_metadata(path)
+        except Exception as error:  # pyarrow raises several types for truncated or corrupt files
+            broken.append((str(path), error))
+    return broken
 
 
 def read_tables(paths: list[str | Path], columns: list[str] | None = None) -> pd.DataFrame:

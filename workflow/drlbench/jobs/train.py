@@ -132,5 +132,8 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         "final_bytes": sum(path.stat().st_size for path in Path(out["final"]).iterdir()),
         "model": resolved_hyperparameters(model),
         "versions": versions(),
+        # What runs.damage checks the files against before a run is taken as finished.
+        "files": runs.file_sizes(out),
     }
     outputs.write_manifest(manifest, out["manifest"])  # last: a run with a manifest is finished
+    Path(out["manifest"]).with_name(runs.DAMAGED_MANIFEST).unlink(missing_ok=True)

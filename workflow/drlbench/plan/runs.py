@@ -30,6 +30,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import os
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -50,6 +51,9 @@ OUTPUTS = {
     "final": "final",
     "manifest": "manifest.json",
 }
+#: Where the train job moves the manifest of a run whose files no longer match it (damage):
+#: the run counts as unfinished, and is trained again.
+DAMAGED_MANIFEST = "manifest.json.damaged"
 #: Regular expression of a run key, for the train rule's wildcard.
 KEY_PATTERN = r"[A-Za-z0-9_.\-]+/[A-Za-z0-9_]+-[0-9a-f]{10}/[0-9]+"
 
@@ -129,6 +133,74 @@ def key_of_output(path: str | Path) -> str:
 
 def run_outputs(key: str) -> dict[str, str]:
     return {name: f"{run_dir(key)}/{file}" for name, file in OUTPUTS.items()}
+
+
+def file_sizes(paths: Mapping[str, str | Path]) -> dict[str, int]:
+    """A run's files but its manifest (`paths`: OUTPUTS names to paths; the directories' files
+    each), path relative to the manifest's directory -> bytes: what its manifest records as
+    `files`, and `damage` checks."""
+    directory = Path(paths["manifest"]).parent
+    files = [Path(path) for name, path in paths.items() if name != "manifest"]
+    files = [inner for path in files for inner in (sorted(path.iterdir()) if path.is_dir() else [path])]
+    return {path.relative_to(directory).as_posix(): path.stat().st_size for path in files}
+
+
+def _recorded(manifest: Mapping[str, Any]) -> dict[str, int | None]:
+    """The files a manifest vouches for, with their sizes where it records them. Manifests
+    written before `files` existed record the snapshots' sizes and the final model's total."""
+    if "files" in manifest:
+        return dict(manifest["files"])
+    recorded: dict[str, int | None] = {OUTPUTS[name]: None for name in ("evaluation", "training", "training_episodes")}
+    for timesteps, size in manifest.get("snapshot_bytes", {}).items():
+        recorded[f"{OUTPUTS['snapshots']}/{int(timesteps):010d}.pt"] = size
+    return recorded
+
+
+def damage(key: str, root: str | Path = ".") -> str | None:
+    """Why a finished run (one with a manifest) cannot be taken as complete: a file its manifest
+    records is missing or has another size than recorded (truncated, or rewritten). None when it
+    is intact, or has no manifest (unfinished). Stats the files, reads none but the manifest:
+    Snakemake declares the manifest alone, so that planning thousands of runs stays fast."""
+    directory = Path(root) / run_dir(key)
+    try:
+        manifest = json.loads((directory / OUTPUTS["manifest"]).read_text())
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError) as error:
+        return f"its manifest cannot be read ({type(error).__name__})"
+    problems = []
+    for name, size in _recorded(manifest).items():
+        try:
+            found = os.stat(directory / name).st_size
+        except FileNotFoundError:
+            problems.append(f"{name} is missing")
+            continue
+        if size is not None and found != size:
+            problems.append(f"{name} has {found} bytes, its manifest recorded {size}")
+    if "files" not in manifest and "final_bytes" in manifest:
+        final = directory / OUTPUTS["final"]
+        found = sum(path.stat().st_size for path in final.iterdir()) if final.is_dir() else None
+        if found != manifest["final_bytes"]:
+            problems.append(
+                f"{OUTPUTS['final']}/ is missing"
+                if found is None
+                else f"{OUTPUTS['final']}/ has {found} bytes, its manifest recorded {manifest['final_bytes']}"
+            )
+    return "; ".join(problems) or None
+
+
+def set_aside_damaged(keys: Sequence[str], root: str | Path = ".") -> dict[str, str]:
+    """Every finished run among `keys` whose files do not match its manifest (damage), its
+    manifest renamed to DAMAGED_MANIFEST so that it counts as unfinished and is trained again;
+    {key: what is wrong}. Nothing else is touched: its files stay until the job rewrites them."""
+    damaged = {}
+    for key in keys:
+        problem = damage(key, root)
+        if problem is not None:
+            directory = Path(root) / run_dir(key)
+            os.replace(directory / OUTPUTS["manifest"], directory / DAMAGED_MANIFEST)
+            damaged[key] = problem
+    return damaged
 
 
 @dataclass(frozen=True)
