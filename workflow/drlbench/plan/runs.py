@@ -161,9 +161,10 @@ def damage(key: str, root: str | Path = ".") -> str | None:
     records is missing or has another size than recorded (truncated, or rewritten). None when it
     is intact, or has no manifest (unfinished). Stats the files, reads none but the manifest:
     Snakemake declares the manifest alone, so that planning thousands of runs stays fast."""
-    directory = Path(root) / run_dir(key)
+    directory = os.path.join(root, RUNS_DIR, key)  # strings, not Paths: thousands of runs per plan
     try:
-        manifest = json.loads((directory / OUTPUTS["manifest"]).read_text())
+        with open(os.path.join(directory, OUTPUTS["manifest"])) as handle:
+            manifest = json.load(handle)
     except FileNotFoundError:
         return None
     except (OSError, ValueError) as error:
@@ -171,14 +172,14 @@ def damage(key: str, root: str | Path = ".") -> str | None:
     problems = []
     for name, size in _recorded(manifest).items():
         try:
-            found = os.stat(directory / name).st_size
+            found = os.stat(os.path.join(directory, name)).st_size
         except FileNotFoundError:
             problems.append(f"{name} is missing")
             continue
         if size is not None and found != size:
             problems.append(f"{name} has {found} bytes, its manifest recorded {size}")
     if "files" not in manifest and "final_bytes" in manifest:
-        final = directory / OUTPUTS["final"]
+        final = Path(directory) / OUTPUTS["final"]
         found = sum(path.stat().st_size for path in final.iterdir()) if final.is_dir() else None
         if found != manifest["final_bytes"]:
             problems.append(
