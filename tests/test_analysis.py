@@ -78,6 +78,39 @@ def test_window_values_average_per_seed_and_leave_out_incomplete_runs():
     assert len(values) == 3 * 4 - 1
 
 
+def test_window_means_are_window_values_of_every_metric():
+    table = two_variant_table({("trpo", "unnormalized"): 2})
+    means = comparisons.window_means(table, [1, 2, 3])
+    for metric in METRICS:
+        values = comparisons.window_values(table, metric, [1, 2, 3])
+        pd.testing.assert_series_equal(means[metric], values["value"], check_names=False)
+    assert len(means) == 3 * 3  # trpo unnormalized lacks epoch 3: left out
+
+
+def test_arm_summaries_are_each_arms_sample_summary():
+    # arms of 9, 9 and 12 runs (reduced in two batches; numpy adds 8 or more values pairwise), values of mixed scales, a NaN, a constant
+    rng = np.random.default_rng(2)
+    rows = [
+        ("general", "gym/hopper", algo, "default", seed, 1, {m: float(rng.normal() * 10 ** rng.uniform(-3, 3)) for m in METRICS})
+        for algo, runs in (("sac", 9), ("td3", 9), ("ppo2", 12))
+        for seed in range(runs)
+    ]
+    table = seed_table(rows)
+    table.loc[table["algo"] == "td3", "entropy"] = np.nan
+    table.loc[(table["algo"] == "sac") & (table["seed"] == 2), "value_estimate"] = np.nan
+    table.loc[table["algo"] == "ppo2", "length"] = 1000.0
+    means = comparisons.window_means(table, [1])
+    summaries = comparisons.arm_summaries(means)
+    for (algo, variant), group in means.groupby(["algo", "variant"]):
+        for metric in METRICS:
+            got = summaries[("general", "gym", "hopper", algo, variant, metric)]
+            x = group[metric].to_numpy()
+            assert (got.n, got.mean, got.s) == pytest.approx(hypothesis.sample_summary(x), nan_ok=True, rel=0, abs=0)
+            assert got.missing == np.isnan(x).all() and (got.constant is not None) == bool(np.all(x == x[0]))
+    assert summaries[("general", "gym", "hopper", "td3", "default", "entropy")].missing
+    assert summaries[("general", "gym", "hopper", "ppo2", "default", "length")].constant == 1000.0
+
+
 def test_comparisons_pairs_within_a_variant_and_arms_by_contrast():
     table = comparisons.comparisons(two_variant_table(), ["normalized", "unnormalized"], alpha=0.05, power=0.8, last_k=2)
     assert list(table.columns) == comparisons.COMPARISON_COLUMNS

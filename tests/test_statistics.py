@@ -240,6 +240,29 @@ def test_seeds_needed_of_an_array_is_each_rows_own():
     np.testing.assert_array_equal(one_sample, [hypothesis.seeds_needed(d, a, None, 0.05, 0.8) for d, a in zip(difference[:12], s_a[:12])])
 
 
+def test_seeds_needed_takes_a_level_per_row():
+    # the claims' sections each have their own level alpha / m: one search, each row at its own
+    difference, s_a, s_b = np.array([0.8, -1.5, 2.0, 0.3]), np.array([1.0, 2.0, 0.5, 1.0]), np.array([1.5, 1.0, 0.5, 2.0])
+    levels = np.array([0.05, 0.01, 0.0125, 0.05 / 7])
+    rows = [hypothesis.seeds_needed(d, a, b, level, 0.8) for d, a, b, level in zip(difference, s_a, s_b, levels)]
+    np.testing.assert_array_equal(hypothesis.seeds_needed(difference, s_a, s_b, levels, 0.8), rows)
+    np.testing.assert_array_equal(
+        hypothesis.seeds_needed(difference, s_a, None, levels, 0.8), [hypothesis.seeds_needed(d, a, None, lv, 0.8) for d, a, lv in zip(difference, s_a, levels)]
+    )
+    assert len(set(rows)) > 1
+
+
+def test_holm_within_families_is_holm_of_each():
+    rng = np.random.default_rng(8)
+    p = rng.uniform(0, 0.2, 60)
+    p[[3, 17, 40]] = np.nan
+    families = rng.integers(0, 9, 60)
+    adjusted = hypothesis.holm_within(p, families)
+    for family in np.unique(families):
+        np.testing.assert_array_equal(adjusted[families == family], hypothesis.holm(p[families == family]))
+    assert hypothesis.holm_within(np.array([]), np.array([], dtype=int)).shape == (0,)
+
+
 # --- aggregates of normalized scores ---------------------------------------------------------
 
 
@@ -356,3 +379,61 @@ def test_welch_degrees_of_freedom_are_one_formula_for_the_test_and_the_interval(
     # Both spreads zero: 0/0, where the two used to answer inf (interval) and 1 (test); now both 1, as scipy's.
     constant = (3, 1.0, 0.0, 3, 2.0, 0.0)
     assert welch_intervals(*([x] for x in constant))[3][0] == hypothesis.welch_from_summaries(*([x] for x in constant))[1][0] == 1.0
+
+
+# --- many items in one bootstrap ---------------------------------------------------------------
+
+
+def _reference_interval(statistic, samples, resamples, seed):
+    """One item as the stratified bootstrap over its values: scipy.stats.bootstrap, each task one
+    sample (what stratified_intervals must give every item of a batch, to the last bit)."""
+    samples = [np.asarray(s, dtype=np.float64) for s in samples]
+    value = np.asarray(statistic(*samples))
+    if min(map(len, samples)) < 2 or not all(np.isfinite(s).all() for s in samples):
+        return value, np.full_like(value, np.nan), np.full_like(value, np.nan)
+    interval = stats.bootstrap(
+        samples, statistic, n_resamples=resamples, vectorized=True, paired=False, method="percentile", rng=np.random.default_rng(seed)
+    ).confidence_interval
+    return value, np.asarray(interval.low), np.asarray(interval.high)
+
+
+def _items(rng, count, sizes, ties):
+    """count items of per-task samples of these sizes: normal values of mixed scales, or (ties)
+    rounded to one decimal, so that runs tie within and across items."""
+    draw = (lambda n: np.round(rng.normal(0.5, 0.6, n), 1)) if ties else (lambda n: rng.normal(0.5, 0.6, n) * 10 ** rng.uniform(-2, 2))
+    return [[draw(n) for n in sizes] for _ in range(count)]
+
+
+@pytest.mark.parametrize("sizes", [(5,), (4, 6, 3), (5,) * 9])  # nine tasks: numpy adds 8 or more values pairwise, not in order
+@pytest.mark.parametrize("ties", [False, True])
+def test_stratified_intervals_are_each_items_own_bootstrap(sizes, ties):
+    rng = np.random.default_rng(len(sizes) + ties)
+    arms = _items(rng, 5, sizes, ties)
+    arms[1] = arms[1][:-1] + [arms[1][-1][:-1]]  # another task size: another batch, the same draws as alone
+    arms[2][0] = arms[2][0].copy()
+    arms[2][0][1] = np.nan  # a value not finite: the value, no interval
+    taus = np.linspace(-1.0, 2.0, 13)
+    pairs = [arms[i] + arms[j] for i, j in [(0, 3), (3, 0), (0, 4), (2, 4), (3, 4)]]
+    cases = [
+        (scoring.of_values(scoring.score_aggregates), scoring.score_aggregates, arms),
+        (scoring.profile_of_positions(taus), scoring.performance_profile(taus), arms),
+        (scoring.improvement_of_positions, scoring.probability_of_improvement, pairs),
+    ]
+    for batched, statistic, items in cases:
+        got = scoring.stratified_intervals(batched, items, 300, seed=2)
+        for item, result in zip(items, got):
+            for mine, reference in zip(result, _reference_interval(statistic, item, 300, 2)):
+                np.testing.assert_array_equal(mine, reference)
+    assert np.isnan(got[3][1]) and not np.isnan(got[0][1])  # arms[2] has a NaN run: no interval
+
+
+def test_improvement_of_positions_counts_as_the_ranks_do():
+    # U from the counts of a resample's draws against U from scipy's ranks of the values drawn
+    rng = np.random.default_rng(4)
+    x, y = np.round(rng.normal(size=(3, 7)), 1), np.round(rng.normal(size=(3, 5)), 1)
+    positions = (rng.integers(0, 7, (50, 7)), rng.integers(0, 5, (50, 5)))
+    got = scoring.improvement_of_positions([x, y])(*positions)
+    for b in range(3):
+        x_drawn, y_drawn = x[b][positions[0]], y[b][positions[1]]
+        ranks = stats.rankdata(np.concatenate([x_drawn, y_drawn], axis=-1), axis=-1)[:, :7].sum(axis=-1)
+        np.testing.assert_array_equal(got[b], (ranks - 7 * 8 / 2) / 35)

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from drlbench.analysis.comparisons import compare, window_values
+from drlbench.analysis.comparisons import ARM, ENV, Summary, arm_summaries, arm_table, means_by_window, welch_columns
 from drlbench.plan.claims import ARMS
 from drlbench.plan.config import last_k_of, variants_of
 from drlbench.plan.thesis import THESIS_STUDIES
@@ -98,72 +98,56 @@ def directed_tests(claim: Mapping[str, Any], study: Mapping[str, Any]) -> list[t
     return [(arm(other), arm(algo)) for other in others]  # worse, worst
 
 
-def with_seeds_needed(results: list[dict[str, Any]], level: float, power: float) -> None:
-    """Set each test result's seeds_needed at `level`: Welch's tests and one-sample tests (s_b
-    None) each in one vectorized search."""
+def with_seeds_needed(results: list[dict[str, Any]], levels: Sequence[float], power: float) -> None:
+    """Set each test result's seeds_needed at its level (levels: one per result): Welch's tests
+    and one-sample tests (s_b None) each in one vectorized search."""
 
     for one_sample in (False, True):
-        chosen = [r for r in results if (r["s_b"] is None) == one_sample]
+        chosen = [(r, level) for r, level in zip(results, levels) if (r["s_b"] is None) == one_sample]
         if chosen:
-            column = {name: np.array([r[name] for r in chosen], dtype=np.float64) for name in ("difference", "s_a", "s_b") if not one_sample or name != "s_b"}
-            needed = hypothesis.seeds_needed(column["difference"], column["s_a"], column.get("s_b"), level, power)
-            for r, n in zip(chosen, needed):
+            column = {
+                name: np.array([r[name] for r, _ in chosen], dtype=np.float64) for name in ("difference", "s_a", "s_b") if not one_sample or name != "s_b"
+            }
+            needed = hypothesis.seeds_needed(column["difference"], column["s_a"], column.get("s_b"), np.array([level for _, level in chosen]), power)
+            for (r, _), n in zip(chosen, needed):
                 r["seeds_needed"] = float(n)
 
 
 def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], seeds: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """Every claim's verdict on the per-seed tables at hand (seeds: study -> metrics.seed_means
     table). Columns: CLAIM_COLUMNS; p is the deciding test's p-value before and p_holm after Holm's
-    correction within its section's family."""
+    correction within its section's family.
+
+    Two passes: each claim's tests and window first (`claim_plan`), then each study's windows'
+    per-run means, one groupby each (`window_means_of`), and every Welch test's numbers in one
+    vectorized call (comparisons.welch_columns)."""
 
     statistics_config = config["statistics"]
     alpha, power = statistics_config["alpha"], statistics_config["power"]
-    rows, tests = [], []  # tests: (section, claim row, the results of its tests)
+    arms = {name: StudyArms(*arm_table(table)) for name, table in seeds.items() if name in config["studies"]}
+    rows, plans = [], []  # plans: (claim, row, the claim's directed tests, epochs)
     for claim in claims:
         row = {column: claim.get(column) for column in CLAIM_COLUMNS if column in claim}
         row["versus"] = ", ".join(claim.get("versus", []))
         row["epochs"] = claim["epochs"] if isinstance(claim["epochs"], str) else f"{claim['epochs']['from']}-{claim['epochs']['to']} of the thesis's"
         rows.append(row)
-        study = config["studies"].get(claim["study"])
-        table = seeds.get(claim["study"])
+        plan = claim_plan(claim, config, arms.get(claim["study"]))
+        if isinstance(plan, dict):  # not run here, or not reached yet
+            row |= plan
+        else:
+            pairs, epochs = plan
+            row["window"] = window_label(epochs)
+            plans.append((claim, row, pairs, tuple(epochs)))
+    means = window_means_of(plans, seeds, arms)
+    summaries = {key: {labels[1:]: summary for labels, summary in arm_summaries(table).items()} for key, table in means.items()}  # without the study
+    tests, welch = [], []  # tests: (section, claim row, the results of its tests); welch: the results that are Welch tests
+    for claim, row, pairs, epochs in plans:
         library, task = claim["environment"].split("/")
-        absent = (
-            []
-            if study is None
-            else [
-                name
-                for name in [claim["environment"], claim["algorithm"], *claim.get("versus", [])]
-                if name not in study["environments"] and name not in study["algorithms"]
-            ]
-        )
-        if study is None or table is None or absent:
-            row |= {
-                "verdict": "not run here",
-                "reason": f"this configuration's {claim['study']} study does not run " + (", ".join(absent) if absent else "at all"),
-            }
-            continue
-        here = table[(table["library"] == library) & (table["task"] == task)]
-        pairs = directed_tests(claim, study)
-        arms = {arm for pair in pairs for arm in pair if arm is not None}
-        reached = here.groupby(["algo", "variant"])["epoch"].max()
-        missing = sorted(f"{a} ({v})" for a, v in arms if (a, v) not in reached.index)
-        if missing:
-            row |= {"verdict": "not run here", "reason": f"no finished runs of {', '.join(missing)} here"}
-            continue
-        last_epoch = int(min(reached[arm] for arm in arms))
-        epochs = claim_epochs(claim, study["epochs"], last_epoch, last_k_of(config, study))
-        row["window"] = f"epoch {epochs[0]}" if len(epochs) == 1 else f"epochs {epochs[0]}-{epochs[-1]}"
-        if epochs[-1] > last_epoch:  # partial results: the window lies (partly) beyond what every arm has reached
-            short = sorted(f"{a} ({v}) epoch {int(reached[(a, v)])}" for a, v in arms if reached[(a, v)] < epochs[-1])
-            row |= {
-                "verdict": "not reached yet",
-                "reason": f"the window needs epoch {epochs[-1]} of {study['epochs']}; reached so far: {', '.join(short)}",
-            }
-            continue
         if claim["claim"] in ("overestimates", "underestimates"):
-            v = window_values(here, "value_estimate", epochs).set_index(["algo", "variant", "seed"])["value"]
-            j = window_values(here, "discounted_return", epochs).set_index(["algo", "variant", "seed"])["value"]
-            bias = (v - j).loc[pairs[0][0]].dropna().to_numpy()
+            values = means[(claim["study"], epochs)]
+            (algo, variant), _ = pairs[0]
+            runs = values[(values["library"] == library) & (values["task"] == task) & (values["algo"] == algo) & (values["variant"] == variant)]
+            bias = (runs["value_estimate"] - runs["discounted_return"]).dropna().to_numpy()  # per run, by seed
             t, df, p = hypothesis.one_sample_test(bias)
             sign = 1 if claim["claim"] == "overestimates" else -1
             sd = float(np.std(bias, ddof=1)) if len(bias) > 1 else float("nan")
@@ -171,18 +155,27 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
             row["test"] = f"one-sample t-test of the per-seed V − J {'>' if sign > 0 else '<'} 0"
             tests.append((claim["section"], row, [result]))
             continue
-        values = window_values(here, claim["metric"], epochs)
-        by_arm = {arm: group["value"].to_numpy() for arm, group in values.groupby(["algo", "variant"])}
-        results = [compare(by_arm.get(high, np.array([])), by_arm.get(low, np.array([]))) for high, low in pairs]
+        of = summaries[(claim["study"], epochs)]
+        no_runs = Summary(0, float("nan"), float("nan"), None, True)  # as hypothesis.sample_summary of no values
+        sides = [(of.get((library, task, *high, claim["metric"]), no_runs), of.get((library, task, *low, claim["metric"]), no_runs)) for high, low in pairs]
+        results = [{"n_a": a.n, "n_b": b.n, "mean_a": a.mean, "mean_b": b.mean, "s_a": a.s, "s_b": b.s} for a, b in sides]
         row["test"] = "Welch's t-test, " + "; ".join(f"{h[0]} ({h[1]}) > {lo[0]} ({lo[1]})" for h, lo in pairs)
         tests.append((claim["section"], row, results))
+        welch += results
+    if welch:
+        for name, column in welch_columns(pd.DataFrame(welch)).items():
+            for result, value in zip(welch, column):
+                result[name] = float(value)
+    families = {}  # section -> (its claims' rows and results, Holm-adjusted p, m)
     for section in dict.fromkeys(section for section, _, _ in tests):
         family = [(row, results) for where, row, results in tests if where == section]
         adjusted = hypothesis.holm([r["p"] for _, results in family for r in results])
-        m = int(np.isfinite(adjusted).sum())  # Holm's m: the tests with a p-value (NaN ones do not count)
-        level = alpha / max(1, m)  # Holm's first step: conclusive at any rank
+        families[section] = family, adjusted, int(np.isfinite(adjusted).sum())  # Holm's m: the tests with a p-value (NaN ones do not count)
+    # Holm's first step alpha / m: conclusive at any rank; every section's tests in one search
+    tested = [(r, alpha / max(1, m)) for family, _, m in families.values() for _, results in family for r in results]
+    with_seeds_needed([r for r, _ in tested], [level for _, level in tested], power)
+    for section, (family, adjusted, m) in families.items():
         position = 0
-        with_seeds_needed([r for _, results in family for r in results], level, power)
         for row, results in family:
             row |= decide(results, adjusted[position : position + len(results)], alpha)
             row |= {"tests": len(results), "family": f"section {section}: {m} tests"}
@@ -192,6 +185,81 @@ def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], see
         if column not in table:
             table[column] = None
     return table[CLAIM_COLUMNS]
+
+
+class StudyArms:
+    """A study's arms (comparisons.arm_table) looked up by environment: `reached`,
+    {(library, task): {(algo, variant): the last epoch any of its runs has reached}}, and
+    `positions`, {(library, task, algo, variant): its rows in the arm table}."""
+
+    def __init__(self, table: pd.DataFrame, arm_of_row: np.ndarray):
+        self.arm_of_row = arm_of_row
+        self.reached: dict[tuple[str, str], dict[tuple[str, str], int]] = {}
+        self.positions: dict[tuple[str, ...], list[int]] = {}
+        for (library, task, algo, variant), last in table.groupby([*ENV, *ARM])["last"].max().items():
+            self.reached.setdefault((library, task), {})[(algo, variant)] = last
+        for position, arm in enumerate(table[[*ENV, *ARM]].itertuples(index=False, name=None)):
+            self.positions.setdefault(arm, []).append(position)
+
+
+def window_label(epochs: Sequence[int]) -> str:
+    """The claims table's window: 'epoch e' or 'epochs a-b'."""
+    return f"epoch {epochs[0]}" if len(epochs) == 1 else f"epochs {epochs[0]}-{epochs[-1]}"
+
+
+def claim_plan(
+    claim: Mapping[str, Any], config: Mapping[str, Any], arms: StudyArms | None
+) -> dict[str, str] | tuple[list[tuple[tuple[str, str], tuple[str, str] | None]], list[int]]:
+    """A claim's directed tests and the epochs they read, or, where it cannot be tested here, its
+    verdict and reason (not run here; not reached yet, with its window). arms: None where the
+    study has no per-seed table here."""
+    study = config["studies"].get(claim["study"])
+    absent = (
+        []
+        if study is None
+        else [
+            name
+            for name in [claim["environment"], claim["algorithm"], *claim.get("versus", [])]
+            if name not in study["environments"] and name not in study["algorithms"]
+        ]
+    )
+    if study is None or arms is None or absent:
+        return {"verdict": "not run here", "reason": f"this configuration's {claim['study']} study does not run " + (", ".join(absent) if absent else "at all")}
+    reached = arms.reached.get(tuple(claim["environment"].split("/")), {})
+    pairs = directed_tests(claim, study)
+    tested = {arm for pair in pairs for arm in pair if arm is not None}
+    missing = sorted(f"{a} ({v})" for a, v in tested if (a, v) not in reached)
+    if missing:
+        return {"verdict": "not run here", "reason": f"no finished runs of {', '.join(missing)} here"}
+    last_epoch = int(min(reached[arm] for arm in tested))
+    epochs = claim_epochs(claim, study["epochs"], last_epoch, last_k_of(config, study))
+    if epochs[-1] > last_epoch:  # partial results: the window lies (partly) beyond what every arm has reached
+        short = sorted(f"{a} ({v}) epoch {int(reached[(a, v)])}" for a, v in tested if reached[(a, v)] < epochs[-1])
+        return {
+            "window": window_label(epochs),
+            "verdict": "not reached yet",
+            "reason": f"the window needs epoch {epochs[-1]} of {study['epochs']}; reached so far: {', '.join(short)}",
+        }
+    return pairs, epochs
+
+
+def window_means_of(
+    plans: Sequence[tuple[Any, ...]], seeds: Mapping[str, pd.DataFrame], arms: Mapping[str, StudyArms]
+) -> dict[tuple[str, tuple[int, ...]], pd.DataFrame]:
+    """(study, epochs) -> comparisons.window_means of the study's arms that the claims' tests on
+    those epochs read (plans: `evaluate`'s), each window of a study one groupby."""
+    readers: dict[str, dict[tuple[int, ...], set[int]]] = {}
+    for claim, _, pairs, epochs in plans:
+        library, task = claim["environment"].split("/")
+        tested = {arm for pair in pairs for arm in pair if arm is not None}
+        read = readers.setdefault(claim["study"], {}).setdefault(epochs, set())
+        for algo, variant in tested:
+            read.update(arms[claim["study"]].positions[(library, task, algo, variant)])
+    return {
+        (study, epochs): means
+        for study, of_study in readers.items()
+        for epochs, means in means_by_window(seeds[study], arms[study].arm_of_row, of_study).items()
+    }
 
 
 def decide(results: Sequence[Mapping[str, Any]], p_holm: np.ndarray, alpha: float) -> dict[str, Any]:

@@ -7,9 +7,10 @@ drlbench.statistics."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from itertools import combinations
-from typing import Any
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from itertools import combinations, groupby
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -59,21 +60,43 @@ def arm_names(seeds: pd.DataFrame) -> dict[tuple[str, str], str]:
     return {(a, v): f"{a} ({v})" if several else a for a, v in pairs}
 
 
+#: The labels of a run in a per-seed table.
+RUN = ["study", *ENV, *ARM, "seed"]
+
+
+def window_means(seeds: pd.DataFrame, epochs: Sequence[int]) -> pd.DataFrame:
+    """Per run (study, library, task, algo, variant, seed, sorted so): the mean of each of its
+    per-seed METRICS over `epochs` (pandas' mean, NaN skipped), for the runs that have every one
+    of them (a run lacking one is left out, not averaged over fewer). One groupby for every
+    metric: pandas averages each column on its own. Columns: labels + METRICS."""
+    epochs = list(epochs)
+    grouped = seeds[seeds["epoch"].isin(epochs)].groupby(RUN, sort=True, observed=True)
+    table = grouped[list(METRICS)].mean()
+    return table[grouped.size() == len(epochs)].reset_index()
+
+
 def window_values(seeds: pd.DataFrame, metric: str, epochs: Sequence[int]) -> pd.DataFrame:
     """Per run (study, library, task, algo, variant, seed): the mean of its per-seed `metric` over
-    `epochs`, for the runs that have every one of them (a run lacking one is left out, not
-    averaged over fewer). Columns: labels + value."""
-    epochs = list(epochs)
-    rows = seeds[seeds["epoch"].isin(epochs)]
-    keys = ["study", *ENV, *ARM, "seed"]
-    grouped = rows.groupby(keys, sort=True, observed=True)[metric]
-    table = grouped.agg(value="mean", count="size").reset_index()
-    return table[table["count"] == len(epochs)].drop(columns="count").reset_index(drop=True)
+    `epochs` (`window_means`). Columns: labels + value."""
+    return window_means(seeds, epochs)[[*RUN, metric]].rename(columns={metric: "value"})
 
 
-def last_epoch(seeds: pd.DataFrame) -> pd.Series:
-    """Per (library, task, algo, variant): the last epoch any of its runs has reached."""
-    return seeds.groupby([*ENV, *ARM])["epoch"].max()
+def arm_table(seeds: pd.DataFrame) -> tuple[pd.DataFrame, np.ndarray]:
+    """The arms of a per-seed table in order of appearance, columns study, library, task, algo,
+    variant and last (the last epoch any of its runs has reached), and each row's arm (its
+    position in that table), from one groupby."""
+    grouped = seeds.groupby(["study", *ENV, *ARM], sort=False, observed=True)
+    return grouped["epoch"].max().rename("last").reset_index(), grouped.ngroup().to_numpy()
+
+
+def means_by_window(seeds: pd.DataFrame, arm_of_row: np.ndarray, readers: Mapping[tuple[int, ...], Iterable[int]]) -> dict[tuple[int, ...], pd.DataFrame]:
+    """`window_means` of each window (a tuple of epochs) over the rows of the arms that read it
+    (readers: epochs -> positions in `arm_table`; arm_of_row: arm_table's second part)."""
+    means = {}
+    for epochs, arms in readers.items():
+        read = np.isin(arm_of_row, list(arms)) & seeds["epoch"].isin(epochs).to_numpy()
+        means[epochs] = window_means(seeds.loc[read, [*RUN, "epoch", *METRICS]], epochs)
+    return means
 
 
 def windows(epoch: int, last_k: int) -> dict[str, list[int]]:
@@ -105,68 +128,135 @@ def compare(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
     return row | {name: float(values[0]) for name, values in welch_columns(pd.DataFrame([row])).items()}
 
 
-def _constant_and_equal(a: np.ndarray, b: np.ndarray) -> bool:
-    """Both arms the same constant (a fixed horizon's episode length): nothing to compare."""
-    return bool(len(a) and len(b) and np.all(a == a[0]) and np.all(b == a[0]))
+def pairs_of(arms: Sequence[tuple[str, str]], contrast: Sequence[str] | None) -> list[tuple[str, str, tuple[str, str], tuple[str, str]]]:
+    """One environment's comparisons, (kind, variant of an algorithm pair, arm a, arm b), arms as
+    (algo, variant) in the table's order: every pair of algorithms (within one variant where
+    the environment runs several of one algorithm), then per algorithm its arms (contrast[0]
+    against contrast[1], or every pair of its variants)."""
+    pairs = []
+    several = max(sum(x == a for x, _ in arms) for a, _ in arms) > 1  # variants of one algorithm side by side
+    for first, second in combinations(arms, 2):
+        if first[0] != second[0] and (not several or first[1] == second[1]):
+            pairs.append(("algorithms", first[1] if several else "", first, second))
+    for algo in dict.fromkeys(a for a, _ in arms):
+        variants = [v for a, v in arms if a == algo]
+        if contrast and set(contrast) <= set(variants):
+            pairs.append(("arms", "", (algo, contrast[0]), (algo, contrast[1])))
+        elif not contrast:
+            pairs += [("arms", "", (algo, x), (algo, y)) for x, y in combinations(variants, 2)]
+    return pairs
+
+
+class Summary(NamedTuple):
+    """An arm's runs on one metric: hypothesis.sample_summary's (n, mean, s), `constant` the value
+    if every run has the same (else None), `missing` True if the metric is NaN in every run (the
+    entropy of a deterministic policy)."""
+
+    n: int
+    mean: float
+    s: float
+    constant: float | None
+    missing: bool
+
+
+def arm_summaries(values: pd.DataFrame) -> dict[tuple[str, ...], Summary]:
+    """From `window_means` rows (sorted by run, so each arm's runs are adjacent): per arm and
+    metric, keyed (study, library, task, algo, variant, metric), its Summary. The arms with the
+    same number of runs are reduced at once: numpy reduces each row of a C-ordered
+    (arms, metrics, runs) array as it reduces that row alone."""
+    labels = values[["study", *ENV, *ARM]]
+    code = labels.groupby(list(labels.columns), sort=False).ngroup().to_numpy()
+    starts = np.flatnonzero(np.r_[True, code[1:] != code[:-1]]) if len(code) else np.zeros(0, dtype=np.int64)
+    lengths = np.diff(np.r_[starts, len(code)])
+    arms = list(labels.iloc[starts].itertuples(index=False, name=None))
+    x = values[list(METRICS)].to_numpy(np.float64)
+    out = {}
+    for n in np.unique(lengths):
+        which = np.flatnonzero(lengths == n)
+        samples = np.ascontiguousarray(x[starts[which, None] + np.arange(n)].transpose(0, 2, 1))  # (arms, metrics, runs)
+        with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # the mean or deviation of NaN or of one run
+            means = np.mean(samples, axis=-1)
+            deviations = np.std(samples, axis=-1, ddof=1) if n > 1 else np.full(means.shape, np.nan)
+        constant = np.all(samples == samples[..., :1], axis=-1)
+        missing = np.isnan(samples).all(axis=-1)
+        for row, k in enumerate(which):
+            for j, metric in enumerate(METRICS):
+                value = float(samples[row, j, 0]) if constant[row, j] else None
+                out[(*arms[k], metric)] = Summary(int(n), float(means[row, j]), float(deviations[row, j]), value, bool(missing[row, j]))
+    return out
+
+
+def comparison_plans(arms: pd.DataFrame, contrast: Sequence[str] | None, last_k: int) -> list[tuple[Any, ...]]:
+    """Every comparison of a study but its metric, environment by environment in the table's
+    order: (environment (study, library, task), kind, variant of an algorithm pair, arm a,
+    arm b, window, epochs), at the last epoch both arms have reached (of any study's runs).
+    arms: `arm_table`'s first part."""
+    last = arms.groupby([*ENV, *ARM])["last"].max().to_dict()
+    arms_of: dict[tuple[str, str, str], list[tuple[str, str]]] = {}
+    for study, library, task, algo, variant in arms[["study", *ENV, *ARM]].itertuples(index=False):
+        arms_of.setdefault((study, library, task), []).append((algo, variant))
+    plans = []
+    for env, env_arms in arms_of.items():
+        for kind, group, first, second in pairs_of(env_arms, contrast):
+            epoch = int(min(last[(*env[1:], *first)], last[(*env[1:], *second)]))
+            plans += [(env, kind, group, first, second, window, tuple(epochs)) for window, epochs in windows(epoch, last_k).items()]
+    return plans
 
 
 def comparisons(seeds: pd.DataFrame, contrast: Sequence[str] | None, alpha: float, power: float, last_k: int) -> pd.DataFrame:
     """Every pair of algorithms (kind 'algorithms': within one variant where the study runs
     several) and, per algorithm, its arms (kind 'arms': contrast[0] against contrast[1], or every
     pair of its variants), per environment, metric and window (`windows`), at the last epoch both
-    sides have reached. Holm's correction runs within each family: one environment, metric,
-    window and kind (and variant, for algorithm pairs). Columns: COMPARISON_COLUMNS; `a` and `b`
-    are arm names (arm_names); difference = mean_a - mean_b."""
-    names = arm_names(seeds)
-    last = last_epoch(seeds)
+    sides have reached (`comparison_plans`). Holm's correction runs within each family: one
+    environment, metric, window and kind (and variant, for algorithm pairs). Columns:
+    COMPARISON_COLUMNS; `a` and `b` are arm names (arm_names); difference = mean_a - mean_b.
+
+    Each window's per-run means are one groupby over the arms that read it (`means_by_window`),
+    and each arm's summary is computed once (`arm_summaries`)."""
+    arms, arm_of_row = arm_table(seeds)
+    names = arm_names(arms)
+    plans = comparison_plans(arms, contrast, last_k)
+    position = {tuple(arm): i for i, arm in enumerate(arms[["study", *ENV, *ARM]].itertuples(index=False, name=None))}
+    readers: dict[tuple[int, ...], set[int]] = {}  # epochs -> the arms that read them
+    for env, _, _, first, second, _, epochs in plans:
+        readers.setdefault(epochs, set()).update((position[(*env, *first)], position[(*env, *second)]))
+    summaries = {epochs: arm_summaries(means) for epochs, means in means_by_window(seeds, arm_of_row, readers).items()}
     rows = []
-    for (study, library, task), env_rows in seeds.groupby(["study", *ENV], sort=False):
-        arms = list(dict.fromkeys(map(tuple, env_rows[ARM].to_numpy())))
-        pairs = []  # (kind, variant of an algorithm pair, arm a, arm b)
-        several = max(sum(x == a for x, _ in arms) for a, _ in arms) > 1  # variants of one algorithm side by side
-        for first, second in combinations(arms, 2):
-            if first[0] != second[0] and (not several or first[1] == second[1]):
-                pairs.append(("algorithms", first[1] if several else "", first, second))
-        for algo in dict.fromkeys(a for a, _ in arms):
-            variants = [v for a, v in arms if a == algo]
-            if contrast and set(contrast) <= set(variants):
-                pairs.append(("arms", "", (algo, contrast[0]), (algo, contrast[1])))
-            elif not contrast:
-                pairs += [("arms", "", (algo, x), (algo, y)) for x, y in combinations(variants, 2)]
+    for env, env_plans in groupby(plans, key=lambda plan: plan[0]):
+        study, library, task = env
+        env_plans = list(env_plans)
         for metric in METRICS:
-            by_window: dict[tuple[int, ...], dict[tuple[str, str], np.ndarray]] = {}
-            for kind, group, first, second in pairs:
-                epoch = int(min(last[(library, task, *first)], last[(library, task, *second)]))
-                for window, epochs in windows(epoch, last_k).items():
-                    if tuple(epochs) not in by_window:
-                        values = window_values(env_rows, metric, epochs)
-                        by_window[tuple(epochs)] = {arm: g["value"].to_numpy() for arm, g in values.groupby(ARM, sort=False)}
-                    values_of = by_window[tuple(epochs)]
-                    a, b = values_of.get(first, np.array([])), values_of.get(second, np.array([]))
-                    a, b = (x[:0] if np.isnan(x).all() else x for x in (a, b))  # a metric the policy lacks (entropy)
-                    if len(a) == 0 or len(b) == 0 or _constant_and_equal(a, b):
-                        continue
-                    family = f"{study}: {kind}{f' ({group})' if group else ''}, {library}/{task}, {metric}, {window}"
-                    rows.append(
-                        {
-                            "study": study,
-                            "library": library,
-                            "task": task,
-                            "metric": metric,
-                            "window": window,
-                            "epochs": f"{epochs[0]}-{epochs[-1]}" if len(epochs) > 1 else str(epochs[0]),
-                            "kind": kind,
-                            "family": family,
-                            "a": names[first],
-                            "b": names[second],
-                        }
-                        | summary(a, b)
-                    )
+            for _, kind, group, first, second, window, epochs in env_plans:
+                a, b = summaries[epochs].get((*env, *first, metric)), summaries[epochs].get((*env, *second, metric))
+                if a is None or b is None or a.missing or b.missing or (a.constant is not None and a.constant == b.constant):
+                    continue  # no runs or no values on a side, or both the same constant (a fixed horizon's length)
+                rows.append(
+                    {
+                        "study": study,
+                        "library": library,
+                        "task": task,
+                        "metric": metric,
+                        "window": window,
+                        "epochs": f"{epochs[0]}-{epochs[-1]}" if len(epochs) > 1 else str(epochs[0]),
+                        "kind": kind,
+                        "family": f"{study}: {kind}{f' ({group})' if group else ''}, {library}/{task}, {metric}, {window}",
+                        "a": names[first],
+                        "b": names[second],
+                        "n_a": a.n,
+                        "n_b": b.n,
+                        "mean_a": a.mean,
+                        "mean_b": b.mean,
+                        "s_a": a.s,
+                        "s_b": b.s,
+                    }
+                )
     table = pd.DataFrame(rows, columns=[*COMPARISON_COLUMNS[: COMPARISON_COLUMNS.index("difference")], "s_a", "s_b"])
     for name, values in welch_columns(table).items():
         table[name] = values
     table["seeds_needed"] = hypothesis.seeds_needed(*(table[c].to_numpy(np.float64) for c in ("difference", "s_a", "s_b")), alpha, power)
-    table["p_holm"] = table.groupby("family")["p"].transform(lambda p: hypothesis.holm(p.to_numpy()))
-    table["family_size"] = table.groupby("family")["p"].transform(lambda p: int(np.isfinite(p).sum())).astype("int64")
+    family = table.groupby("family", sort=False).ngroup().to_numpy()
+    table["p_holm"] = hypothesis.holm_within(table["p"].to_numpy(np.float64), family)
+    table["family_size"] = np.bincount(family, weights=np.isfinite(table["p"].to_numpy(np.float64)), minlength=1)[family].astype("int64")
     table["significant"] = table["p_holm"] < alpha
     return table[COMPARISON_COLUMNS]

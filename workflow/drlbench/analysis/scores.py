@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from drlbench.analysis.comparisons import ARM, ENV, arm_names
+from drlbench.analysis.comparisons import ARM, ENV, arm_names, arm_table
 from drlbench.stats import scoring
 
 #: The scope of the aggregates over every library's tasks.
@@ -23,14 +23,26 @@ def normalized_scores(seeds: pd.DataFrame, reference: Mapping[str, Mapping[str, 
     score = (R - R0) / (R1 - R0), R its return, R0 the mean return at epoch 0 of all the study's
     runs on that environment (its untrained policies), R1 = reference[env]['score']. Runs lacking
     that epoch are left out. Columns: study, library, task, algo, variant, arm, seed, epoch,
-    return, r0, r1, score."""
-    names = arm_names(seeds)
+    return, r0, r1, score. Only the rows at epoch 0 and at their environment's final epoch are
+    looked at, after one groupby (comparisons.arm_table)."""
+    arms, arm_of_row = arm_table(seeds)
+    names = arm_names(arms)
+    env_keys = list(arms[["study", *ENV]].itertuples(index=False, name=None))
+    environments = list(dict.fromkeys(env_keys))  # in the table's order
+    position = {env: i for i, env in enumerate(environments)}
+    env_of_arm = np.array([position[env] for env in env_keys], dtype=np.int64)
+    final_of_env = arms.groupby(env_of_arm)["last"].max().to_numpy()
+    env_of_row = env_of_arm[arm_of_row]
+    epoch = seeds["epoch"].to_numpy()
+    looked_at = (epoch == 0) | (epoch == final_of_env[env_of_row])
+    rows, env_of_row, epoch = seeds[looked_at], env_of_row[looked_at], epoch[looked_at]
     frames = []
-    for (_, library, task), env_rows in seeds.groupby(["study", *ENV], sort=False):
-        final = env_rows[env_rows["epoch"] == env_rows["epoch"].max()]
+    for i, (_, library, task) in enumerate(environments):
+        env_rows = env_of_row == i
+        final = rows[env_rows & (epoch == final_of_env[i])]
         frames.append(
             final[["study", *ENV, *ARM, "seed", "epoch", "return"]].assign(
-                r0=float(env_rows.loc[env_rows["epoch"] == 0, "return"].mean()), r1=float(reference[f"{library}/{task}"]["score"])
+                r0=float(rows.loc[env_rows & (epoch == 0), "return"].mean()), r1=float(reference[f"{library}/{task}"]["score"])
             )
         )
     columns = ["study", *ENV, *ARM, "seed", "epoch", "return", "r0", "r1"]
@@ -48,21 +60,30 @@ def scopes(scores: pd.DataFrame) -> dict[str, pd.DataFrame]:
     return by_library | ({ALL_LIBRARIES: scores} if len(by_library) > 1 else {})
 
 
-def per_task(scores: pd.DataFrame, arm: str) -> list[np.ndarray]:
-    """One arm's per-task samples of scores, tasks in (library, task) order."""
-    rows = scores[scores["arm"] == arm]
-    return [group["score"].to_numpy() for _, group in rows.groupby(ENV, sort=True)]
+def per_task(scores: pd.DataFrame) -> dict[str, dict[tuple[str, str], np.ndarray]]:
+    """Each arm's per-task samples of scores: arm -> {(library, task): its runs' scores in table
+    order}, tasks in (library, task) order. One groupby for every arm, split with numpy."""
+    grouped = scores.groupby(["arm", *ENV], sort=True)
+    order = np.argsort(grouped.ngroup().to_numpy(), kind="stable")  # by group, each group's rows in table order
+    sizes = grouped.size()
+    samples: dict[str, dict[tuple[str, str], np.ndarray]] = {}
+    for (arm, library, task), values in zip(sizes.index, np.split(scores["score"].to_numpy()[order], np.cumsum(sizes.to_numpy())[:-1])):
+        samples.setdefault(arm, {})[(library, task)] = values
+    return samples
 
 
 def score_intervals(scores: pd.DataFrame, resamples: int, seed: int) -> pd.DataFrame:
     """Per scope and arm: IQM, median, mean and optimality gap of the normalized scores with
-    their 95% stratified bootstrap interval (scoring.stratified_interval). Columns: study,
+    their 95% stratified bootstrap interval (scoring.stratified_intervals). Columns: study,
     scope, arm, statistic, value, low, high, tasks, runs."""
     rows = []
     for scope, rows_of_scope in scopes(scores).items():
-        for arm in dict.fromkeys(rows_of_scope["arm"]):
-            samples = per_task(rows_of_scope, arm)
-            value, low, high = scoring.stratified_interval(scoring.score_aggregates, samples, resamples, seed)
+        by_arm = per_task(rows_of_scope)
+        arms = list(dict.fromkeys(rows_of_scope["arm"]))
+        items = [list(by_arm[arm].values()) for arm in arms]
+        for arm, samples, (value, low, high) in zip(
+            arms, items, scoring.stratified_intervals(scoring.of_values(scoring.score_aggregates), items, resamples, seed)
+        ):
             for i, name in enumerate(scoring.AGGREGATES):
                 rows.append(
                     {
@@ -93,11 +114,12 @@ def profiles(scores: pd.DataFrame, resamples: int, seed: int) -> pd.DataFrame:
     scoring above tau, with its 95% stratified bootstrap band. Columns: study, scope, arm, tau,
     fraction, low, high."""
     taus = profile_taus(scores)
-    statistic = scoring.performance_profile(taus)
     frames = []
     for scope, rows_of_scope in scopes(scores).items():
-        for arm in dict.fromkeys(rows_of_scope["arm"]):
-            value, low, high = scoring.stratified_interval(statistic, per_task(rows_of_scope, arm), resamples, seed)
+        by_arm = per_task(rows_of_scope)
+        arms = list(dict.fromkeys(rows_of_scope["arm"]))
+        intervals = scoring.stratified_intervals(scoring.profile_of_positions(taus), [list(by_arm[arm].values()) for arm in arms], resamples, seed)
+        for arm, (value, low, high) in zip(arms, intervals):
             frames.append(
                 pd.DataFrame({"study": rows_of_scope["study"].iloc[0], "scope": scope, "arm": arm, "tau": taus, "fraction": value, "low": low, "high": high})
             )
@@ -109,30 +131,19 @@ def improvement(scores: pd.DataFrame, resamples: int, seed: int) -> pd.DataFrame
     """Per scope and pair of arms (x before y in the table's order) on the tasks both have run:
     P(X > Y), the probability that a run of x scores above a run of y, averaged over tasks, with
     its 95% stratified bootstrap interval. Columns: study, scope, x, y, probability, low, high, tasks."""
-    rows = []
+    keys, items = [], []  # (scope's first row, scope, x, y, tasks), per-task samples of x then y
     for scope, rows_of_scope in scopes(scores).items():
-        arms = list(dict.fromkeys(rows_of_scope["arm"]))
-        for x, y in combinations(arms, 2):
-            tasks = set(map(tuple, rows_of_scope.loc[rows_of_scope["arm"] == x, ENV].to_numpy())) & set(
-                map(tuple, rows_of_scope.loc[rows_of_scope["arm"] == y, ENV].to_numpy())
-            )
+        by_arm = per_task(rows_of_scope)
+        for x, y in combinations(dict.fromkeys(rows_of_scope["arm"]), 2):
+            tasks = [task for task in by_arm[x] if task in by_arm[y]]
             if not tasks:  # partial results: nothing to compare them on
                 continue
-            shared = rows_of_scope[[tuple(k) in tasks for k in rows_of_scope[ENV].to_numpy()]]
-            samples = per_task(shared, x) + per_task(shared, y)
-            value, low, high = scoring.stratified_interval(scoring.probability_of_improvement, samples, resamples, seed)
-            rows.append(
-                {
-                    "study": rows_of_scope["study"].iloc[0],
-                    "scope": scope,
-                    "x": x,
-                    "y": y,
-                    "probability": float(value),
-                    "low": float(low),
-                    "high": float(high),
-                    "tasks": len(tasks),
-                }
-            )
+            keys.append((rows_of_scope["study"].iloc[0], scope, x, y, len(tasks)))
+            items.append([by_arm[x][task] for task in tasks] + [by_arm[y][task] for task in tasks])
+    rows = [
+        {"study": study, "scope": scope, "x": x, "y": y, "probability": float(value), "low": float(low), "high": float(high), "tasks": tasks}
+        for (study, scope, x, y, tasks), (value, low, high) in zip(keys, scoring.stratified_intervals(scoring.improvement_of_positions, items, resamples, seed))
+    ]
     return pd.DataFrame(rows, columns=["study", "scope", "x", "y", "probability", "low", "high", "tasks"])
 
 

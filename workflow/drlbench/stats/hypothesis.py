@@ -77,6 +77,17 @@ def holm(p: Sequence[float]) -> np.ndarray:
     return adjusted
 
 
+def holm_within(p: Sequence[float], groups: Sequence[int]) -> np.ndarray:
+    """`holm` within each family at once: p (k,), groups (k,) each p's family as an integer ->
+    (k,) adjusted p-values, each family's in its own order as `holm` of it alone."""
+    p, groups = np.asarray(p, dtype=np.float64), np.asarray(groups)
+    adjusted = np.full_like(p, np.nan)
+    order = np.argsort(groups, kind="stable")
+    for members in np.split(order, np.flatnonzero(np.diff(groups[order])) + 1):
+        adjusted[members] = holm(p[members])
+    return adjusted
+
+
 def effect_sizes(n_a, mean_a, s_a, n_b, mean_b, s_b) -> np.ndarray:
     """`effect_size` from summaries, (k,) -> (k,): (mean_a - mean_b) / sqrt((s_a^2 + s_b^2) / 2),
     NaN where a sample has fewer than 2 values."""
@@ -92,7 +103,7 @@ def effect_size(a: Sequence[float], b: Sequence[float]) -> float:
     return float(effect_sizes(*([v] for v in (*sample_summary(a), *sample_summary(b))))[0])
 
 
-def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha: float) -> np.ndarray:
+def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha) -> np.ndarray:
     """Power of the two-sided t-test at level alpha with n seeds per arm, for a true difference
     `difference` and standard deviations s_a, s_b (s_b None: the one-sample test of a mean with
     standard deviation s_a). The statistic is noncentral t with noncentrality
@@ -112,28 +123,30 @@ def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha
 MOST_SEEDS = 10000
 
 
-def seeds_needed(difference, s_a, s_b, alpha: float, target: float, most: int = MOST_SEEDS):
+def seeds_needed(difference, s_a, s_b, alpha, target: float, most: int = MOST_SEEDS):
     """The fewest seeds per arm (at least 2) at which the two-sided t-test at level alpha detects
     `difference` with power >= target, taking the observed standard deviations as the true ones
     (`power`). inf where no n up to `most` does (e.g. a zero difference), NaN where the inputs
     are not finite or both spreads are 0.
 
-    difference, s_a, s_b: scalars or (k,) arrays (s_b None: the one-sample test) -> a float or
-    (k,). All rows are searched at once, one vectorized power evaluation per step: power grows
-    with n, so doubling and then bisecting finds each row's smallest n."""
+    difference, s_a, s_b: scalars or (k,) arrays (s_b None: the one-sample test), alpha a scalar
+    or (k,) -> a float or (k,). All rows are searched at once, one vectorized power evaluation
+    per step: power grows with n, so doubling and then bisecting finds each row's smallest n (a
+    row's search is its own: its answer does not depend on the other rows)."""
     scalar = np.ndim(difference) == 0 and np.ndim(s_a) == 0 and np.ndim(s_b) == 0
     d, sa = np.broadcast_arrays(np.atleast_1d(np.asarray(difference, dtype=np.float64)), np.atleast_1d(np.asarray(s_a, dtype=np.float64)))
     sb = None if s_b is None else np.broadcast_to(np.asarray(s_b, dtype=np.float64), d.shape)
+    level = np.broadcast_to(np.asarray(alpha, dtype=np.float64), d.shape)
     spread = sa**2 + (sb**2 if sb is not None else 0.0)
     with np.errstate(invalid="ignore"):
         valid = np.isfinite(d) & np.isfinite(sa) & (np.isfinite(sb) if sb is not None else True) & (spread > 0)
     needed = np.where(valid & (d == 0), np.inf, np.nan)
     rows = np.flatnonzero(valid & (d != 0))
     if len(rows):
-        d, sa, sb = d[rows], sa[rows], (sb[rows] if sb is not None else None)
+        d, sa, sb, level = d[rows], sa[rows], (sb[rows] if sb is not None else None), level[rows]
 
         def enough(n: np.ndarray, where: np.ndarray) -> np.ndarray:
-            return power(d[where], sa[where], sb[where] if sb is not None else None, n, alpha) >= target
+            return power(d[where], sa[where], sb[where] if sb is not None else None, n, level[where]) >= target
 
         # Double n until it is enough (the scalar search's steps: scipy's nct is NaN far beyond
         # the n needed, so n is never taken larger than that), then bisect below it.
