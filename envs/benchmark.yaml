@@ -28,5 +28,6 @@ dependencies:
       - scipy==1.17.1
       - matplotlib==3.11.2
       - seaborn==0.13.2
+      - pillow==13.0.0
       - pygments==2.21.0
       - -e ..

@@ -1,7 +1,8 @@
 """drlbench.browser and the page checks of tests/browser_checks.py on small hand-written pages:
 a screenshot of a page with a heading, a table and an embedded PNG is not blank and a blank
 page's is; the DOM names a broken image, a page whose script did not run, missing images and a
-missing table of contents; the PDF has pages; Chromium's failures are named.
+missing table of contents; the PDF has pages; the seconds until a page is ready, and a
+script's value in it, through the DevTools protocol; Chromium's failures are named.
 
 Skipped without Chromium (apt-get install chromium, or set CHROMIUM=<binary>); with
 DRLBENCH_BROWSER_TEST=1 (.ci/run sets it where it installed Chromium) its absence fails them."""
@@ -127,6 +128,20 @@ def test_print_pdf(tmp_path, png):
     assert pages >= 1 and browser.pdf_pages(data) == pages
 
 
+def test_ready_seconds_and_evaluate(tmp_path, png):
+    good = page(tmp_path, "good.html", [png])
+    assert browser.ready_seconds(good) > 0
+    assert browser.evaluate(good, "document.images[0].naturalWidth") == 600
+    assert browser.evaluate(good, "[window.innerWidth, window.innerHeight]", width=800, height=600) == [800, 600]  # the viewport, exactly
+    assert browser.evaluate(good, "matchMedia('print').matches") is False
+    assert browser.evaluate(good, "matchMedia('print').matches", media="print") is True
+
+
+def test_a_page_that_never_gets_ready_times_out(tmp_path):
+    with pytest.raises(browser.BrowserError, match="took over 2 s and was killed"):
+        browser.ready_seconds(page(tmp_path, "unready.html", [], script=False), timeout=2)
+
+
 def fake_chromium(tmp_path, body):
     script = tmp_path / "fake-chromium"
     script.write_text("#!/bin/sh\n" + body)
@@ -149,6 +164,12 @@ exit 3
     message = str(error.value)
     assert f"{fake} exited with status 3" in message and "the real reason" in message
     assert "dbus" not in message
+
+
+def test_a_chromium_that_closes_its_devtools_pipe_is_named_with_its_stderr(tmp_path, monkeypatch):
+    monkeypatch.setenv("CHROMIUM", str(fake_chromium(tmp_path, "echo 'the real reason' >&2\nexit 3\n")))
+    with pytest.raises(browser.BrowserError, match="closed its DevTools pipe:\n.*the real reason"):
+        browser.ready_seconds(page(tmp_path, "good.html", []))
 
 
 def test_a_hanging_chromium_is_killed(tmp_path, monkeypatch):

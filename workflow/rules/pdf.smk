@@ -1,7 +1,9 @@
 rule pdf:
     """The report printed to PDF by headless Chromium, as Chromium prints the page (apt-get install
-    chromium, or set CHROMIUM=<binary>). Optional: not part of `all`; ask for it by name,
-    `snakemake pdf` (or `--config partial=True pdf` for the partial report)."""
+    chromium, or set CHROMIUM=<binary>), everything the page folds printed open (its print
+    stylesheet). Optional: not part of `all`; ask for it by name, `snakemake pdf` (or
+    `--config partial=True pdf` for the partial report). At thesis size: about 400 pages, and
+    minutes."""
     localrule: True
     input:
         f"{OUT}/report/report.html",

@@ -1,8 +1,10 @@
 rule report:
-    """The thesis-style report: one self-contained HTML file with the figures embedded: the
-    findings first, a chapter per study, the claims tested, the comparisons, the aggregates across
-    tasks, then method and setup. With `--config partial=True`, of the finished runs, every
-    missing one counted."""
+    """The thesis-style report: one self-contained HTML file with the figures embedded (as palette
+    PNGs): the findings first, a chapter per study, the claims tested, the comparisons, the
+    aggregates across tasks, then method and setup. A long table's rows beyond its first ten and
+    each task's figures are folded, so that at thesis size it opens at its findings (printed,
+    they are open). With `--config partial=True`, of the finished runs, every missing one
+    counted."""
     localrule: True
     input:
         environments="results/environments.parquet",

@@ -9,12 +9,15 @@ from __future__ import annotations
 
 import base64
 import datetime
-from collections.abc import Mapping, Sequence
-from pathlib import Path
+import io
+import os
+import re
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
 import jinja2
 import pandas as pd
+from PIL import Image
 
 from drlbench.jobs import outputs
 from drlbench.jobs.outputs import read_manifest
@@ -27,27 +30,67 @@ from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, T
 from drlbench.stats.hypothesis import MOST_SEEDS
 
 TEMPLATE = "template.html.j2"
+#: A table of more rows than this shows its first SHOWN_ROWS; the rest are folded (still in the
+#: page, sorted with the others, printed): the thesis-size comparison tables have a thousand rows.
+LONG_TABLE = 20
+SHOWN_ROWS = 10
+#: Colours of an embedded figure: matplotlib's flat colours and their anti-aliasing fit a palette,
+#: at about a quarter of the bytes of the RGBA PNG (the thesis-size report: 35 MB of figures otherwise).
+PALETTE = 256
 
 
-def html_table(frame: pd.DataFrame) -> str:
-    html = frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable")
+def html_table(frame: pd.DataFrame, shown: int | None = None) -> str:
+    """The table's HTML without pandas' indentation (a quarter of its bytes); with `shown`, its rows
+    after the first `shown` in a second <tbody class="more" hidden>, which the template's script
+    unfolds."""
+    html = re.sub(r">[ \n]+<", "><", frame.to_html(index=False, escape=True, na_rep="–", border=0, classes="sortable"))
     for verdict in VERDICTS:  # a verdict reads at a glance, at this scale or not
-        for shown in (verdict, tables.scaled_verdict(verdict, thesis_scale=False)):
-            html = html.replace(f"<td>{shown}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{shown}</td>')
+        for label in (verdict, tables.scaled_verdict(verdict, thesis_scale=False)):
+            html = html.replace(f"<td>{label}</td>", f'<td class="verdict {verdict.replace(" ", "-")}">{label}</td>')
+    if shown is not None and len(frame) > shown:
+        head, body = html.split("<tbody>", 1)
+        rows, tail = body.split("</tbody>", 1)
+        cut = [m.start() for m in re.finditer(r"<tr[ >]", rows)][shown]
+        html = f'{head}<tbody>{rows[:cut]}</tbody><tbody class="more" hidden>{rows[cut:]}</tbody>{tail}'
     return html
 
 
-def embedded_png(path: str) -> str:
-    return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode()
+def embedded_png(path: str) -> tuple[str, tuple[int, int]]:
+    """A figure as a data URI of a palette PNG (the file as it is where that is no smaller), and
+    its size in pixels."""
+    with Image.open(path) as image:
+        data = _palette_png(image) if image.mode in ("RGB", "RGBA") else b""
+        size = image.size
+    if not data or len(data) >= os.path.getsize(path):
+        with open(path, "rb") as handle:
+            data = handle.read()
+    return "data:image/png;base64," + base64.b64encode(data).decode(), size
+
+
+def _palette_png(image: Image.Image) -> bytes:
+    buffer = io.BytesIO()
+    # No dithering: it would speckle flat areas and compress worse.
+    image.quantize(PALETTE, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE).save(buffer, "PNG")
+    return buffer.getvalue()
 
 
 # Blocks of a section: the template renders each kind.
 def figure(path: str, caption: str) -> dict[str, Any]:
-    return {"kind": "figure", "src": embedded_png(path), "caption": caption}
+    src, (width, height) = embedded_png(path)
+    return {"kind": "figure", "src": src, "width": width, "height": height, "caption": caption}
 
 
 def table(frame: pd.DataFrame, caption: str, collapsed: bool = False) -> dict[str, Any]:
-    return {"kind": "table", "html": html_table(frame), "caption": caption, "collapsed": collapsed, "rows": len(frame)}
+    """A table; `collapsed`: all of it folded (what few readers need), else a long one's rows
+    beyond SHOWN_ROWS."""
+    shown = None if collapsed or len(frame) <= LONG_TABLE else SHOWN_ROWS
+    return {"kind": "table", "html": html_table(frame, shown), "caption": caption, "collapsed": collapsed, "rows": len(frame), "shown": shown}
+
+
+def fold(summary: str, *blocks: dict[str, Any]) -> dict[str, Any] | None:
+    """Blocks folded under one line (a task's figures), so that the report's first screens stay
+    its findings; printed, they are open."""
+    return {"kind": "fold", "summary": summary, "blocks": list(blocks)} if blocks else None
 
 
 def text(words: str, note: bool = False) -> dict[str, Any]:
@@ -67,6 +110,17 @@ def chapter(key: str, title: str, intro: Sequence[dict[str, Any]], sections: Seq
     return {"id": key, "title": title, "intro": list(intro), "sections": [s for s in sections if s["blocks"]]}
 
 
+def blocks_of(chapter: Mapping[str, Any]) -> Iterator[dict[str, Any]]:
+    """Every block of a chapter in reading order, those inside a fold included."""
+
+    def walk(blocks):
+        for block in blocks:
+            yield block
+            yield from walk(block.get("blocks", ()))
+
+    yield from walk(chapter["intro"] + [b for sec in chapter["sections"] for b in sec["blocks"]])
+
+
 def numbered(chapters: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Chapter numbers 1.., section numbers c.s, and Figure / Table numbers in reading order."""
     counts = {"figure": 0, "table": 0}
@@ -74,7 +128,7 @@ def numbered(chapters: list[dict[str, Any]]) -> list[dict[str, Any]]:
         chap["number"] = str(c)
         for s, sec in enumerate(chap["sections"], start=1):
             sec["number"], sec["id"] = f"{c}.{s}", f"{chap['id']}-{s}"
-        for block in chap["intro"] + [b for sec in chap["sections"] for b in sec["blocks"]]:
+        for block in blocks_of(chap):
             if block["kind"] in counts:
                 counts[block["kind"]] += 1
                 block["label"] = f"{block['kind'].capitalize()} {counts[block['kind']]}"
@@ -181,19 +235,22 @@ def study_chapter(name, config, index, aggregate, timing, comparisons, figures) 
         )
     ]
     for task in dict.fromkeys(f["task"] for f in figures if f["study"] == name):
+        shown = [f for f in figures if f["study"] == name and f["task"] == task]
         sections.append(
             section(
                 task.capitalize(),
-                *[
-                    figure(
-                        f["file"],
-                        tables.figure_caption(
-                            f, index, study, epoch_steps, THESIS_FIGURES.get((name, f["task"], f["name"])), tables.bands_text(config["statistics"])
-                        ),
-                    )
-                    for f in figures
-                    if f["study"] == name and f["task"] == task
-                ],
+                fold(
+                    f"{task.capitalize()}: {len(shown)} figures ({', '.join(f['name'].replace('_', ' ') for f in shown)})",
+                    *[
+                        figure(
+                            f["file"],
+                            tables.figure_caption(
+                                f, index, study, epoch_steps, THESIS_FIGURES.get((name, f["task"], f["name"])), tables.bands_text(config["statistics"])
+                            ),
+                        )
+                        for f in shown
+                    ],
+                ),
             )
         )
     arms = comparisons[(comparisons["kind"] == "arms") & (comparisons["window"] == "final")]
@@ -291,7 +348,6 @@ def comparisons_chapter(config, comparisons: pd.DataFrame) -> dict[str, Any]:
                             f"(kind 'arms'), at the final epoch and over the last {k} epochs; {share}. Every metric is in "
                             "results/statistics/comparisons.parquet."
                         ),
-                        collapsed=len(rows) > 60,
                     ),
                 )
             )
@@ -331,28 +387,30 @@ def across_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> dict
     return chapter("across", "Aggregates across tasks", intro, sections)
 
 
+def per_task_figures(analysis, name: str, title: str, kind: str, caption: str) -> dict[str, Any] | None:
+    """A study's analysis figures of one kind, one per task, folded; caption: what a figure shows."""
+    files = [f for f in analysis if f["study"] == name and f.get("kind") == kind]
+    return fold(
+        f"{len(files)} figures, one per task ({', '.join(f['task'] for f in files)})", *[figure(f["file"], f"{title}, {f['task']}: {caption}") for f in files]
+    )
+
+
 def discussed_chapter(config, timing, stats, analysis) -> dict[str, Any]:
     sections = []
     for name, study in config["studies"].items():
         title = study.get("title", name)
-        bias = [
-            figure(f["file"], f"{title}, {f['task']}: value-estimate bias V − J per algorithm, 95% band over seeds.")
-            for f in analysis
-            if f["study"] == name and f.get("kind") == "bias"
-        ]
-        sections.append(section(f"Value-estimate bias: {title}", *bias))
+        bias = per_task_figures(analysis, name, title, "bias", "value-estimate bias V − J per algorithm, 95% band over seeds.")
+        sections.append(section(f"Value-estimate bias: {title}", bias))
     for name, study in config["studies"].items():
         title = study.get("title", name)
-        cost = [
-            figure(f["file"], f"{title}, {f['task']}: return R against the cumulative training time, wall-clock (top) and CPU (bottom) hours, mean over seeds.")
-            for f in analysis
-            if f["study"] == name and f.get("kind") == "cost"
-        ]
+        cost = per_task_figures(
+            analysis, name, title, "cost", "return R against the cumulative training time, wall-clock (top) and CPU (bottom) hours, mean over seeds."
+        )
         per_algorithm = tables.per_algorithm_cost(timing[name]) if len(timing[name]) else pd.DataFrame()
         sections.append(
             section(
                 f"Cost: {title}",
-                *cost,
+                cost,
                 table(per_algorithm, f"{title}: the cost of a run per algorithm, mean over its runs on every environment of the study.")
                 if len(per_algorithm)
                 else None,
@@ -423,6 +481,14 @@ def method_chapter(config, environment_table, differing, scaled, hyperparameters
     )
 
 
+def render(chapters: list[dict[str, Any]], **context: Any) -> str:
+    """The page of `chapters` (numbered); context: the template's other names (built, partial,
+    miniature, runs; and what the macros of the chapters' blocks name)."""
+    env = jinja2.Environment(loader=jinja2.PackageLoader("drlbench.report", "."), autoescape=True, undefined=jinja2.StrictUndefined)
+    images = sum(1 for c in chapters for b in blocks_of(c) if b["kind"] == "figure")
+    return env.get_template(TEMPLATE).render(chapters=chapters, images=images, **context)
+
+
 def build_report(
     config: Mapping[str, Any],
     environments: str,
@@ -463,8 +529,8 @@ def build_report(
         ]
     )
     miniature = tables.miniature_text(config)
-    env = jinja2.Environment(loader=jinja2.PackageLoader("drlbench.report", "."), autoescape=True, undefined=jinja2.StrictUndefined)
-    return env.get_template(TEMPLATE).render(
+    return render(
+        chapters,
         built=f"{datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC",
         partial=partial,
         miniature=miniature,
@@ -481,6 +547,4 @@ def build_report(
         mapping=MAPPING,
         differences=DIFFERENCES,
         known_differences=KNOWN_DIFFERENCES,
-        chapters=chapters,
-        images=sum(1 for c in chapters for s in c["sections"] for b in c["intro"] + s["blocks"] if b["kind"] == "figure"),
     )
