@@ -476,7 +476,7 @@ def reporting_item(directory: Path | None) -> list[Row]:
         report = where / "results" / "partial" / "report" / "report.html"
         opened = report_size.measure(report) if report.exists() else None
     pipeline_s, jobs = measured["seconds"], measured["jobs"]
-    largest = max(jobs, key=lambda job: job["max_rss_mb"])
+    largest = max(jobs, key=lambda job: job["max_pss_mb"])
     slowest = sorted(jobs, key=lambda job: -job["s"])[:4]
     detail = f"{episodes:,} episode rows; slowest jobs: " + ", ".join(f"{job['job']} {job['s']:.0f} s" for job in slowest)
     rows = [
@@ -484,7 +484,7 @@ def reporting_item(directory: Path | None) -> list[Row]:
         Row("reporting", "one study-sized figure, matplotlib alone, fixed layout (s)", figure_s, 1.0, None),
         Row("reporting", "aggregate + statistics + figures + report / reading once (DuckDB)", pipeline_s, duck_s, None, detail=detail),
         Row("reporting", "aggregate + statistics + figures + report / the goal of 90 s", pipeline_s, 90.0, 1.0),
-        Row("reporting", f"largest process tree of one job ({largest['job']}) / the goal of 2 GB", largest["max_rss_mb"], 2048.0, 1.0, unit="MB"),
+        Row("reporting", f"largest process tree of one job ({largest['job']}, PSS) / the goal of 2 GB", largest["max_pss_mb"], 2048.0, 1.0, unit="MB"),
     ]
     if opened:
         rows += [

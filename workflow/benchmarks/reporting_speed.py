@@ -108,8 +108,10 @@ def downstream(directory: Path, configfile: Path, cores: int) -> float:
 
 
 def job_benchmarks(directory: Path) -> list[dict[str, float | str]]:
-    """Each downstream job's wall seconds and peak resident memory of its process tree (MB), from
-    the `benchmark:` files Snakemake wrote (results/partial/benchmarks/)."""
+    """Each downstream job's wall seconds and peak memory of its process tree (MB), from the
+    `benchmark:` files Snakemake wrote (results/partial/benchmarks/): max_pss, the proportional
+    set size summed over the tree (max_rss would count the tables a forked child shares with its
+    parent once per child)."""
     jobs = []
     for path in sorted((directory / "results" / "partial" / "benchmarks").rglob("*.tsv")):
         with path.open() as handle:
@@ -146,7 +148,7 @@ def main() -> None:
     print(f"{'one study-sized figure, matplotlib alone':<60} {figure_s:8.2f}")
     print(f"{f'aggregate + statistics + figures + report (--cores {args.cores})':<60} {pipeline_s:8.1f} {pipeline_s / duck_s:9.2f}")
     for job in jobs:
-        print(f"  {job['job']:<58} {job['s']:8.1f}  {job['max_rss_mb']:7.0f} MB")
+        print(f"  {job['job']:<58} {job['s']:8.1f}  {job['max_pss_mb']:7.0f} MB (PSS; RSS summed {job['max_rss_mb']:.0f} MB)")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 rule figures:
-    """A study's figures, in one job (imports and reads would cost each figure more than drawing it):
+    """A study's figures, in one job (imports and reads would cost each figure more than drawing it),
+    drawn across its threads (processes forked once the tables are read):
     per task, each figure of the study (a panel per library for each of its metrics, a line per
     algorithm and variant with its 95% band and the percentile band of its runs, statistics.bands),
     the value-estimate bias V - J over epochs, and the return against the training time spent
@@ -43,9 +44,16 @@ rule figures:
         epoch_steps=study_epoch_steps,
         bands=config["statistics"]["bands"],
         run_percentiles=config["statistics"]["run_percentiles"],
+    # A process per thread, each drawing one figure at a time; the files do not depend on how many.
+    # Snakemake lowers it to --cores. At most 4: each process adds about 150 MB (PSS) to the job;
+    # the normalization study's job peaks near 1.4 GB with 4 (workflow.cores would fail a remote
+    # run, where --cores is not set).
+    threads: 4
     priority: study_priority
     log:
         f"{OUT}/logs/figures/{{study}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/{{study}}.tsv"
     conda:
         ENVS
     script:

@@ -34,6 +34,8 @@ rule report:
         analysis=ANALYSIS_FIGURES,
     log:
         f"{OUT}/logs/report.log",
+    benchmark:
+        f"{OUT}/benchmarks/report.tsv"
     conda:
         ENVS
     script:

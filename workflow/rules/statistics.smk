@@ -53,6 +53,8 @@ rule analysis_study_figures:
     priority: statistics_priority
     log:
         f"{OUT}/logs/analysis/{{study}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/analysis/{{study}}.tsv"
     conda:
         ENVS
     script:

@@ -1,27 +1,21 @@
-from pathlib import Path
-
 from drlbench.jobs import outputs
 from drlbench.jobs.logs import job_log
 from drlbench.report import figures
 
-with job_log(snakemake.log[0]):
+with job_log(snakemake.log[0]) as log:
     inputs, output, params = snakemake.input, snakemake.output, snakemake.params
-    aggregate, index, seeds, timing = (outputs.read_table(inputs[name]) for name in ("aggregate", "index", "seeds", "timing"))
-    for figure in params.figures:
-        figures.save(
-            figures.study_figure(
-                aggregate,
-                index,
-                figure=figure,
-                algorithms=params.algorithms,
-                fixed_horizon=params.fixed_horizon,
-                epoch_steps=params.epoch_steps,
-                seeds=seeds,
-                bands=tuple(params.bands),
-                run_percentiles=tuple(params.run_percentiles),
-            ),
-            Path(output.figures) / figure["task"] / f"{figure['name']}.png",
-        )
-    for task in params.tasks:
-        figures.save(figures.bias_figure(seeds, index, task, params.algorithms, epoch_steps=params.epoch_steps), Path(output.bias) / f"{task}.png")
-        figures.save(figures.cost_figure(seeds, timing, index, task, params.algorithms), Path(output.cost) / f"{task}.png")
+    tables = {name: outputs.read_table(inputs[name]) for name in ("aggregate", "index", "seeds", "timing")}
+    drawings = figures.study_drawings(
+        tables,
+        {name: output[name] for name in ("figures", "bias", "cost")},
+        figures=params.figures,
+        tasks=params.tasks,
+        algorithms=params.algorithms,
+        fixed_horizon=params.fixed_horizon,
+        epoch_steps=params.epoch_steps,
+        bands=params.bands,
+        run_percentiles=params.run_percentiles,
+    )
+    # Forked after the tables are read, so that every process shares them.
+    log.info("%d figures in %d processes", len(drawings), min(snakemake.threads, len(drawings)))
+    figures.draw(drawings, processes=snakemake.threads)

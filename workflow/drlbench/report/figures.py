@@ -8,11 +8,15 @@ study_figure: a study's metrics over epochs, optionally with a band of the indiv
 bias_figure: the value estimate's bias V - J over epochs.
 cost_figure: the return against the cumulative training time (wall-clock and CPU hours).
 profile_figure: performance profiles of normalized scores per scope.
-score_interval_figure: IQM, median, mean and optimality gap with bootstrap intervals per scope."""
+score_interval_figure: IQM, median, mean and optimality gap with bootstrap intervals per scope.
+
+study_drawings and draw: the figures rule's figures, drawn across processes."""
 
 from __future__ import annotations
 
+import multiprocessing
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -23,18 +27,22 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import seaborn as sns
+from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.text import Text
+from matplotlib.transforms import Bbox
 
 from drlbench.analysis.comparisons import arm_names
 from drlbench.analysis.scores import ALL_LIBRARIES
+from drlbench.jobs.outputs import atomic_path
 from drlbench.plan.config import (
     LIBRARY_ORDER,
     THESIS_ALGORITHMS,
     spans,
 )
 from drlbench.report.labels import AXIS_LABELS, METRIC_LABELS
-from drlbench.stats.intervals import t_interval
+from drlbench.stats.intervals import t_half_width
 from drlbench.stats.scoring import AGGREGATES
 
 LINE_STYLES = ["-", "--", ":", "-."]
@@ -46,10 +54,13 @@ RUN_LINE = {"linestyle": (0, (1, 1.5)), "linewidth": 1.0, "alpha": 0.9}
 
 
 def save(fig: plt.Figure, path: str | Path) -> None:
-    """Write a figure as the pipeline's PNG and free it: one job draws a study's figures."""
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)  # constrained layout already fits legend and titles: "tight" would draw it all twice
-    plt.close(fig)
+    """Write a figure as the pipeline's PNG, atomically (never half a file under its name), and
+    free it: one job draws a study's figures."""
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")  # _finish placed everything: "tight" would measure it all again
+    finally:
+        plt.close(fig)
 
 
 def algorithm_order(algorithms: Sequence[str]) -> list[str]:
@@ -115,10 +126,10 @@ def _sort_arms(arms: Iterable[str], algorithms: Sequence[str]) -> list[str]:
 
 
 def _grid(rows: int, columns: int, *, width: float = 4.6, height: float = 3.4, **share: Any) -> tuple[plt.Figure, np.ndarray]:
-    """The whitegrid panels, with room on the right for the legend (constrained layout)."""
+    """The whitegrid panels, with room on the right for the legend (placed by _finish)."""
     sns.set_theme(style="whitegrid", context="notebook")
     rows, columns = max(rows, 1), max(columns, 1)
-    return plt.subplots(rows, columns, figsize=(max(width * columns + 1.6, 7.5), height * rows + 0.9), squeeze=False, layout="constrained", **share)
+    return plt.subplots(rows, columns, figsize=(max(width * columns + 1.6, 7.5), height * rows + 0.9), squeeze=False, **share)
 
 
 def _placeholder(ax: plt.Axes, text: str = EMPTY) -> None:
@@ -185,17 +196,86 @@ def _draw_lines(
     return flagged
 
 
-def _legend(fig: plt.Figure, algorithms: Sequence[str], extra: Sequence[tuple[Any, str]] = ()) -> None:
+def _legend(fig: plt.Figure, algorithms: Sequence[str], extra: Sequence[tuple[Any, str]] = ()) -> Legend | None:
     """One entry per label over all panels, in algorithm order, then `extra` (what the bands
-    mean), outside the panels on the right."""
+    mean), right-aligned at the figure's right edge (_fit leaves it a margin)."""
     handles: dict[str, Any] = {}
     for ax in fig.axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, handle)
     labels = _sort_arms(handles, algorithms)
     entries = [(handles[label], label) for label in labels] + list(extra)
-    if entries:
-        fig.legend(*zip(*entries), loc="outside right center", frameon=False, fontsize=9)
+    if not entries:
+        return None
+    return fig.legend(*zip(*entries), loc="center right", borderaxespad=0, frameon=False, fontsize=9)
+
+
+def _band(label: str = "band: 95% CI of the mean") -> tuple[Patch, str]:
+    """The legend's entry for the filled bands."""
+    return Patch(facecolor="0.5", alpha=0.3, linewidth=0), label
+
+
+#: Inches between the panels' texts and what is next to them, and from the figure's edges.
+PAD = 0.1
+
+
+def _overhang(ax: plt.Axes, renderer: Any) -> np.ndarray:
+    """How far, in inches, the panel's title, tick labels and axis labels reach past it: left,
+    bottom, right, top. Its lines and bands are not measured: they stay inside it."""
+    parts = [ax.bbox, ax.title.get_window_extent(renderer)]
+    parts += [box for box in (axis.get_tightbbox(renderer, for_layout_only=True) for axis in (ax.xaxis, ax.yaxis)) if box is not None]
+    union = Bbox.union(parts)
+    reach = [ax.bbox.x0 - union.x0, ax.bbox.y0 - union.y0, union.x1 - ax.bbox.x1, union.y1 - ax.bbox.y1]
+    return np.array(reach) / ax.figure.dpi
+
+
+def _place(fig: plt.Figure, reach: np.ndarray, legend_width: float, title_height: float) -> tuple[float, float]:
+    """subplots_adjust with the margins and gaps `reach` (rows, columns, 4: _overhang of each
+    panel) asks for, the legend's width on the right and the suptitle's height on top (inches);
+    returns the panels' bottom and top (figure fractions)."""
+    width, height = fig.get_size_inches()
+    rows, columns, _ = reach.shape
+    left, bottom = reach[:, 0, 0].max() + PAD, reach[-1, :, 1].max() + PAD
+    right, top = reach[:, -1, 2].max() + legend_width + PAD, reach[0, :, 3].max() + title_height + PAD
+    across = reach[:, 1:, 0].max(initial=0) + reach[:, :-1, 2].max(initial=0) + PAD
+    down = reach[1:, :, 3].max(initial=0) + reach[:-1, :, 1].max(initial=0) + PAD
+    panel_width = max((width - left - right - (columns - 1) * across) / columns, PAD)
+    panel_height = max((height - top - bottom - (rows - 1) * down) / rows, PAD)
+    fig.subplots_adjust(
+        left=left / width, right=1 - right / width, bottom=bottom / height, top=1 - top / height, wspace=across / panel_width, hspace=down / panel_height
+    )
+    return bottom / height, 1 - top / height
+
+
+def _ticks(axes: np.ndarray) -> list[tuple[tuple[float, ...], tuple[float, ...]]]:
+    return [(tuple(ax.get_xticks()), tuple(ax.get_yticks())) for ax in axes.flat]
+
+
+def _fit(fig: plt.Figure, axes: np.ndarray, title: Text, legend: Legend | None) -> None:
+    """Place the grid of panels in the room the texts around them leave, measured in inches: the
+    suptitle at the top, the legend in the right margin, and between and around the panels their
+    titles, tick labels and axis labels. Constrained layout measures every line and band too,
+    about 1 s a figure at thesis size. Again where the panels' new size moved their ticks: the
+    tick labels' width follows them. A suptitle wider than the figure widens it."""
+    renderer = fig.canvas.get_renderer()
+    legend_width = legend.get_window_extent(renderer).width / fig.dpi + PAD if legend is not None else 0.0
+    title_width, title_height = title.get_window_extent(renderer).size / fig.dpi + PAD
+    fig.set_figwidth(max(fig.get_figwidth(), title_width + PAD))  # a one-column figure's suptitle can be wider than it
+    for _ in range(3):
+        ticks = _ticks(axes)
+        bottom, top = _place(fig, np.array([[_overhang(ax, renderer) for ax in row] for row in axes]), legend_width, title_height)
+        if _ticks(axes) == ticks:
+            break
+    title.set_y(1 - PAD / fig.get_figheight())
+    if legend is not None:
+        legend.set_bbox_to_anchor((1 - PAD / fig.get_figwidth(), (bottom + top) / 2), transform=fig.transFigure)
+
+
+def _finish(fig: plt.Figure, axes: np.ndarray, algorithms: Sequence[str], extra: Sequence[tuple[Any, str]], title: str) -> plt.Figure:
+    """The figure's legend (_legend) and suptitle, and its panels placed around them (_fit)."""
+    legend = _legend(fig, algorithms, extra)
+    _fit(fig, axes, fig.suptitle(title, va="top"), legend)
+    return fig
 
 
 def _present(frame: pd.DataFrame, metric: str) -> pd.Series:
@@ -205,17 +285,46 @@ def _present(frame: pd.DataFrame, metric: str) -> pd.Series:
     return frame[metric].notna() | counts.gt(0)
 
 
+def _grouped(frame: pd.DataFrame, by: list[str]) -> tuple[pd.DataFrame, list[tuple[np.ndarray, np.ndarray]]]:
+    """The groups of `by` in groupby's sorted order: their keys, and per group size n the groups'
+    positions and their rows' positions in `frame`, as a (groups, n) array in frame order. A
+    column taken at those rows is one row per group, which numpy reduces exactly as the group
+    alone (a loop over thousands of groups cost seconds a figure)."""
+    grouped = frame.groupby(by, sort=True)
+    ids = grouped.ngroup().to_numpy()
+    order = np.argsort(ids, kind="stable")[np.count_nonzero(ids < 0) :]  # rows with a missing key are in no group
+    sizes = grouped.size()
+    starts = np.cumsum(sizes.to_numpy()) - sizes.to_numpy()
+    blocks = []
+    for n in np.unique(sizes.to_numpy()):
+        which = np.flatnonzero(sizes.to_numpy() == n)
+        blocks.append((which, order[starts[which, None] + np.arange(n)]))
+    return sizes.index.to_frame(index=False), blocks
+
+
+def _t_rows(values: np.ndarray, confidence: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """t_interval's mean, low and high of each row of `values` (groups, n), with its arithmetic."""
+    with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
+        mean = values.mean(axis=1)
+        if values.shape[1] < 2:
+            return mean, np.full_like(mean, np.nan), np.full_like(mean, np.nan)
+        half = t_half_width(values.std(axis=1, ddof=1), values.shape[1], confidence)
+    finite = np.isfinite(values).all(axis=1)
+    return mean, np.where(finite, mean - half, np.nan), np.where(finite, mean + half, np.nan)
+
+
 def _seed_interval(frame: pd.DataFrame, value: str, by: list[str], x: str | None = None) -> pd.DataFrame:
     """Per `by` group: n, mean, low, high of the Student-t interval over its rows' `value` (one
     per seed; a non-finite one makes the mean non-finite), and the plain mean of `x`."""
-    rows = []
-    for key, group in frame.groupby(by, sort=True):
-        n, mean, _, low, high = t_interval(group[value].to_numpy(float))
-        row = dict(zip(by, key)) | {"n": n, "mean": mean, "low": low, "high": high}
+    keys, blocks = _grouped(frame, by)
+    values, xs = frame[value].to_numpy(float), frame[x].to_numpy(float) if x else None
+    out = {column: np.full(len(keys), np.nan) for column in ["n", "mean", "low", "high", *([x] if x else [])]}
+    for which, rows in blocks:
+        out["n"][which] = rows.shape[1]
+        out["mean"][which], out["low"][which], out["high"][which] = _t_rows(values[rows])
         if x is not None:
-            row[x] = float(group[x].to_numpy(float).mean())
-        rows.append(row)
-    return pd.DataFrame(rows, columns=[*by, "n", "mean", "low", "high", *([x] if x else [])])
+            out[x][which] = xs[rows].mean(axis=1)
+    return keys.assign(**out).astype({"n": "int64"})
 
 
 def _task_frames(index: pd.DataFrame, task: str, algorithms: Sequence[str], *tables: pd.DataFrame) -> tuple[Any, ...]:
@@ -244,13 +353,15 @@ def run_band(seeds: pd.DataFrame, metric: str, percentiles: tuple[float, float] 
     """Per (library, algo, variant, epoch): low and high, the two percentiles over seeds of the
     per-seed means of `metric` (np.percentile, linear), both NaN where any seed's mean is
     non-finite (never hidden by skipping it). seeds: metrics.seed_means's table."""
-    by = ["library", "algo", "variant", "epoch"]
-    rows = []
-    for key, group in seeds[_present(seeds, metric)].groupby(by, sort=True):
-        values = group[metric].to_numpy(float)
-        low, high = np.percentile(values, percentiles) if np.isfinite(values).all() else (np.nan, np.nan)
-        rows.append(dict(zip(by, key)) | {"low": float(low), "high": float(high)})
-    return pd.DataFrame(rows, columns=[*by, "low", "high"])
+    present = seeds[_present(seeds, metric)]
+    keys, blocks = _grouped(present, ["library", "algo", "variant", "epoch"])
+    low, high = np.full(len(keys), np.nan), np.full(len(keys), np.nan)
+    for which, rows in blocks:
+        values = present[metric].to_numpy(float)[rows]  # (groups, seeds)
+        finite = np.isfinite(values).all(axis=1)
+        if finite.any():
+            low[which[finite]], high[which[finite]] = np.percentile(values[finite], percentiles, axis=1)
+    return keys.assign(low=low, high=high)
 
 
 def _draw_run_band(ax: plt.Axes, band: pd.DataFrame, style: Style) -> None:
@@ -329,14 +440,12 @@ def study_figure(
         ax.set_xlabel(f"epoch (× {epoch_steps:,} training steps)")
     explained = []
     if "confidence" in bands:
-        explained.append((Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% CI of the mean"))
+        explained.append(_band())
     if runs:
         low, high = (_ordinal(p) for p in run_percentiles)
         explained.append((Line2D([], [], color="0.3", **RUN_LINE), f"dotted: {low}-{high}\npercentile of runs"))
-    _legend(fig, algorithms, explained)
     bands_text = "; ".join(label.replace("\n", " ") for _, label in explained)
-    fig.suptitle(f"{task}: mean of {_seed_count(data, wanted)} seeds per line" + (f"\n{bands_text}" if bands_text else ""))
-    return fig
+    return _finish(fig, axes, algorithms, explained, f"{task}: mean of {_seed_count(data, wanted)} seeds per line" + (f"\n{bands_text}" if bands_text else ""))
 
 
 # -- value-estimate bias -------------------------------------------------------------------------
@@ -368,9 +477,7 @@ def bias_figure(seeds: pd.DataFrame, index: pd.DataFrame, task: str, algorithms:
             _placeholder(ax)
         _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x="epoch"))
     axes[0][0].set_ylabel("V − J (value estimate\nminus discounted return)")
-    _legend(fig, algorithms, [(Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% CI of the mean")])
-    fig.suptitle(f"{task}: bias of the value estimate at the initial state, mean over seeds")
-    return fig
+    return _finish(fig, axes, algorithms, [_band()], f"{task}: bias of the value estimate at the initial state, mean over seeds")
 
 
 # -- cost ----------------------------------------------------------------------------------------
@@ -383,10 +490,12 @@ def cumulative_hours(timing: pd.DataFrame) -> pd.DataFrame:
     of training up to each epoch, per label (epoch 0 at 0; a missing epoch time makes the later
     ones NaN)."""
     timing = timing.sort_values(KEYS, kind="stable")
-    labels = [timing[k] for k in KEYS if k != "epoch"]
-    hours = timing[list(COST_ROWS)].astype(float) / 3600.0
-    hours.loc[timing["epoch"].eq(0)] = 0.0
-    return timing.assign(**{c: hours[c].groupby(labels).transform(lambda s: np.cumsum(s.to_numpy())) for c in COST_ROWS})
+    hours = timing[list(COST_ROWS)].to_numpy(float) / 3600.0
+    hours[timing["epoch"].eq(0).to_numpy()] = 0.0
+    cumulative = np.full_like(hours, np.nan)
+    for _, rows in _grouped(timing, [k for k in KEYS if k != "epoch"])[1]:
+        cumulative[rows] = np.cumsum(hours[rows], axis=1)  # rows in epoch order: sorted above
+    return timing.assign(**{clock: cumulative[:, i] for i, clock in enumerate(COST_ROWS)})
 
 
 def cost_figure(seeds: pd.DataFrame, timing: pd.DataFrame, index: pd.DataFrame, task: str, algorithms: Sequence[str]) -> plt.Figure:
@@ -417,9 +526,7 @@ def cost_figure(seeds: pd.DataFrame, timing: pd.DataFrame, index: pd.DataFrame, 
                 _placeholder(ax)
             _note_nonfinite(ax, _draw_lines(ax, panel, ["algo", "variant"], style, x=clock), "mean or time")
         axes[row][0].set_ylabel(AXIS_LABELS["return"])
-    _legend(fig, algorithms, [(Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% CI of the mean")])
-    fig.suptitle(f"{task}: return against training time, a point per epoch, means over seeds")
-    return fig
+    return _finish(fig, axes, algorithms, [_band()], f"{task}: return against training time, a point per epoch, means over seeds")
 
 
 # -- normalized scores ---------------------------------------------------------------------------
@@ -451,9 +558,7 @@ def profile_figure(profiles: pd.DataFrame, algorithms: Sequence[str]) -> plt.Fig
             _placeholder(ax)
         _note_nonfinite(ax, _draw_lines(ax, panel, ["arm"], style, x="tau", where="tau"), "fraction")
     axes[0][0].set_ylabel("fraction of runs with score > τ")
-    _legend(fig, algorithms, [(Patch(facecolor="0.5", alpha=0.3, linewidth=0), "band: 95% confidence band")])
-    fig.suptitle("performance profiles of the normalized scores")
-    return fig
+    return _finish(fig, axes, algorithms, [_band("band: 95% confidence band")], "performance profiles of the normalized scores")
 
 
 def _statistics(frame: pd.DataFrame) -> list[str]:
@@ -524,6 +629,77 @@ def score_interval_figure(score_intervals: pd.DataFrame, algorithms: Sequence[st
         ax.set_ylim(len(arms) - 0.5 if arms else 0.5, -0.5)  # the first arm on top
         ax.grid(axis="y", visible=False)
         ax.tick_params(labelbottom=True)  # every row its scale
-    _legend(fig, algorithms, [(Line2D([], [], color="black", linewidth=2), "tick: estimate;\nbar: 95% bootstrap interval")])
-    fig.suptitle("normalized scores: estimates with 95% stratified bootstrap intervals")
-    return fig
+    return _finish(
+        fig,
+        axes,
+        algorithms,
+        [(Line2D([], [], color="black", linewidth=2), "tick: estimate;\nbar: 95% bootstrap interval")],
+        "normalized scores: estimates with 95% stratified bootstrap intervals",
+    )
+
+
+# -- a study's figures, across processes ---------------------------------------------------------
+
+#: Where a figure goes, and what draws it.
+Drawing = tuple[Path, Callable[[], plt.Figure]]
+
+#: The drawings of the pool in progress, set before it forks: its processes inherit them, and the
+#: tables they hold, rather than receive them pickled.
+_DRAWINGS: list[Drawing] = []
+
+
+def study_drawings(
+    tables: Mapping[str, pd.DataFrame],
+    out: Mapping[str, str | Path],
+    *,
+    figures: Sequence[Mapping[str, Any]],
+    tasks: Sequence[str],
+    algorithms: Sequence[str],
+    fixed_horizon: Mapping[str, bool],
+    epoch_steps: int,
+    bands: Sequence[str],
+    run_percentiles: Sequence[float],
+) -> list[Drawing]:
+    """The figures rule's figures: per task its cost_figure (out["cost"]/task.png) and
+    bias_figure (out["bias"]/task.png), and each figure of the study (out["figures"]/task/name.png),
+    the slowest (cost) first, so that no process is left drawing one alone at the end.
+    tables: the study's aggregate, index, seeds and timing; the rest as study_figure takes them."""
+    aggregate, index, seeds, timing = (tables[name] for name in ("aggregate", "index", "seeds", "timing"))
+    drawings = [(Path(out["cost"]) / f"{task}.png", partial(cost_figure, seeds, timing, index, task, algorithms)) for task in tasks]
+    drawings += [(Path(out["bias"]) / f"{task}.png", partial(bias_figure, seeds, index, task, algorithms, epoch_steps=epoch_steps)) for task in tasks]
+    study = partial(
+        study_figure,
+        aggregate,
+        index,
+        algorithms=algorithms,
+        fixed_horizon=fixed_horizon,
+        epoch_steps=epoch_steps,
+        seeds=seeds,
+        bands=tuple(bands),
+        run_percentiles=tuple(run_percentiles),
+    )
+    return drawings + [(Path(out["figures"]) / figure["task"] / f"{figure['name']}.png", partial(study, figure=figure)) for figure in figures]
+
+
+def _draw(number: int) -> None:
+    path, make = _DRAWINGS[number]
+    save(make(), path)
+
+
+def draw(drawings: Sequence[Drawing], processes: int = 1) -> None:
+    """Draw and save each drawing; with processes > 1, in that many processes forked once the
+    tables are read, each taking the next figure as it frees up. Each figure is drawn alone from
+    the same tables and written to its own file, so the files do not depend on `processes`."""
+    global _DRAWINGS
+    processes = min(processes, len(drawings))
+    if processes <= 1:
+        for path, make in drawings:
+            save(make(), path)
+        return
+    _DRAWINGS = list(drawings)
+    try:
+        with multiprocessing.get_context("fork").Pool(processes) as pool:
+            for _ in pool.imap_unordered(_draw, range(len(drawings))):
+                pass
+    finally:
+        _DRAWINGS = []
