@@ -120,6 +120,7 @@ def job_benchmarks(directory: Path) -> list[dict[str, float | str]]:
             {
                 "job": path.relative_to(directory / "results" / "partial" / "benchmarks").with_suffix("").as_posix(),
                 "s": float(row["s"]),
+                "max_pss_mb": float(row["max_pss"]),
                 "max_rss_mb": float(row["max_rss"]),
             }
         )
