@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from helpers import distinct_runs
 
-from drlbench.analysis.aggregation import study_rows, study_timing
+from drlbench.analysis.aggregation import run_point_sums, study_seeds, study_timing
 from drlbench.plan import runs
 from drlbench.plan.config import resolve_algorithm
 from drlbench.plan.studies import labels_of, plan_of
@@ -126,9 +126,12 @@ def _index():
     )
 
 
-def test_a_study_reads_its_epochs_off_a_finer_run():
-    rows = pd.DataFrame({"run": "R", "timesteps": [0, 64, 128, 192, 256, 320], "episode": 0, "return": [0.0, 1, 2, 3, 4, 5]})
-    read = study_rows(_index(), rows, epoch_steps=128, epochs=2)
+def test_a_study_reads_its_epochs_off_a_finer_run(tmp_path):
+    metrics = {"discounted_return": 0.0, "length": 1, "value_estimate": 0.0, "entropy": 0.0}
+    rows = pd.DataFrame({"run": "R", "timesteps": [0, 64, 128, 192, 256, 320], "episode": 0, "return": [0.0, 1, 2, 3, 4, 5], **metrics})
+    rows.to_parquet(tmp_path / "evaluation.parquet")
+    points = run_point_sums([tmp_path / "evaluation.parquet"], epoch_steps=128, epochs=2)
+    read = study_seeds(_index(), points.assign(epoch=points["timesteps"] // 128))
     assert read[read["variant"] == "default"][["epoch", "timesteps", "return"]].values.tolist() == [[0, 0, 0.0], [1, 128, 2.0], [2, 256, 4.0]]
     assert len(read) == 6  # both labels, epochs 0-2; the run's later points are not the study's
 
