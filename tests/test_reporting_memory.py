@@ -1,7 +1,8 @@
 """The aggregates at a tenth of the thesis's size (480 runs, 2.2 million episode rows) stay far
 below the few GB of a login node, so that a regression in memory fails here rather than there.
-The peak is the kernel's high-water mark of the child's resident memory (ru_maxrss): an
-address-space cap (prlimit --as) would count the 2.4 GB the imports reserve but never touch."""
+The peak is the kernel's high-water mark of the child's resident memory (VmHWM: ru_maxrss would
+carry over the forking test process's own peak through exec): an address-space cap (prlimit
+--as) would count the 2.4 GB the imports reserve but never touch."""
 
 import json
 import subprocess
@@ -17,7 +18,7 @@ pytestmark = pytest.mark.slow
 CAP_MB = 600
 
 CHILD = """
-import json, os, resource, sys
+import json, os, sys
 from drlbench.analysis.aggregation import aggregate_study
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
@@ -32,7 +33,8 @@ for study in ("general", "normalization"):
     epoch_steps, total = study_steps(config, study)
     files = {name: [runs.run_outputs(key)[name] for key in keys] for name in ("evaluation", "manifest")}
     aggregate_study(plan.index(study), files["evaluation"], epoch_steps, total // epoch_steps, True, files["manifest"])
-print(json.dumps({"runs": len(keys), "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+hwm = next(line for line in open("/proc/self/status") if line.startswith("VmHWM:"))
+print(json.dumps({"runs": len(keys), "peak_mb": int(hwm.split()[1]) / 1024}))
 """
 
 
