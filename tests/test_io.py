@@ -93,25 +93,10 @@ def test_garbage_snapshot_and_manifest_are_named(tmp_path, monkeypatch):
         outputs.read_manifest(f"{RUN}/manifest.json")
 
 
-def test_run_tables_take_their_run_from_the_key_as_a_categorical(tmp_path):
-    from drlbench.jobs import outputs
+def test_a_run_key_is_read_off_its_outputs_paths():
     from drlbench.plan import runs
 
-    keys = ["Hopper-v4/SAC-0123456789/1", "Ant-v4/PPO1-abcdef0123/0", "Hopper-v4/SAC-0123456789/0"]
-    paths = []
-    for i, key in enumerate(keys):
-        path = tmp_path / runs.run_outputs(key)["evaluation"]
-        path.parent.mkdir(parents=True)
-        rows = pd.DataFrame({"timesteps": list(range(i)), "return": [float(i)] * i})  # the second has 1 row, the first none
-        outputs.write_table(outputs.with_run_columns(rows, {"key": key}), path)
-        paths.append(path)
+    for key in ["Hopper-v4/SAC-0123456789/1", "Ant-v4/PPO1-abcdef0123/0"]:
         assert runs.key_of_output(runs.run_outputs(key)["evaluation"]) == key
-    table = outputs.read_run_tables(keys, paths, ["timesteps", "return"])
-    assert list(table.columns) == ["run", "timesteps", "return"]
-    assert list(table["run"].cat.categories) == sorted(keys[1:])  # runs without rows are no category
-    assert list(table["run"].astype(str)) == [keys[1], keys[2], keys[2]] and list(table["timesteps"]) == [0, 0, 1]
-    # the same values a plain read gives, where the run column is read from the files
-    plain = outputs.read_tables(paths)
-    assert list(plain["run"]) == list(table["run"].astype(str))
     with pytest.raises(ValueError, match="is not an output of a run under results/runs/"):
         runs.key_of_output("results/other/x/evaluation.parquet")

@@ -13,7 +13,6 @@ from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
 
@@ -104,19 +103,6 @@ def read_table(path: str | Path, columns: list[str] | None = None) -> pd.DataFra
         raise
     except Exception as error:  # pyarrow raises several types for truncated or corrupt files
         raise corrupt_output(path, error) from error
-
-
-def read_run_tables(keys: Sequence[str], paths: Sequence[str | Path], columns: list[str]) -> pd.DataFrame:
-    """Concatenate runs' tables, `paths[i]` holding run `keys[i]`'s rows: `columns` read, and in
-    front of them `run` as a categorical made from the keys (categories sorted, as astype gives),
-    not read: millions of episode rows would each hold a copy of their run's key string."""
-    frames = [read_table(path, columns) for path in paths]
-    present = sorted({key for key, frame in zip(keys, frames) if len(frame)})
-    code = {key: i for i, key in enumerate(present)}
-    codes = np.concatenate([np.full(len(frame), code.get(key, -1), dtype=np.int32) for key, frame in zip(keys, frames)] or [np.zeros(0, np.int32)])
-    table = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=columns)
-    table.insert(0, "run", pd.Categorical.from_codes(codes, categories=pd.Index(present, dtype="string")))
-    return table
 
 
 def unreadable(paths: Sequence[str | Path]) -> list[tuple[str, Exception]]:
