@@ -153,3 +153,6 @@ def test_the_per_seed_means_of_a_study_are_those_of_its_episodes(tmp_path, monke
     # Hand-computed: seed 0's returns at epoch 1 are inf and 12; seed 1's at epoch 1 are 11 and 13.
     means = tables["seeds"].set_index(["seed", "epoch"])["return"]
     assert means[(0, 1)] == float("inf") and means[(1, 1)] == 12.0 and pd.isna(means[(1, 2)])
+    # Counted where they are, and nowhere else (the counts are read only for runs whose sums are not finite).
+    counts = tables["seeds"].set_index(["seed", "epoch"])["return_nonfinite"]
+    assert counts[counts > 0].to_dict() == {(0, 1): 1, (1, 2): 1}

@@ -15,7 +15,8 @@ from stable_baselines3.common.vec_env import VecNormalize
 from drlbench.jobs.outputs import read_manifest
 from drlbench.jobs.train import train
 from drlbench.plan import runs
-from drlbench.protocol.models import algorithm_class, make_training_env
+from drlbench.protocol.classes import algorithm_class
+from drlbench.protocol.models import make_training_env
 from drlbench.protocol.sb2.ddpg import DDPG
 
 DATA = Path(__file__).parent / "data" / "before_layers"

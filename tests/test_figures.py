@@ -1,11 +1,16 @@
 """The figures rule's drawing: a study's figures drawn across processes are the same files, byte for
-byte, as drawn in one; each is written atomically; a figure that fails fails the job. On the small
+byte, as drawn in one; each is written atomically as a palette PNG close to matplotlib's rendering;
+a figure that fails fails the job; the theme is seaborn's, without importing it. On the small
 tables of test_plots."""
 
 from pathlib import Path
 
+import matplotlib
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
+from matplotlib.colors import to_rgba
+from PIL import Image
 from test_plots import ALGORITHMS, EPOCH_STEPS, FIGURE, episodes, index, timing
 
 from drlbench.analysis.aggregation import aggregate, seed_means
@@ -73,8 +78,43 @@ def test_save_is_atomic(tmp_path, monkeypatch):
         Path(args[0]).write_bytes(b"half a PNG")
         raise OSError("disk full")
 
-    monkeypatch.setattr(plt.Figure, "savefig", broken)
+    monkeypatch.setattr(Image.Image, "save", broken)
     with pytest.raises(OSError, match="disk full"):
         figures.save(fig, path)
     assert [p.name for p in path.parent.iterdir()] == ["return.png"] and path.read_bytes() == b"the earlier figure"
     assert not plt.fignum_exists(fig.number)  # freed all the same
+
+
+def test_a_figure_is_saved_as_a_palette_png_close_to_its_rendering(tmp_path):
+    path, make = drawings(tmp_path)[3]
+    fig = make()
+    fig.set_dpi(figures.DPI)
+    fig.canvas.draw()
+    rendered = np.asarray(fig.canvas.buffer_rgba(), dtype=int)
+    figures.save(fig, path)
+    saved = Image.open(path)
+    assert saved.mode == "P" and saved.size == (rendered.shape[1], rendered.shape[0])
+    difference = np.abs(np.asarray(saved.convert("RGBA"), dtype=int) - rendered)
+    assert difference.mean() < 1 and difference.max() <= 32  # the octree's palette: a level off on average, tens on a rare edge
+
+
+def test_the_theme_is_seaborns_whitegrid_notebook():
+    """theme.mplstyle holds what seaborn.set_theme(style="whitegrid", context="notebook") sets,
+    colours compared as RGBA; image.cmap (seaborn's own map) is left out: no figure draws an image."""
+    import seaborn as sns
+
+    def settings() -> dict:
+        rc = dict(matplotlib.rcParams)
+        rc["axes.prop_cycle"] = [to_rgba(c["color"]) for c in rc["axes.prop_cycle"]]
+        rc.pop("image.cmap")
+        return rc
+
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        sns.set_theme(style="whitegrid", context="notebook")
+        theirs = settings()
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        plt.style.use(figures.THEME)
+        ours = settings()
+    assert {k: (theirs[k], ours[k]) for k in theirs if theirs[k] != ours[k]} == {}

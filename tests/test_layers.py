@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -23,9 +25,19 @@ def test_the_plan_imports_without_torch_numpy_or_pandas():
     assert result.stdout.strip() == "[]"
 
 
+@pytest.mark.parametrize("module", ["drlbench.analysis.aggregation", "drlbench.report.figures", "drlbench.report.document"])
+def test_the_reporting_jobs_import_no_scipy_stats_seaborn_or_torch(module):
+    """The aggregate, figure and report jobs' modules leave out what takes seconds to import and
+    they do not use (scipy.stats about 1.5 s, seaborn's 2 s with it, torch 3 s): each job pays its
+    imports, a dozen jobs a report."""
+    code = f"import sys, {module}; print(sorted(m for m in ('scipy.stats', 'seaborn', 'torch', 'stable_baselines3') if m in sys.modules))"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert result.stdout.strip() == "[]"
+
+
 def test_finished_runs_class_paths_import_from_where_the_classes_live_now():
     from drlbench.protocol.algorithms import DDPG
-    from drlbench.protocol.models import algorithm_class
+    from drlbench.protocol.classes import algorithm_class
     from drlbench.protocol.sb2.sac import SAC
 
     assert algorithm_class("drlbench.sb2.SAC") is SAC

@@ -7,7 +7,7 @@ from scipy import stats
 
 from drlbench.analysis.aggregation import aggregate, seed_means
 from drlbench.stats.episodes import discounted_return, episodes_within_budget
-from drlbench.stats.intervals import t_interval
+from drlbench.stats.intervals import t_interval, t_quantile
 
 
 def test_discounted_return_by_hand():
@@ -41,6 +41,12 @@ def test_t_interval_matches_scipy(values):
     assert std == pytest.approx(np.std(values, ddof=1))
     assert low == pytest.approx(expected_low)
     assert high == pytest.approx(expected_high)
+
+
+def test_t_quantile_is_scipys_t_ppf():
+    df = np.array([-1.0, 0.0, 0.5, 1.0, 2.0, 3.7, 9.0, 29.0, 1e3, 1e9, np.inf, np.nan])
+    for q in (0.025, 0.5, 0.975, 0.995):
+        np.testing.assert_array_equal(t_quantile(q, df), stats.t.ppf(q, df))
 
 
 def test_t_interval_by_hand():

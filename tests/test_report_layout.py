@@ -1,6 +1,6 @@
 """The report at thesis size opens at its summary: a long table shows its first rows and folds
 the rest (all still in the page, sorted together, printed), a task's figures are folded, the
-contents list only the chapters until unfolded, and figures are embedded as palette PNGs. Checked
+contents list only the chapters until unfolded, and figures are embedded as their files are. Checked
 on a page of a thesis-size report's shape (four studies of twelve tasks, thousand-row tables),
 built from the report's own blocks; the browser tests render it in headless Chromium."""
 
@@ -10,7 +10,6 @@ import base64
 import io
 import re
 
-import numpy as np
 import pandas as pd
 import pytest
 from browser_checks import chromium_or_skip
@@ -110,17 +109,10 @@ def test_a_short_or_collapsed_table_is_not_cut():
         assert tag == "<tbody>" and len(rows) == block["rows"] and block["shown"] is None
 
 
-def test_a_figure_is_embedded_as_a_palette_png_of_its_size(png, tmp_path):
+def test_a_figure_is_embedded_as_its_file_of_its_size(png):
     block = document.figure(png, "A figure.")
-    data = base64.b64decode(block["src"].removeprefix("data:image/png;base64,"))
-    embedded = Image.open(io.BytesIO(data))
-    assert embedded.mode == "P" and embedded.size == (block["width"], block["height"]) == Image.open(png).size
-    assert len(data) < png.stat().st_size
-    difference = np.abs(np.asarray(embedded.convert("RGBA"), dtype=int) - np.asarray(Image.open(png).convert("RGBA"), dtype=int))
-    assert difference.mean() < 1 and difference.max() <= 16  # the octree's palette is off by a few levels at most
-    palette = tmp_path / "palette.png"
-    embedded.save(palette)
-    assert document.figure(palette, "Already a palette.")["src"].endswith(base64.b64encode(palette.read_bytes()).decode())  # as it is
+    assert block["src"] == "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode()
+    assert (block["width"], block["height"]) == Image.open(png).size
 
 
 def test_above_the_summary_only_the_title_notes_and_contents(page):

@@ -18,7 +18,7 @@ from helpers import identity
 from drlbench.jobs import checkpoints, layout, snapshots, train
 from drlbench.jobs.outputs import read_manifest
 from drlbench.plan import runs
-from drlbench.protocol.models import algorithm_class
+from drlbench.protocol.classes import algorithm_class
 
 pytestmark = pytest.mark.slow
 

@@ -10,7 +10,7 @@ from drlbench.jobs import outputs, snapshots
 from drlbench.jobs import train as train_job
 from drlbench.plan import runs
 from drlbench.plan.runs import Schedule
-from drlbench.protocol.models import algorithm_class
+from drlbench.protocol.classes import algorithm_class
 
 pytestmark = pytest.mark.slow
 

@@ -45,10 +45,10 @@ rule figures:
         bands=config["statistics"]["bands"],
         run_percentiles=config["statistics"]["run_percentiles"],
     # A process per thread, each drawing one figure at a time; the files do not depend on how many.
-    # Snakemake lowers it to --cores. At most 4: each process adds about 150 MB (PSS) to the job;
-    # the normalization study's job peaks near 1.4 GB with 4 (workflow.cores would fail a remote
-    # run, where --cores is not set).
-    threads: 4
+    # One by default: the studies' figure jobs and the other reporting jobs then share the cores
+    # as they free up (with 2, a figure job waited for both while the statistics held one).
+    # More with --set-threads figures=N (each process adds about 150 MB, PSS).
+    threads: 1
     priority: study_priority
     log:
         f"{OUT}/logs/figures/{{study}}.log",

@@ -29,22 +29,50 @@ def sums_query(source: str, keys: Sequence[str], where: str = "") -> str:
     """DuckDB SQL: per group of `keys` over `source` (a table, or read_parquet of the run files),
     in key order: `episodes` (rows), and per metric m of METRICS, `m` its sum over the rows that
     are not null (Kahan-compensated, DuckDB's fsum, as pandas' groupby sum is; NaN and inf
-    propagate, as they do in the mean), `m_nan` the rows where it is null or NaN, and
-    `m_nonfinite` those where it is null, NaN or +-inf. `means` turns them into per-seed means."""
+    propagate: a sum is finite only where every value is) and `m_values` those rows."""
     columns = []
     for metric in METRICS:
         x = f'CAST("{metric}" AS DOUBLE)'
-        columns += [
-            f'fsum({x}) AS "{metric}"',
-            f'count(*) FILTER ({x} IS NULL OR isnan({x})) AS "{metric}_nan"',
-            f'count(*) FILTER ({x} IS NULL OR NOT isfinite({x})) AS "{metric}_nonfinite"',
-        ]
+        columns += [f'fsum({x}) AS "{metric}"', f'count({x}) AS "{metric}_values"']
     by = ", ".join(f'"{key}"' for key in keys)
     return f"SELECT {by}, count(*) AS episodes, {', '.join(columns)} FROM {source} {where} GROUP BY {by} ORDER BY {by}"
 
 
+def nonfinite_query(source: str, keys: Sequence[str], where: str = "") -> str:
+    """DuckDB SQL: per group of `keys` over the rows of `source` with some metric NaN or +-inf:
+    per metric m, `m_nan` and `m_inf`, its rows of each. Read only where a sum is not finite
+    (`counted`): counting them in every group as well took half of sums_query's time."""
+    nonfinite = " OR ".join(f'NOT isfinite(CAST("{metric}" AS DOUBLE))' for metric in METRICS)
+    columns = []
+    for metric in METRICS:
+        x = f'CAST("{metric}" AS DOUBLE)'
+        columns += [f'count(*) FILTER (isnan({x})) AS "{metric}_nan"', f'count(*) FILTER (isinf({x})) AS "{metric}_inf"']
+    by = ", ".join(f'"{key}"' for key in keys)
+    condition = f"{where} AND ({nonfinite})" if where else f"WHERE {nonfinite}"
+    return f"SELECT {by}, {', '.join(columns)} FROM {source} {condition} GROUP BY {by}"
+
+
+def counted(sums: pd.DataFrame, nonfinite: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
+    """`sums_query`'s table with, per metric m, `m_nan`, its rows null or NaN, and `m_nonfinite`,
+    those null, NaN or +-inf, from `nonfinite_query`'s table (groups absent there have none)."""
+    table = sums.merge(nonfinite, on=list(keys), how="left", validate="one_to_one") if len(nonfinite) else sums.copy()
+    for metric in METRICS:
+        nulls = table["episodes"] - table[f"{metric}_values"]
+        nan, inf = (table[f"{metric}_{kind}"].fillna(0) if f"{metric}_{kind}" in table else 0 for kind in ("nan", "inf"))
+        table[f"{metric}_nan"] = (nulls + nan).astype("int64")
+        table[f"{metric}_nonfinite"] = (nulls + nan + inf).astype("int64")
+    return table.drop(columns=[f"{m}_{kind}" for m in METRICS for kind in ("values", "inf")], errors="ignore")
+
+
+def owners_with_nonfinite_sums(sums: pd.DataFrame, owner: str) -> list[Any]:
+    """The `owner`s (runs) with a metric's sum not finite: only they can have a NaN or inf value."""
+    with np.errstate(invalid="ignore"):
+        bad = ~np.isfinite(sums[list(METRICS)].to_numpy(np.float64)) & sums[[f"{m}_values" for m in METRICS]].to_numpy().astype(bool)
+    return sorted(set(sums.loc[bad.any(axis=1), owner]))
+
+
 def means(sums: pd.DataFrame, owner: Sequence[str]) -> pd.DataFrame:
-    """Per-seed means from `sums_query`'s table: per metric, its sum over `episodes` (NaN where
+    """Per-seed means from `counted`'s table: per metric, its sum over `episodes` (NaN where
     any value is null or NaN), and `<metric>_nonfinite`, how many values are inf or NaN, counted
     only where the metric is present in some row of the same `owner` (the run): a metric that is
     null in every row of a run is one its policy does not have (entropy of DDPG and TD3): its
@@ -60,25 +88,41 @@ def means(sums: pd.DataFrame, owner: Sequence[str]) -> pd.DataFrame:
 
 
 def plain(frame: pd.DataFrame) -> pd.DataFrame:
-    """Categorical columns back to strings: the tables the other steps read keep their dtypes."""
-    return frame.astype({column: "str" for column in frame.columns if isinstance(frame[column].dtype, pd.CategoricalDtype)})
+    """Categorical columns back to strings: the tables the other steps read keep their dtypes.
+    Taken by their codes (astype would make a Python string per row: a second per column of a
+    study's million rows)."""
+    return frame.assign(
+        **{
+            column: pd.Series(pd.array(values.cat.categories.astype("str")).take(values.cat.codes.to_numpy(), allow_fill=True), index=frame.index)
+            for column, values in frame.items()
+            if isinstance(values.dtype, pd.CategoricalDtype)
+        }
+    )
 
 
 def run_point_sums(paths: Sequence[str | Path], epoch_steps: int, epochs: int, partial: bool = False) -> pd.DataFrame:
     """`sums_query` per (run, timesteps) over the runs' evaluation files, at the study's epoch
-    boundaries (timesteps = epoch x epoch_steps, epoch 0..epochs) only; millions of episode rows
-    are read by DuckDB in one pass and never held. A file that is missing or cannot be read
+    boundaries (timesteps = epoch x epoch_steps, epoch 0..epochs) only, `counted` with
+    `nonfinite_query` over the runs whose sums are not finite (none, mostly); millions of episode
+    rows are read by DuckDB in one pass and never held. A file that is missing or cannot be read
     raises CorruptOutput naming it, or with partial its run is left out (counted missing)."""
     import duckdb
 
+    keys = ["run", "timesteps"]
     where = f"WHERE timesteps % {int(epoch_steps)} = 0 AND timesteps <= {int(epochs) * int(epoch_steps)}"
     connection = duckdb.connect(config=DUCKDB)
     paths = [str(path) for path in paths]
     while True:
         if not paths:
-            return pd.DataFrame(columns=["run", "timesteps", "episodes"])
+            return pd.DataFrame(columns=[*keys, "episodes"])
         try:
-            return connection.execute(sums_query("read_parquet($paths)", ["run", "timesteps"], where), {"paths": paths}).df()
+            sums = connection.execute(sums_query("read_parquet(?)", keys, where), [paths]).df()
+            bad = owners_with_nonfinite_sums(sums, "run")
+            nonfinite = pd.DataFrame()
+            if bad:  # a file holds one run: DuckDB skips the others' row groups by their statistics
+                only = f"{where} AND run IN ({', '.join('?' for _ in bad)})"
+                nonfinite = connection.execute(nonfinite_query("read_parquet(?)", keys, only), [paths, *bad]).df()
+            return counted(sums, nonfinite, keys)
         except duckdb.Error as error:
             broken = outputs.unreadable(paths)
             if not broken:
@@ -180,12 +224,12 @@ def aggregate_study(
     points["epoch"] = points["timesteps"] // epoch_steps
     index["epochs_done"] = epochs_done(index, points, epochs, partial).astype("int64")
     index["finished"] = index["epochs_done"] == epochs + 1
-    seeds = study_seeds(index[[*LABELS, "run"]], points)
+    seeds = categorical_seeds(index[[*LABELS, "run"]], points)
     training = [runs.run_outputs(key)["training"] for key in points["run"].unique()]
     return {
         "index": index,
-        "seeds": seeds,
-        "aggregate": aggregate_seeds(seeds),
+        "seeds": plain(seeds),
+        "aggregate": plain(aggregate_seeds(seeds)),
         "timing": study_timing(index[[*LABELS, "run"]], read_timing(training), epoch_steps, epochs),
     }
 
@@ -217,8 +261,16 @@ def study_seeds(index: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
     """The seeds table (SEED_COLUMNS) of a study: its index (labels, run) joined to the runs'
     per-point sums (run_point_sums, with `epoch`), the means taken (`means`, per run), in label
     and epoch order. Labels whose run has no rows are absent."""
-    labelled = index.merge(points, on="run", how="inner", validate="many_to_many")
-    return plain(means(labelled, ["run"]).sort_values([*GROUP, "seed"], kind="stable")[SEED_COLUMNS].reset_index(drop=True))
+    return plain(categorical_seeds(index, points))
+
+
+def categorical_seeds(index: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
+    """study_seeds with its label columns categorical (categories in sorted order, so that they
+    sort as the strings do): pandas then groups and sorts a study's million rows by their codes,
+    not by hashing the strings again at every step."""
+    labels = index.astype({column: "category" for column in LABELS if column != "seed"})
+    labelled = labels.merge(points, on="run", how="inner", validate="many_to_many")
+    return means(labelled, ["run"]).sort_values([*GROUP, "seed"], kind="stable")[SEED_COLUMNS].reset_index(drop=True)
 
 
 def seed_means(episodes: pd.DataFrame) -> pd.DataFrame:
@@ -232,11 +284,11 @@ def seed_means(episodes: pd.DataFrame) -> pd.DataFrame:
     mean is NaN with a count of 0, and `aggregate` leaves it out."""
     import duckdb
 
-    keys = [*GROUP, "seed"]
+    keys = [*GROUP, "seed", "timesteps"]
     connection = duckdb.connect(config=DUCKDB)
     connection.register("episodes", plain(episodes))  # DuckDB reads strings, not categoricals
-    sums = connection.execute(sums_query("episodes", [*keys, "timesteps"])).df()
-    return plain(means(sums, [key for key in keys if key != "epoch"])[SEED_COLUMNS].astype({"seed": "int64", "timesteps": "int64"}))
+    sums = counted(connection.execute(sums_query("episodes", keys)).df(), connection.execute(nonfinite_query("episodes", keys)).df(), keys)
+    return plain(means(sums, [key for key in keys if key not in ("epoch", "timesteps")])[SEED_COLUMNS].astype({"seed": "int64", "timesteps": "int64"}))
 
 
 #: The aggregate table's columns.

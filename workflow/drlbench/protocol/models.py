@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import enum
-import functools
 import importlib
 import inspect
 from collections.abc import Mapping
@@ -17,7 +16,8 @@ from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecNormalize
 
-from drlbench.plan.registry import ACTIVATIONS, ALGORITHM_CLASSES, OPTIMIZERS, SCHEDULED
+from drlbench.plan.registry import ACTIVATIONS, OPTIMIZERS, SCHEDULED
+from drlbench.protocol.classes import algorithm_class
 from drlbench.protocol.envs import make_env
 from drlbench.protocol.overhead import skip_dynamo_import
 
@@ -134,28 +134,6 @@ def resolved_hyperparameters(model: BaseAlgorithm) -> dict[str, Any]:
     if normalizer is not None:
         values["observation_normalization"] = {"clip_obs": normalizer.clip_obs, "epsilon": normalizer.epsilon, "min_var": getattr(normalizer, "min_var", 0.0)}
     return {k: _plain(v) for k, v in sorted(values.items())}
-
-
-@functools.cache
-def algorithm_class(name: str) -> type:
-    if name not in ALGORITHM_CLASSES:
-        raise ValueError(f"unknown algorithm class {name!r}; allowed: {list(ALGORITHM_CLASSES)}")
-    module, _, cls = name.rpartition(".")
-    return getattr(importlib.import_module(module), cls)
-
-
-def hyperparameter(algorithm: Mapping[str, Any], name: str) -> Any:
-    """The value a model of this resolved algorithm entry runs with: the config's, else the
-    class's own default (read off its signature, never a default of ours)."""
-    if name in algorithm["hyperparameters"]:
-        return algorithm["hyperparameters"][name]
-    cls = algorithm_class(algorithm["class"])
-    for klass in cls.__mro__:
-        if "__init__" in vars(klass):
-            parameter = inspect.signature(klass.__init__).parameters.get(name)
-            if parameter is not None and parameter.default is not inspect.Parameter.empty:
-                return parameter.default
-    raise KeyError(f"{algorithm['class']} has no hyperparameter {name!r}")
 
 
 def model_kwargs(hyperparameters: Mapping[str, Any], action_dim: int) -> dict[str, Any]:

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import base64
 import datetime
-import io
-import os
 import re
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
@@ -34,9 +32,6 @@ TEMPLATE = "template.html.j2"
 #: page, sorted with the others, printed): the thesis-size comparison tables have a thousand rows.
 LONG_TABLE = 20
 SHOWN_ROWS = 10
-#: Colours of an embedded figure: matplotlib's flat colours and their anti-aliasing fit a palette,
-#: at about a quarter of the bytes of the RGBA PNG (the thesis-size report: 35 MB of figures otherwise).
-PALETTE = 256
 
 
 def html_table(frame: pd.DataFrame, shown: int | None = None) -> str:
@@ -56,22 +51,13 @@ def html_table(frame: pd.DataFrame, shown: int | None = None) -> str:
 
 
 def embedded_png(path: str) -> tuple[str, tuple[int, int]]:
-    """A figure as a data URI of a palette PNG (the file as it is where that is no smaller), and
-    its size in pixels."""
+    """A figure as a data URI of its PNG (figures.save wrote it as a palette PNG), and its size in
+    pixels."""
     with Image.open(path) as image:
-        data = _palette_png(image) if image.mode in ("RGB", "RGBA") else b""
         size = image.size
-    if not data or len(data) >= os.path.getsize(path):
-        with open(path, "rb") as handle:
-            data = handle.read()
+    with open(path, "rb") as handle:
+        data = handle.read()
     return "data:image/png;base64," + base64.b64encode(data).decode(), size
-
-
-def _palette_png(image: Image.Image) -> bytes:
-    buffer = io.BytesIO()
-    # No dithering: it would speckle flat areas and compress worse.
-    image.quantize(PALETTE, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE).save(buffer, "PNG")
-    return buffer.getvalue()
 
 
 # Blocks of a section: the template renders each kind.

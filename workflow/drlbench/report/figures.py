@@ -26,12 +26,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-import seaborn as sns
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.legend import Legend
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
+from PIL import Image
 
 from drlbench.analysis.comparisons import arm_names
 from drlbench.analysis.scores import ALL_LIBRARIES
@@ -53,12 +54,28 @@ KEYS = ["study", "library", "task", "algo", "variant", "seed", "epoch"]
 RUN_LINE = {"linestyle": (0, (1, 1.5)), "linewidth": 1.0, "alpha": 0.9}
 
 
+#: seaborn's whitegrid theme in the notebook context (theme.mplstyle says why it is a file).
+THEME = Path(__file__).with_name("theme.mplstyle")
+DPI = 110
+#: Colours of a saved figure: matplotlib's flat colours and their anti-aliasing fit a palette, at
+#: about a quarter of the bytes of an RGBA PNG (the report embeds every figure: 35 MB of them at
+#: thesis size otherwise), and encoding it takes less time than the RGBA PNG.
+PALETTE = 256
+
+
 def save(fig: plt.Figure, path: str | Path) -> None:
-    """Write a figure as the pipeline's PNG, atomically (never half a file under its name), and
-    free it: one job draws a study's figures."""
+    """Write a figure as the pipeline's PNG (DPI, a PALETTE-colour palette: median 2 levels off the
+    RGBA rendering, more on anti-aliased edges), atomically (never half a file under its name),
+    and free it: one job draws a study's figures."""
     try:
+        fig.set_dpi(DPI)  # drawn at it (_grid): _finish placed everything, "tight" would measure it all again
+        canvas = FigureCanvasAgg(fig)
+        canvas.draw()
+        image = Image.frombuffer("RGBA", canvas.get_width_height(physical=True), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+        # No dithering: it would speckle flat areas and compress worse.
+        palette = image.quantize(PALETTE, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
         with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=110, format="png")  # _finish placed everything: "tight" would measure it all again
+            palette.save(tmp, format="PNG")
     finally:
         plt.close(fig)
 
@@ -71,7 +88,11 @@ def algorithm_order(algorithms: Sequence[str]) -> list[str]:
 def algorithm_colors(algorithms: Sequence[str]) -> dict[str, tuple[float, float, float]]:
     """A fixed color per algorithm of the registry, the same in every figure of every study."""
     order = list(THESIS_ALGORITHMS) + sorted(set(algorithms) - set(THESIS_ALGORITHMS))
-    palette = sns.color_palette("tab10", n_colors=10) + sns.color_palette("husl", n_colors=max(0, len(order) - 10))
+    palette = [tuple(color) for color in matplotlib.colormaps["tab10"].colors]
+    if len(order) > 10:
+        import seaborn as sns  # only then: it imports scipy.stats, seconds a job
+
+        palette += sns.color_palette("husl", n_colors=len(order) - 10)
     return {algo: palette[i] for i, algo in enumerate(order)}
 
 
@@ -127,9 +148,15 @@ def _sort_arms(arms: Iterable[str], algorithms: Sequence[str]) -> list[str]:
 
 def _grid(rows: int, columns: int, *, width: float = 4.6, height: float = 3.4, **share: Any) -> tuple[plt.Figure, np.ndarray]:
     """The whitegrid panels, with room on the right for the legend (placed by _finish)."""
-    sns.set_theme(style="whitegrid", context="notebook")
+    plt.style.use(THEME)
+    # Titles at the panels' top: matplotlib's automatic placement measures every tick label of
+    # every panel again at each draw (the ticks are below, so it would put them there too).
+    plt.rcParams["axes.titley"] = 1.0
     rows, columns = max(rows, 1), max(columns, 1)
-    return plt.subplots(rows, columns, figsize=(max(width * columns + 1.6, 7.5), height * rows + 0.9), squeeze=False, **share)
+    size = (max(width * columns + 1.6, 7.5), height * rows + 0.9)
+    # At the saved DPI from the start: the texts _fit measures are then measured once (matplotlib
+    # caches a text's extent per DPI).
+    return plt.subplots(rows, columns, figsize=size, dpi=DPI, squeeze=False, **share)
 
 
 def _placeholder(ax: plt.Axes, text: str = EMPTY) -> None:
@@ -187,10 +214,12 @@ def _draw_lines(
     for key, line in lines.groupby(keys if len(keys) > 1 else keys[0], sort=False):
         line = line.sort_values(where)
         label, color, linestyle = style(key)
-        finite = np.isfinite(line["mean"].to_numpy(float)) & np.isfinite(line[x].to_numpy(float))
-        ax.plot(line[x].where(finite), line["mean"].where(finite), linestyle, color=color, label=label, linewidth=1.8)
+        xs, means = line[x].to_numpy(float), line["mean"].to_numpy(float)
+        finite = np.isfinite(means) & np.isfinite(xs)
+        xs = np.where(finite, xs, np.nan)
+        ax.plot(xs, np.where(finite, means, np.nan), linestyle, color=color, label=label, linewidth=1.8)
         if band:
-            ax.fill_between(line[x].where(finite), line["low"], line["high"], color=color, alpha=0.2, linewidth=0)
+            ax.fill_between(xs, line["low"].to_numpy(float), line["high"].to_numpy(float), color=color, alpha=0.2, linewidth=0)
         if not finite.all():
             flagged.append(f"{label} {_where(where, line.loc[~finite, where].tolist())}")
     return flagged
@@ -664,21 +693,30 @@ def study_drawings(
     bias_figure (out["bias"]/task.png), and each figure of the study (out["figures"]/task/name.png),
     the slowest (cost) first, so that no process is left drawing one alone at the end.
     tables: the study's aggregate, index, seeds and timing; the rest as study_figure takes them."""
-    aggregate, index, seeds, timing = (tables[name] for name in ("aggregate", "index", "seeds", "timing"))
-    drawings = [(Path(out["cost"]) / f"{task}.png", partial(cost_figure, seeds, timing, index, task, algorithms)) for task in tasks]
-    drawings += [(Path(out["bias"]) / f"{task}.png", partial(bias_figure, seeds, index, task, algorithms, epoch_steps=epoch_steps)) for task in tasks]
+    # Each table split by task once: a figure filters only its task's rows (a study's seeds are a
+    # million rows at thesis size, and every figure of each task would filter them again).
+    of_task = {name: _by_task(tables[name], {*tasks, *(figure["task"] for figure in figures)}) for name in ("aggregate", "index", "seeds", "timing")}
+    aggregate, index, seeds, timing = (of_task[name] for name in ("aggregate", "index", "seeds", "timing"))
+    drawings = [(Path(out["cost"]) / f"{task}.png", partial(cost_figure, seeds[task], timing[task], index[task], task, algorithms)) for task in tasks]
+    drawings += [
+        (Path(out["bias"]) / f"{task}.png", partial(bias_figure, seeds[task], index[task], task, algorithms, epoch_steps=epoch_steps)) for task in tasks
+    ]
     study = partial(
-        study_figure,
-        aggregate,
-        index,
-        algorithms=algorithms,
-        fixed_horizon=fixed_horizon,
-        epoch_steps=epoch_steps,
-        seeds=seeds,
-        bands=tuple(bands),
-        run_percentiles=tuple(run_percentiles),
+        study_figure, algorithms=algorithms, fixed_horizon=fixed_horizon, epoch_steps=epoch_steps, bands=tuple(bands), run_percentiles=tuple(run_percentiles)
     )
-    return drawings + [(Path(out["figures"]) / figure["task"] / f"{figure['name']}.png", partial(study, figure=figure)) for figure in figures]
+    return drawings + [
+        (
+            Path(out["figures"]) / figure["task"] / f"{figure['name']}.png",
+            partial(study, aggregate[figure["task"]], index[figure["task"]], figure=figure, seeds=seeds[figure["task"]]),
+        )
+        for figure in figures
+    ]
+
+
+def _by_task(table: pd.DataFrame, tasks: Iterable[str]) -> dict[str, pd.DataFrame]:
+    """Per task, the table's rows of it (none: an empty table of its columns)."""
+    groups = dict(tuple(table.groupby("task", sort=False, observed=True)))
+    return {task: groups.get(task, table.iloc[:0]) for task in tasks}
 
 
 def _draw(number: int) -> None:

@@ -16,7 +16,7 @@ from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, 
 from drlbench.plan.registry import is_on_policy
 from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
-from drlbench.protocol.models import hyperparameter
+from drlbench.protocol.classes import hyperparameter
 from drlbench.report.labels import METRIC_LABELS
 from drlbench.stats.hypothesis import MOST_SEEDS
 

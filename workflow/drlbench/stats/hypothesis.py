@@ -12,9 +12,11 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
-from scipy import stats
 
 from drlbench.stats.intervals import welch_df
+
+# scipy.stats takes seconds to import: the functions that use it import it, so that the figure and
+# report jobs, which import this module for its names, do not pay for it.
 
 
 def sample_summary(x: Sequence[float]) -> tuple[int, float, float]:
@@ -39,6 +41,8 @@ def welch_from_summaries(n_a, mean_a, s_a, n_b, mean_b, s_b) -> tuple[np.ndarray
     (ddof=1), all (k,) -> (t, df, p), each (k,): scipy's own formulas (ttest_ind_from_stats, whose
     df is NaN -> 1 where both variances are 0), with p = 2 t.sf(|t|, df). NaN where n < 2 or a
     mean or deviation is not finite (a non-finite value in the sample), as in `welch_test`."""
+    from scipy import stats
+
     n_a, mean_a, s_a, n_b, mean_b, s_b = (np.asarray(x, dtype=np.float64) for x in (n_a, mean_a, s_a, n_b, mean_b, s_b))
     valid = (n_a >= 2) & (n_b >= 2) & np.isfinite(mean_a) & np.isfinite(mean_b) & np.isfinite(s_a) & np.isfinite(s_b)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -53,6 +57,8 @@ def welch_from_summaries(n_a, mean_a, s_a, n_b, mean_b, s_b) -> tuple[np.ndarray
 def one_sample_test(x: Sequence[float]) -> tuple[float, float, float]:
     """(t, df, p) of the two-sided one-sample t-test of mean(x) = 0 (scipy.stats.ttest_1samp):
     t = mean / (s / sqrt(n)), df = n - 1. x: (n,), n >= 2."""
+    from scipy import stats
+
     x = np.asarray(x, dtype=np.float64)
     if len(x) < 2 or not np.isfinite(x).all():
         return float("nan"), float("nan"), float("nan")
@@ -109,6 +115,8 @@ def power(difference: float, s_a: float, s_b: float | None, n: np.ndarray, alpha
     standard deviation s_a). The statistic is noncentral t with noncentrality
     |difference| / sqrt(v / n), v = s_a^2 + s_b^2 (or s_a^2), and df = Welch-Satterthwaite's for
     equal n, (n - 1) v^2 / (s_a^4 + s_b^4) (or n - 1). n: (k,) -> (k,)."""
+    from scipy import stats
+
     n = np.asarray(n, dtype=np.float64)
     variance = s_a**2 + (s_b**2 if s_b is not None else 0.0)
     df = welch_df(s_a**2 / n, n, s_b**2 / n, n) if s_b is not None else n - 1

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 
 def t_interval(values: Sequence[float], confidence: float = 0.95) -> tuple[int, float, float, float, float]:
@@ -41,10 +41,19 @@ def welch_df(v_a, n_a, v_b, n_b) -> np.ndarray:
     return np.where(np.isnan(df) & (v_a + v_b == 0), 1.0, df)
 
 
+def t_quantile(q, df):
+    """Student's t quantile, elementwise: scipy.stats.t.ppf(q, df), NaN where df <= 0 or is NaN.
+    Through scipy.special.stdtrit, which t.ppf calls: scipy.stats takes seconds to import, and
+    the aggregate and figure jobs need only this."""
+    df = np.asarray(df, dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        return np.where(df > 0, special.stdtrit(np.where(df > 0, df, 1.0), q), np.nan)
+
+
 def t_half_width(s, n, confidence: float = 0.95):
     """Half the Student-t interval of a mean, elementwise: t_{n-1} s / sqrt(n), t_{n-1} the
     two-sided critical value at `confidence` with n - 1 degrees of freedom (n >= 2)."""
-    return stats.t.ppf(0.5 + confidence / 2, n - 1) * s / np.sqrt(n)
+    return t_quantile(0.5 + confidence / 2, n - 1) * s / np.sqrt(n)
 
 
 def welch_interval(n_a: int, mean_a: float, s_a: float, n_b: int, mean_b: float, s_b: float, confidence: float = 0.95) -> tuple[float, float, float, float]:
@@ -65,6 +74,6 @@ def welch_intervals(n_a, mean_a, s_a, n_b, mean_b, s_b, confidence: float = 0.95
     with np.errstate(divide="ignore", invalid="ignore"):
         v_a, v_b = s_a**2 / n_a, s_b**2 / n_b
         df = welch_df(v_a, n_a, v_b, n_b)
-        half = np.where(v_a + v_b == 0, 0.0, stats.t.ppf(0.5 + confidence / 2, df) * np.sqrt(v_a + v_b))
+        half = np.where(v_a + v_b == 0, 0.0, t_quantile(0.5 + confidence / 2, df) * np.sqrt(v_a + v_b))
     enough = (n_a >= 2) & (n_b >= 2)
     return d, np.where(enough, d - half, np.nan), np.where(enough, d + half, np.nan), np.where(enough, df, np.nan)

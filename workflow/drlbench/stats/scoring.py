@@ -11,7 +11,9 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
-from scipy import stats
+
+# scipy.stats takes seconds to import: the functions that use it import it, so that the figure and
+# report jobs, which import this module for its names, do not pay for it.
 
 #: The aggregates of normalized scores, in the order `score_aggregates` returns them.
 AGGREGATES = ("IQM", "median", "mean", "optimality gap")
@@ -19,6 +21,8 @@ AGGREGATES = ("IQM", "median", "mean", "optimality gap")
 
 def iqm(x: np.ndarray, axis: int = -1) -> np.ndarray:
     """Interquartile mean: the mean of the middle 50% (scipy.stats.trim_mean, 25% cut at each end)."""
+    from scipy import stats
+
     return stats.trim_mean(x, 0.25, axis=axis)
 
 
@@ -56,6 +60,8 @@ def probability_of_improvement(*samples: np.ndarray, axis: int = -1) -> np.ndarr
     """P(X > Y), averaged over tasks: samples are T per-task samples of X then T of Y, and per task
     P = (#{x > y} + #{x = y} / 2) / (n_x n_y) over all pairs of runs (the Mann-Whitney U statistic
     over n_x n_y)."""
+    from scipy import stats
+
     tasks = len(samples) // 2
     per_task = []
     for x, y in zip(samples[:tasks], samples[tasks:]):
@@ -185,6 +191,8 @@ def stratified_intervals(
     the draws depend only on the task sizes, so the items that share them share one call and
     every item gets the very draws, and so the interval, that `stratified_interval` gives it.
     The interval is NaN where a task has fewer than 2 runs or an item has a value not finite."""
+    from scipy import stats
+
     results: list[tuple[np.ndarray, np.ndarray, np.ndarray] | None] = [None] * len(items)
     by_sizes: dict[tuple[int, ...], list[int]] = {}
     for i, samples in enumerate(items):
