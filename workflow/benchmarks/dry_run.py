@@ -32,7 +32,7 @@ KEYS = {keys!r}
 rule all:
     input: "report.txt", [path.format(run=key) for key in KEYS for path in {outputs!r}.values()]
 rule aggregate:
-    input: expand({evaluation!r}, run=KEYS)
+    input: expand({manifest!r}, run=KEYS)
     output: "report.txt"
     shell: "touch {{output}}"
 rule train:
@@ -47,7 +47,7 @@ def bare_snakefile(directory: Path, keys: list[str]) -> Path:
     nothing else."""
     outputs = {"manifest": runs.run_outputs("{run}")["manifest"]}
     path = directory / "Snakefile"
-    path.write_text(BARE.format(keys=keys, outputs=outputs, evaluation=outputs["evaluation"]))
+    path.write_text(BARE.format(keys=keys, outputs=outputs, manifest=outputs["manifest"]))
     return path
 
 
