@@ -459,7 +459,6 @@ def timed(command: list[str]) -> float:
 
 
 def reporting_item(directory: Path | None) -> list[Row]:
-    import report_size
     from reporting_speed import figure_floor, read_once, read_once_duckdb
     from synthetic import fabricate
 
@@ -474,7 +473,12 @@ def reporting_item(directory: Path | None) -> list[Row]:
         result = subprocess.run([sys.executable, __file__, "--downstream", str(where)], check=True, capture_output=True, text=True)
         measured = json.loads(result.stdout.splitlines()[-1])
         report = where / "results" / "partial" / "report" / "report.html"
-        opened = report_size.measure(report) if report.exists() else None
+        # In a child too: Chromium started from this process, which has run DuckDB's threads and
+        # matplotlib, closed its DevTools pipe at once (report_size.py alone opens it).
+        opened = None
+        if report.exists():
+            measured_report = subprocess.run([sys.executable, BENCHMARKS / "report_size.py", report, "--json"], check=True, capture_output=True, text=True)
+            opened = json.loads(measured_report.stdout.splitlines()[-1])
     pipeline_s, jobs = measured["seconds"], measured["jobs"]
     largest = max(jobs, key=lambda job: job["max_pss_mb"])
     slowest = sorted(jobs, key=lambda job: -job["s"])[:4]
