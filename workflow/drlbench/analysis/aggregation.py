@@ -5,7 +5,7 @@ at thesis scale, never held in memory); what is left per point is small and done
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -111,24 +111,36 @@ def run_point_sums(paths: Sequence[str | Path], epoch_steps: int, epochs: int, p
     keys = ["run", "timesteps"]
     where = f"WHERE timesteps % {int(epoch_steps)} = 0 AND timesteps <= {int(epochs) * int(epoch_steps)}"
     connection = duckdb.connect(config=DUCKDB)
-    paths = [str(path) for path in paths]
-    while True:
+
+    def read(paths: list[str]) -> pd.DataFrame:
         if not paths:
             return pd.DataFrame(columns=[*keys, "episodes"])
+        sums = connection.execute(sums_query("read_parquet(?)", keys, where), [paths]).df()
+        bad = owners_with_nonfinite_sums(sums, "run")
+        nonfinite = pd.DataFrame()
+        if bad:  # a file holds one run: DuckDB skips the others' row groups by their statistics
+            only = f"{where} AND run IN ({', '.join('?' for _ in bad)})"
+            nonfinite = connection.execute(nonfinite_query("read_parquet(?)", keys, only), [paths, *bad]).df()
+        return counted(sums, nonfinite, keys)
+
+    return _readable(read, paths, partial)
+
+
+def _readable(read: Callable[[list[str]], pd.DataFrame], paths: Sequence[str | Path], partial: bool = False) -> pd.DataFrame:
+    """read(paths), DuckDB over the run files; where it fails on one, that file (outputs.unreadable
+    reads each footer): CorruptOutput naming it, or with partial the read again without it."""
+    import duckdb
+
+    paths = [str(path) for path in paths]
+    while True:
         try:
-            sums = connection.execute(sums_query("read_parquet(?)", keys, where), [paths]).df()
-            bad = owners_with_nonfinite_sums(sums, "run")
-            nonfinite = pd.DataFrame()
-            if bad:  # a file holds one run: DuckDB skips the others' row groups by their statistics
-                only = f"{where} AND run IN ({', '.join('?' for _ in bad)})"
-                nonfinite = connection.execute(nonfinite_query("read_parquet(?)", keys, only), [paths, *bad]).df()
-            return counted(sums, nonfinite, keys)
+            return read(paths)
         except duckdb.Error as error:
             broken = outputs.unreadable(paths)
             if not broken:
                 raise
             if not partial:
-                raise outputs.corrupt_output(broken[0][0], broken[0][1]) from error
+                raise outputs.corrupt_output(*broken[0]) from error
             paths = [path for path in paths if path not in dict(broken)]
 
 
@@ -238,18 +250,14 @@ def read_timing(paths: Sequence[str | Path]) -> pd.DataFrame:
     """The runs' training.parquet tables, concatenated (CorruptOutput naming one that cannot be read)."""
     import duckdb
 
-    if not paths:
-        return pd.DataFrame(columns=["run", *TIMING_COLUMNS]).astype({"timesteps": "int64"})
     connection = duckdb.connect(config=DUCKDB)
-    paths = [str(path) for path in paths]
-    try:
-        table = connection.execute(f"SELECT run, {', '.join(TIMING_COLUMNS)} FROM read_parquet($paths)", {"paths": paths}).df()
-    except duckdb.Error as error:
-        broken = outputs.unreadable(paths)
-        if broken:
-            raise outputs.corrupt_output(*broken[0]) from error
-        raise
-    return table.astype({"timesteps": "int64"})
+
+    def read(paths: list[str]) -> pd.DataFrame:
+        if not paths:
+            return pd.DataFrame(columns=["run", *TIMING_COLUMNS]).astype({"timesteps": "int64"})
+        return connection.execute(f"SELECT run, {', '.join(TIMING_COLUMNS)} FROM read_parquet(?)", [paths]).df().astype({"timesteps": "int64"})
+
+    return _readable(read, paths)
 
 
 GROUP = [*(column for column in LABELS if column != "seed"), "epoch"]
