@@ -21,8 +21,8 @@ Items (the goals are issue 9's; startup's is issue 17's):
   planning    the thesis dry run against a bare Snakefile with as many train jobs and outputs; the
               status command on a half-finished thesis tree against walking that tree.
   reporting   aggregate + statistics + figures + report on a synthetic thesis-size result set
-              against reading its Parquet files once (pandas file by file, DuckDB in one pass) and
-              one figure drawn by matplotlib alone; each job's wall time and the peak memory of its
+              against reading its Parquet files once (pandas file by file, DuckDB in one pass), one
+              figure drawn by matplotlib alone, and every figure's shape drawn by matplotlib alone; each job's wall time and the peak memory of its
               process tree (Snakemake's benchmark files); the report's size and time to render.
   memory      each algorithm's job at thesis scale on its largest task (replay buffer prefilled),
               peak resident memory against the mem_mb the SLURM profile requests.
@@ -459,7 +459,7 @@ def timed(command: list[str]) -> float:
 
 
 def reporting_item(directory: Path | None) -> list[Row]:
-    from reporting_speed import figure_floor, read_once, read_once_duckdb
+    from reporting_speed import figure_floor, figures_floor, read_once, read_once_duckdb
     from synthetic import fabricate
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -469,6 +469,7 @@ def reporting_item(directory: Path | None) -> list[Row]:
         read_s, episodes = read_once(where)
         duck_s = read_once_duckdb(where, os.cpu_count() or 1)
         figure_s = figure_floor()
+        figures_s, drawn = figures_floor(THESIS)
         # In a child of its own, so that its peak memory is its jobs' alone, not an earlier item's.
         result = subprocess.run([sys.executable, __file__, "--downstream", str(where)], check=True, capture_output=True, text=True)
         measured = json.loads(result.stdout.splitlines()[-1])
@@ -486,6 +487,13 @@ def reporting_item(directory: Path | None) -> list[Row]:
     rows = [
         Row("reporting", "read every run table once: pandas file by file / DuckDB in one pass", read_s, duck_s, None),
         Row("reporting", "one study-sized figure, matplotlib alone, fixed layout (s)", figure_s, 1.0, None),
+        Row(
+            "reporting",
+            f"the figure jobs' seconds / matplotlib alone drawing their {drawn} figures in one process",
+            sum(job["s"] for job in jobs if job["job"].startswith("figures/")),
+            figures_s,
+            None,
+        ),
         Row("reporting", "aggregate + statistics + figures + report / reading once (DuckDB)", pipeline_s, duck_s, None, detail=detail),
         Row("reporting", "aggregate + statistics + figures + report / the goal of 90 s", pipeline_s, 90.0, 1.0),
         Row("reporting", f"largest process tree of one job ({largest['job']}, PSS) / the goal of 2 GB", largest["max_pss_mb"], 2048.0, 1.0, unit="MB"),
