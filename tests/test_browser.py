@@ -8,6 +8,7 @@ Skipped without Chromium (apt-get install chromium, or set CHROMIUM=<binary>); w
 DRLBENCH_BROWSER_TEST=1 (.ci/run sets it where it installed Chromium) its absence fails them."""
 
 import base64
+import fcntl
 import io
 import os
 import stat
@@ -135,6 +136,38 @@ def test_ready_seconds_and_evaluate(tmp_path, png):
     assert browser.evaluate(good, "[window.innerWidth, window.innerHeight]", width=800, height=600) == [800, 600]  # the viewport, exactly
     assert browser.evaluate(good, "matchMedia('print').matches") is False
     assert browser.evaluate(good, "matchMedia('print').matches", media="print") is True
+
+
+def test_chromiums_pipe_ends_are_its_inherited_fds_3_and_4_even_where_their_dups_are_3_and_4():
+    """Where fds 3 and 4 are free when Chromium's process maps its pipe (the performance benchmark,
+    after matplotlib had closed its font files), the ends' dups are 3 and 4 themselves, and a dup2
+    onto itself left them close-on-exec: Chromium closed its DevTools pipe at once. Checked in a
+    forked process with 3 and 4 closed, the ends of two pipes above them."""
+    pipes = os.pipe() + os.pipe()
+    ends = [fcntl.fcntl(fd, fcntl.F_DUPFD_CLOEXEC, 100) for fd in (pipes[0], pipes[3])]  # a read end, another pipe's write end
+    pid = os.fork()
+    if pid == 0:  # the child reports by its exit status alone
+        status = 1
+        try:
+            for fd in (3, 4):
+                if _is_open(fd):
+                    os.close(fd)
+            browser._as_fds_3_and_4(*ends)
+            same = all(os.fstat(fd).st_ino == os.fstat(end).st_ino for fd, end in zip((3, 4), ends))
+            status = 0 if same and os.get_inheritable(3) and os.get_inheritable(4) else 1
+        finally:
+            os._exit(status)
+    for fd in (*pipes, *ends):
+        os.close(fd)
+    assert os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]) == 0
+
+
+def _is_open(fd: int) -> bool:
+    try:
+        os.fstat(fd)
+    except OSError:
+        return False
+    return True
 
 
 def test_a_page_that_never_gets_ready_times_out(tmp_path):

@@ -22,7 +22,8 @@ Items (the goals are issue 9's; startup's is issue 17's):
               status command on a half-finished thesis tree against walking that tree.
   reporting   aggregate + statistics + figures + report on a synthetic thesis-size result set
               against reading its Parquet files once (pandas file by file, DuckDB in one pass), one
-              figure drawn by matplotlib alone, and every figure's shape drawn by matplotlib alone; each job's wall time and the peak memory of its
+              figure drawn by matplotlib alone, and every figure's shape drawn by matplotlib
+              alone; each job's wall time and the peak memory of its
               process tree (Snakemake's benchmark files); the report's size and time to render.
   memory      each algorithm's job at thesis scale on its largest task (replay buffer prefilled),
               peak resident memory against the mem_mb the SLURM profile requests.
@@ -459,6 +460,7 @@ def timed(command: list[str]) -> float:
 
 
 def reporting_item(directory: Path | None) -> list[Row]:
+    import report_size
     from reporting_speed import figure_floor, figures_floor, read_once, read_once_duckdb
     from synthetic import fabricate
 
@@ -474,12 +476,7 @@ def reporting_item(directory: Path | None) -> list[Row]:
         result = subprocess.run([sys.executable, __file__, "--downstream", str(where)], check=True, capture_output=True, text=True)
         measured = json.loads(result.stdout.splitlines()[-1])
         report = where / "results" / "partial" / "report" / "report.html"
-        # In a child too: Chromium started from this process, which has run DuckDB's threads and
-        # matplotlib, closed its DevTools pipe at once (report_size.py alone opens it).
-        opened = None
-        if report.exists():
-            measured_report = subprocess.run([sys.executable, BENCHMARKS / "report_size.py", report, "--json"], check=True, capture_output=True, text=True)
-            opened = json.loads(measured_report.stdout.splitlines()[-1])
+        opened = report_size.measure(report) if report.exists() else None
     pipeline_s, jobs = measured["seconds"], measured["jobs"]
     largest = max(jobs, key=lambda job: job["max_pss_mb"])
     slowest = sorted(jobs, key=lambda job: -job["s"])[:4]

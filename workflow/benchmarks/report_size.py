@@ -9,7 +9,6 @@ The issue's goal for the thesis-size report: at most 30 MB and 3 s."""
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import tempfile
 from pathlib import Path
@@ -33,12 +32,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("html", type=Path, help="a report.html")
     parser.add_argument("--repeats", type=int, default=REPEATS, help=f"openings to take the median of (default {REPEATS})")
-    parser.add_argument("--json", action="store_true", help="print measure's result as JSON instead")
     args = parser.parse_args()
     result = measure(args.html, args.repeats)
-    if args.json:
-        print(json.dumps(result))
-        return
     print(
         f"{args.html}: {result['mb']:.1f} MB, data-ready in {result['ready_s']:.2f} s "
         f"(median of {args.repeats}: {' '.join(f'{t:.2f}' for t in result['ready_all_s'])}), {result['pages']} PDF pages"

@@ -15,6 +15,7 @@ package), `chromium-browser`, `google-chrome` on PATH."""
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import logging
 import os
@@ -146,6 +147,18 @@ class _Refused(BrowserError):
     """Chromium answered a DevTools call with an error."""
 
 
+def _as_fds_3_and_4(read_end: int, write_end: int) -> None:
+    """In Chromium's process before it starts: the pipe's ends as its fds 3 and 4, inherited. Each
+    is dup'ed first (an end's own number may be 3 or 4); a dup may itself be 3 or 4 (where those
+    were free, e.g. after matplotlib closed its font files), and dup2 onto itself leaves it
+    close-on-exec: Chromium would start without its pipe and close it at once."""
+    read, write = os.dup(read_end), os.dup(write_end)
+    os.dup2(read, 3)
+    os.dup2(write, 4)
+    os.set_inheritable(3, True)
+    os.set_inheritable(4, True)
+
+
 class _DevTools:
     """One Chromium on about:blank, driven through the DevTools protocol on a pipe
     (--remote-debugging-pipe: it reads from its fd 3 and writes to its fd 4, one JSON message per
@@ -159,15 +172,15 @@ class _DevTools:
         theirs_in, self.ours_out = os.pipe()
         self.ours_in, theirs_out = os.pipe()
 
-        def as_fd_3_and_4():  # dup first: a pipe's own number may be 3 or 4
-            read, write = os.dup(theirs_in), os.dup(theirs_out)
-            os.dup2(read, 3)
-            os.dup2(write, 4)
-
         self.stderr = (self.tmp / "stderr").open("w+")
         command = [*self.command, "--remote-debugging-pipe", "about:blank"]
         self.process = subprocess.Popen(
-            command, stdout=subprocess.DEVNULL, stderr=self.stderr, preexec_fn=as_fd_3_and_4, close_fds=False, start_new_session=True
+            command,
+            stdout=subprocess.DEVNULL,
+            stderr=self.stderr,
+            preexec_fn=functools.partial(_as_fds_3_and_4, theirs_in, theirs_out),
+            close_fds=False,
+            start_new_session=True,
         )
         os.close(theirs_in)
         os.close(theirs_out)
