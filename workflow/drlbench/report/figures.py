@@ -290,10 +290,11 @@ def _fit(fig: plt.Figure, axes: np.ndarray, title: Text, legend: Legend | None) 
     legend_width = legend.get_window_extent(renderer).width / fig.dpi + PAD if legend is not None else 0.0
     title_width, title_height = title.get_window_extent(renderer).size / fig.dpi + PAD
     fig.set_figwidth(max(fig.get_figwidth(), title_width + PAD))  # a one-column figure's suptitle can be wider than it
+    ticks = _ticks(axes)
     for _ in range(3):
-        ticks = _ticks(axes)
         bottom, top = _place(fig, np.array([[_overhang(ax, renderer) for ax in row] for row in axes]), legend_width, title_height)
-        if _ticks(axes) == ticks:
+        ticks, before = _ticks(axes), ticks
+        if ticks == before:
             break
     title.set_y(1 - PAD / fig.get_figheight())
     if legend is not None:
