@@ -396,6 +396,44 @@ algorithms:
         time_limits: bootstrap
         hyperparameters: {policy_kwargs: *sb3_off_policy_optimizer}
 
+  # Contenders beyond the thesis (the `contenders` study of config/thesis.yaml and .test/config.yaml),
+  # each at sb3-contrib 2.9.2's documented defaults (its constructor's), stated here so that the
+  # report prints them; Stable-Baselines3's own time limits (they were never in Stable Baselines 2).
+  tqc:                              # Kuznetsov et al. 2020, "Controlling Overestimation Bias with Truncated Mixture of Continuous Distributional Quantile Critics"
+    class: sb3_contrib.TQC
+    n_envs: 1
+    normalize: false
+    time_limits: bootstrap
+    hyperparameters:
+      learning_rate: 0.0003
+      buffer_size: 1000000
+      learning_starts: 100
+      batch_size: 256
+      tau: 0.005
+      gamma: 0.99
+      train_freq: 1
+      gradient_steps: 1
+      ent_coef: auto
+      top_quantiles_to_drop_per_net: 2   # sb3-contrib's default, for every task (the RL Zoo's Hopper setting drops 5)
+      policy_kwargs: {net_arch: [256, 256], n_quantiles: 25, n_critics: 2}   # sb3-contrib's 2 critics (the paper's ensemble: 5)
+  crossq:                           # Bhatt et al. 2024, "CrossQ: Batch Normalization in Deep Reinforcement Learning for Greater Sample Efficiency and Simplicity"
+    class: sb3_contrib.CrossQ
+    n_envs: 1
+    normalize: false
+    time_limits: bootstrap
+    hyperparameters:
+      learning_rate: 0.001
+      buffer_size: 1000000
+      learning_starts: 100
+      batch_size: 256
+      gamma: 0.99
+      train_freq: 1
+      gradient_steps: 1
+      ent_coef: auto
+      policy_delay: 3
+      # sb3-contrib's critics of 1024 units (the paper's: 2048); Adam with beta1 0.5, its default
+      policy_kwargs: {net_arch: {pi: [256, 256], qf: [1024, 1024]}}
+
 # Named overrides of an algorithm's entry (deep-merged, then the entry's own `variants.<name>`),
 # used by studies. A variant that leaves an algorithm as it is (unnormalized a2c, big sac) names
 # the same run as its default.

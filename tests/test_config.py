@@ -100,11 +100,9 @@ def test_misspelled_key(config):
     expect_error(config, "config key 'protocol'", "'epoch_step' was unexpected")
 
 
-def test_class_outside_the_allowed_modules(config):
-    config["algorithms"]["a2c"]["class"] = "os.system"
-    expect_error(config, "algorithms.a2c.class", "does not match")
-    config["algorithms"]["a2c"]["class"] = "stable_baselines3.DQN"
-    expect_error(config, "algorithms.a2c.class", "'stable_baselines3.DQN'", "'sb3_contrib.TRPO'")
+def test_class_that_is_not_a_module_path(config):
+    config["algorithms"]["a2c"]["class"] = "__import__('os').system"
+    expect_error(config, "algorithms.a2c.class", "does not match")  # more: tests/test_algorithm_classes.py
 
 
 def test_bad_enumerations(config):

@@ -9,7 +9,7 @@ import pytest
 from drlbench.jobs import golden
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, resolve_algorithm
-from drlbench.plan.registry import is_on_policy
+from drlbench.plan.registry import policy_type
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def test_the_cases_cover_every_class_library_and_switch(made):
     assert classes <= set(used), f"no golden case runs {sorted(classes - set(used))}"
     for library in ("gym", "pybullet", "dmc"):
         kinds = {
-            is_on_policy(case["spec"]["identity"]["algorithm"]["class"]) for case in made["cases"].values() if case["environment"].startswith(library + "/")
+            policy_type(case["spec"]["identity"]["algorithm"]).on_policy for case in made["cases"].values() if case["environment"].startswith(library + "/")
         }
         assert kinds == {True, False}, f"{library}: golden cases of both an on-policy and an off-policy class"
     for switch, pair in golden.SWITCHES.items():

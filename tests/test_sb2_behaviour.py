@@ -104,12 +104,12 @@ def test_sac_entropy_is_the_gaussians_before_the_tanh(config):
     assert run["evaluation"]["sac_entropy"] == "gaussian" and "entropy_samples" not in run["evaluation"]
     model = build_model(run, make_training_env(run))
     obs = np.random.default_rng(0).normal(size=(5, 11)).astype(np.float32)
-    _, entropy = greedy_policy(model, None, run["evaluation"]).act(obs)
+    _, entropy = greedy_policy(model, None, run).act(obs)
     _, log_std, _ = model.policy.actor.get_action_dist_params(torch.as_tensor(obs))
     by_hand = (log_std.detach().numpy() + 0.5 * np.log(2 * np.pi * np.e)).sum(axis=1)
     assert np.allclose(entropy, by_hand, atol=1e-5)
     assert np.allclose(gaussian_entropy(torch.zeros(1, 3)).numpy(), 3 * 0.5 * np.log(2 * np.pi * np.e))
     config["protocol"]["sac_entropy"] = "squashed"  # the other estimate stays available
-    squashed = identity(config, "gym/hopper", "sac")["evaluation"]
+    squashed = identity(config, "gym/hopper", "sac")
     _, estimate = greedy_policy(model, None, squashed).act(obs)
     assert np.all(estimate < entropy)  # tanh contracts: the squashed entropy is lower

@@ -112,7 +112,7 @@ def main() -> None:
         model.learn(args.steps)
     print(f"{args.steps} training steps: {peak_mb():.0f} MB")
     state = snapshots.snapshot_state(model)
-    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
+    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity)
     rows = evaluator(args.steps, policy)
     print(f"one evaluation ({identity['evaluation']['eval_steps']} steps, {len(rows)} episodes): {peak_mb():.0f} MB")
     evaluator.close()

@@ -206,7 +206,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
         gamma = hyperparameter(identity["algorithm"], "gamma")  # as the pipeline's Evaluator takes it
         model = build_model(identity, make_training_env(identity))
         normalizer = ObservationNormalizer.from_state(snapshots.snapshot_state(model)["observation_normalization"])
-        policy = greedy_policy(model, normalizer, evaluation)
+        policy = greedy_policy(model, normalizer, identity)
         envs = [make_env(identity["environment"]) for _ in range(n_envs)]
         recorders = [Recorder(env) for env in envs]
         evaluate_snapshot(recorders, policy, seed, 0, budget, gamma)  # what the bare simulator replays

@@ -24,7 +24,7 @@ import pandas as pd
 
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
-from drlbench.plan.registry import has_entropy
+from drlbench.plan.registry import policy_type
 from drlbench.plan.studies import plan_of
 from drlbench.protocol.evaluation import EPISODE_COLUMNS
 
@@ -108,7 +108,7 @@ def fabricate(directory: Path, configfiles: list[Path], fraction: float, seed: i
         identity = spec["identity"]
         points = runs.Schedule.from_data(spec["schedule"]).points()
         fixed = fixed_horizon[identity["environment"]["id"]]
-        entropy = has_entropy(identity["algorithm"]["class"])
+        entropy = policy_type(identity["algorithm"]).entropy is not None
         outputs = {name: directory / path for name, path in runs.run_outputs(key).items()}
         outputs["manifest"].parent.mkdir(parents=True, exist_ok=True)
         evaluation = evaluation_rows(key, points, budget, fixed, entropy, rng)

@@ -31,7 +31,7 @@ import torch
 from drlbench.jobs import snapshots
 from drlbench.plan.config import load_config
 from drlbench.plan.planning import THROUGHPUT, net_of
-from drlbench.plan.registry import is_on_policy
+from drlbench.plan.registry import policy_type
 from drlbench.plan.studies import Label, identity_of
 from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.models import (
@@ -67,7 +67,7 @@ EVAL_STEPS = 4096
 def train_rate(identity) -> tuple[float, object]:
     algorithm = identity["algorithm"]
     env = make_training_env(identity)
-    if is_on_policy(algorithm["class"]):
+    if policy_type(algorithm).on_policy:
         model = build_model(identity, env)
         steps = max(2 * hyperparameter(algorithm, "n_steps") * algorithm["n_envs"], 2048)
         start = time.perf_counter()
@@ -91,7 +91,7 @@ def eval_rate(identity, model) -> float:
     evaluator = Evaluator(identity | {"evaluation": identity["evaluation"] | {"eval_steps": EVAL_STEPS}}, eval_envs=16)
     evaluator.envs = [CountingEnv(env) for env in evaluator.envs]
     state = snapshots.snapshot_state(model)
-    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity["evaluation"])
+    policy = greedy_policy(model, ObservationNormalizer.from_state(state["observation_normalization"]), identity)
     start = time.perf_counter()
     evaluator(0, policy)
     seconds = time.perf_counter() - start

@@ -48,6 +48,19 @@ def per_job(function):
     return function
 
 
+def check_algorithms_to_train():
+    """The full check of the algorithm entries whose runs are about to train (each class
+    imported, its policy type's base, every hyperparameter against its constructor), before the
+    first job starts: the config check could only find the classes' packages. A rule would not
+    do: as an input of every train job it would retrain each finished run recorded without it."""
+    keys = {job.wildcards.run for job in workflow.dag.needrun_jobs() if job.rule.name == "train"}
+    if keys:
+        from drlbench.protocol.classes import check_algorithms
+
+        entries = {(label.algo, label.variant): PLAN.specs[key]["identity"]["algorithm"] for label, key in PLAN.labels.items() if key in keys}
+        check_algorithms(entries)
+
+
 @per_job
 def spec_of(wildcards):
     if wildcards.run not in PLAN.specs:

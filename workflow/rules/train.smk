@@ -21,3 +21,7 @@ rule train:
         ENVS
     script:
         "../scripts/train.py"
+
+
+onstart:
+    check_algorithms_to_train()

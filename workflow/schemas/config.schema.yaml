@@ -9,7 +9,13 @@ $defs:
   positive_int: {type: integer, minimum: 1}
   metric: {enum: [discounted_return, return, length, value_estimate, entropy]}
   name: {type: string, pattern: "^[a-z0-9][a-z0-9_]*$"}
-  class: {type: string, pattern: "^(stable_baselines3|sb3_contrib|drlbench\\.algorithms|drlbench\\.sb2)\\.[A-Za-z0-9_]+$"}
+  class:
+    description: "a Stable-Baselines3 BaseAlgorithm subclass by its module path (package.module.Class): imported, never evaluated"
+    type: string
+    pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)+$"
+  policy_type:
+    description: "what the protocol measures of the policy: a name of drlbench.plan.registry.POLICY_TYPES (checked there); required for a class outside the registry's table"
+    type: string
   normalize:
     description: "false; true (VecNormalize on observations, clip 10); or {clip_obs, min_var}: (obs - mean) / sqrt(max(var, min_var)), clipped (Stable Baselines 2's DDPG)"
     oneOf:
@@ -29,6 +35,7 @@ $defs:
     required: [class, n_envs, normalize, time_limits, hyperparameters]
     properties:
       class: {$ref: "#/$defs/class"}
+      policy_type: {$ref: "#/$defs/policy_type"}
       n_envs: {$ref: "#/$defs/positive_int"}
       normalize: {$ref: "#/$defs/normalize"}
       time_limits: {$ref: "#/$defs/time_limits"}
@@ -43,6 +50,7 @@ $defs:
     additionalProperties: false
     properties:
       class: {$ref: "#/$defs/class"}
+      policy_type: {$ref: "#/$defs/policy_type"}
       n_envs: {$ref: "#/$defs/positive_int"}
       normalize: {$ref: "#/$defs/normalize"}
       time_limits: {$ref: "#/$defs/time_limits"}

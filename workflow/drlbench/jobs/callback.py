@@ -94,7 +94,10 @@ class EvaluationCallback(BaseCallback):
         if timesteps in self.keep:
             self.snapshot_bytes[timesteps] = save_snapshot(state, runs.snapshot_path(self.snapshots, timesteps))
         normalizer = ObservationNormalizer.from_state(state["observation_normalization"])
-        rows = self.evaluator(timesteps, greedy_policy(self.model, normalizer, self.identity["evaluation"]))
+        training = self.model.policy.training
+        rows = self.evaluator(timesteps, greedy_policy(self.model, normalizer, self.identity))
+        # The view set evaluation mode (CrossQ's batch renormalization updates its statistics only in training mode).
+        self.model.policy.set_training_mode(training)
         self.timing_rows.append({"timesteps": timesteps, "train_wall_s": train_wall, "train_cpu_s": train_cpu})
         previous = self.points[self.next - 1] if self.next else -1
         returns = [row["return"] for row in self.episode_rows if previous < row["timesteps"] <= timesteps]

@@ -84,6 +84,8 @@ RATES = {
     "ddpg": {"learning_rate": 0.001, "critic_learning_rate": 0.01},
     "td3": {"learning_rate": 0.01},
     "sac": {"learning_rate": 0.003},
+    "tqc": {"learning_rate": 0.003},
+    "crossq": {"learning_rate": 0.01},
 }
 
 #: Over config.yaml: the tiny numbers (as scaling overrides, so that the variants apply on top),
@@ -106,6 +108,8 @@ OVERLAY: dict[str, Any] = {
             "ddpg": {"hyperparameters": RATES["ddpg"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
             "td3": {"hyperparameters": RATES["td3"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
             "sac": {"hyperparameters": RATES["sac"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
+            "tqc": {"hyperparameters": RATES["tqc"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": {"net_arch": [8, 8], "n_quantiles": 5}}},
+            "crossq": {"hyperparameters": RATES["crossq"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
         },
         "variants": {},
     },
@@ -113,7 +117,7 @@ OVERLAY: dict[str, Any] = {
         "golden": {
             "title": "Golden rows (drlbench.jobs.golden)",
             "environments": ["gym/hopper", "pybullet/hopper", "dmc/cheetah"],
-            "algorithms": ["a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac"],
+            "algorithms": ["a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac", "tqc", "crossq"],
             "variants": ["default"],
             "epoch_steps": EVERY,
             "epochs": TOTAL // EVERY,
@@ -156,6 +160,8 @@ CASES = (
         {"sac_entropy": "squashed"},
     ),
     Case("sac-sb3-gym", "gym/hopper", "sac", "sb3", "stable_baselines3.SAC"),
+    Case("tqc-gym", "gym/hopper", "tqc", "default", "sb3_contrib.TQC: the kept quantiles' mean as the value"),
+    Case("crossq-gym", "gym/hopper", "crossq", "default", "sb3_contrib.CrossQ: batch renormalization, evaluated in evaluation mode"),
     Case("ppo2-pybullet", "pybullet/hopper", "ppo2", "default", "drlbench.sb2.PPO2 on PyBullet"),
     Case("td3-pybullet", "pybullet/hopper", "td3", "default", "drlbench.sb2.TD3 on PyBullet"),
     Case("a2c-dmc", "dmc/cheetah", "a2c", "default", "A2C on DeepMind Cheetah, time limits terminal (SB2)"),

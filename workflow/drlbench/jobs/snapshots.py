@@ -65,7 +65,7 @@ def load_policies(identity: Mapping[str, Any], snapshots: str | Path) -> Iterato
         if unexpected or any("_target." not in name for name in missing):
             raise ValueError(f"snapshot {path} does not fit the run's policy: missing {missing}, unexpected {unexpected}")
         normalizer = ObservationNormalizer.from_state(state["observation_normalization"])
-        yield int(path.stem), greedy_policy(model, normalizer, identity["evaluation"])
+        yield int(path.stem), greedy_policy(model, normalizer, identity)
     env.close()
 
 

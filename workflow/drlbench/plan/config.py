@@ -2,13 +2,15 @@
 
 An algorithm's resolved entry is its registry entry deep-merged with the scaling overrides (when
 enabled), then the variant's overrides, then the scaling overrides of that variant. Nothing in
-the config is ever evaluated as Python: classes, schedules, noise and activations are looked up
-in fixed tables (drlbench.registry).
+the config is ever evaluated as Python: schedules, noise and activations are looked up in fixed
+tables (drlbench.plan.registry), and a class named by its module path is imported, never
+evaluated, and accepted only as a subclass of its policy type's Stable-Baselines3 base.
 """
 
 from __future__ import annotations
 
 import copy
+import importlib.util
 import math
 from collections.abc import Iterator, Mapping, Sequence
 from fractions import Fraction
@@ -18,7 +20,8 @@ from typing import Any
 import jsonschema
 import yaml
 
-from drlbench.plan.registry import ALGORITHM_CLASSES, is_on_policy
+from drlbench.plan import software
+from drlbench.plan.registry import CLASS_POLICY_TYPES, POLICY_TYPES, STACK_MODULES, policy_type
 
 #: workflow/: the schemas and resources beside the package (an editable install: `pip install -e .`).
 WORKFLOW = Path(__file__).resolve().parents[2]
@@ -141,7 +144,7 @@ def rollout_steps(algorithm: Mapping[str, Any]) -> int | None:
     """Environment steps between two updates, which an epoch must be a multiple of; None where
     the entry does not state its n_steps (on-policy) or train_freq (off-policy): the plan reads no
     class's defaults (that would import torch), so the check asks for the value to be stated."""
-    value = algorithm["hyperparameters"].get("n_steps" if is_on_policy(algorithm["class"]) else "train_freq")
+    value = algorithm["hyperparameters"].get("n_steps" if policy_type(algorithm).on_policy else "train_freq")
     return None if value is None else value * algorithm["n_envs"]
 
 
@@ -163,6 +166,33 @@ def _entries_with_class(config: Mapping[str, Any]) -> Iterator[tuple[str, Mappin
         yield from ((f"scaling.{field}.{name}", override) for name, override in config["scaling"].get(field, {}).items())
 
 
+def _class_errors(key: str, entry: Mapping[str, Any]) -> list[str]:
+    """A class is named by its module path, found without importing it (the full check, which
+    imports it, runs before the first training job: drlbench.protocol.classes.check_algorithms)."""
+    errors = []
+    name = entry.get("class")
+    if name is not None:
+        package = name.partition(".")[0]
+        if importlib.util.find_spec(package) is None:
+            errors.append(f"config key '{key}.class': {name!r}: no module {package!r} is installed here (install the package that defines the class)")
+        elif package not in STACK_MODULES and software.distribution_of(name) is None:
+            errors.append(
+                f"config key '{key}.class': {name!r}: no installed distribution provides package {package!r}, so its runs could not "
+                "record its version; install it as a package (pip install -e DIR for one of your own)"
+            )
+        if name not in CLASS_POLICY_TYPES and "policy_type" not in entry:
+            errors.append(
+                f"config key '{key}.class': {name!r} is not a class of the registry's table ({sorted(CLASS_POLICY_TYPES)}); "
+                f"for a class of your own, state its policy_type, one of {sorted(POLICY_TYPES)}: what its value estimate and entropy are"
+            )
+    stated = entry.get("policy_type")
+    if stated is not None and stated not in POLICY_TYPES:
+        errors.append(_unknown(f"{key}.policy_type", stated, POLICY_TYPES))
+    elif name in CLASS_POLICY_TYPES and stated is not None and stated != CLASS_POLICY_TYPES[name]:
+        errors.append(f"config key '{key}.policy_type': {stated!r}, but {name} is of policy type {CLASS_POLICY_TYPES[name]!r}")
+    return errors
+
+
 def _names_errors(config: Mapping[str, Any]) -> list[str]:
     errors = []
     low, high = config["statistics"]["run_percentiles"]
@@ -174,8 +204,7 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
         if name not in config["studies"]:
             errors.append(_unknown(f"select_studies[{index}]", name, config["studies"]))
     for key, entry in _entries_with_class(config):
-        if "class" in entry and entry["class"] not in ALGORITHM_CLASSES:
-            errors.append(_unknown(f"{key}.class", entry["class"], ALGORITHM_CLASSES))
+        errors.extend(_class_errors(key, entry))
     for name, algorithm in config["algorithms"].items():
         for variant in algorithm.get("variants", {}):
             if variant not in config["variants"]:

@@ -13,7 +13,7 @@ from typing import Any
 
 from drlbench.plan import runs
 from drlbench.plan.config import METRICS, WORKFLOW
-from drlbench.plan.registry import has_entropy
+from drlbench.plan.registry import policy_type
 from drlbench.plan.studies import Plan
 
 #: Measured throughput and sizes, per environment, algorithm and network (benchmarks/throughput.py).
@@ -61,7 +61,7 @@ def metrics_of(config: Mapping[str, Any], study: str, task: str, algorithms: tup
     kept = list(metrics)
     if "length" in kept and all(config["environments"][env]["fixed_horizon"] for env in envs):
         kept.remove("length")
-    if "entropy" in kept and not any(has_entropy(config["algorithms"][algo]["class"]) for algo in algorithms):
+    if "entropy" in kept and not any(policy_type(config["algorithms"][algo]).entropy for algo in algorithms):
         kept.remove("entropy")
     return kept
 

@@ -1,5 +1,6 @@
-"""Fixed tables that turn config data into objects: algorithm classes, schedules, noise and
-activations. Config values are looked up here, never evaluated.
+"""Fixed tables that turn config data into objects: policy types, schedules, noise and
+activations. Config values are looked up here, never evaluated; a class is named by its module
+path, which is imported (drlbench.protocol.classes), never evaluated.
 
 Snakemake imports this module to plan; numpy, torch and the algorithm libraries are imported
 only where an object is built, so that planning thousands of runs stays fast."""
@@ -7,35 +8,83 @@ only where an object is built, so that planning thousands of runs stays fast."""
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
-#: The classes a config may name, by their config spelling.
-ALGORITHM_CLASSES = (
-    "stable_baselines3.A2C",
-    "stable_baselines3.PPO",
-    "stable_baselines3.DDPG",
-    "stable_baselines3.TD3",
-    "stable_baselines3.SAC",
-    "sb3_contrib.TRPO",
-    "drlbench.algorithms.DDPG",
-    # Stable Baselines 2.10's updates on SB3's structure (drlbench.sb2):
-    "drlbench.sb2.PPO1",
-    "drlbench.sb2.PPO2",
-    "drlbench.sb2.TRPO",
-    "drlbench.sb2.DDPG",
-    "drlbench.sb2.TD3",
-    "drlbench.sb2.SAC",
-)
 
-#: On-policy classes (their rollout is n_steps x n_envs; off-policy: train_freq x n_envs).
-ON_POLICY = (
-    "stable_baselines3.A2C",
-    "stable_baselines3.PPO",
-    "sb3_contrib.TRPO",
-    "drlbench.sb2.PPO1",
-    "drlbench.sb2.PPO2",
-    "drlbench.sb2.TRPO",
-)
+#: The policy types: what the protocol measures of each (drlbench.protocol.policies evaluates each
+#: type; the report's method text prints these). A class belongs to a type by deriving from its
+#: base, checked before any job (drlbench.protocol.classes.check_algorithms).
+@dataclass(frozen=True)
+class PolicyType:
+    on_policy: bool  # its rollout is n_steps x n_envs; off-policy: train_freq x n_envs
+    base: str  # the Stable-Baselines3 class an algorithm of this type derives from
+    action: str  # the greedy action
+    value: str  # the value estimate V at an episode's initial state s0
+    entropy: str | None  # None: the policy has none, and its runs have no entropy rows
+    squashed: bool = False  # a tanh-squashed Gaussian, whose entropy protocol.sac_entropy chooses
+
+
+_SQUASHED = "protocol.sac_entropy's: the Gaussian's before the tanh (gaussian) or a Monte-Carlo estimate after it (squashed)"
+POLICY_TYPES = {
+    "on_policy": PolicyType(
+        True,
+        "stable_baselines3.common.on_policy_algorithm.OnPolicyAlgorithm",
+        "the distribution's mode, clipped to the action bounds",
+        "the critic's V(s0)",
+        "the distribution's exact entropy (a diagonal Gaussian's: sum_i log std_i + 0.5 log(2 pi e))",
+    ),
+    "deterministic_actor": PolicyType(False, "stable_baselines3.TD3", "mu(s)", "the smallest critic at (s0, mu(s0)); DDPG has one critic", None),
+    "sac": PolicyType(
+        False,
+        "stable_baselines3.SAC",
+        "tanh(mean)",
+        "min(Q1, Q2) at (s0, tanh(mean)), Section 3.1's 'minimum value of the two Q-value functions'",
+        _SQUASHED,
+        True,
+    ),
+    "tqc": PolicyType(
+        False,
+        "sb3_contrib.TQC",
+        "tanh(mean)",
+        "the mean of the kept quantiles at (s0, tanh(mean)): every critic's quantiles pooled and sorted, the top "
+        "top_quantiles_to_drop_per_net x n_critics dropped, as in TQC's own target (without its entropy term)",
+        _SQUASHED,
+        True,
+    ),
+    "crossq": PolicyType(
+        False,
+        "sb3_contrib.CrossQ",
+        "tanh(mean)",
+        "the smallest critic at (s0, tanh(mean)), as CrossQ's own target (it has no target networks), with batch "
+        "renormalization in evaluation mode: its running statistics are used and none is updated",
+        _SQUASHED,
+        True,
+    ),
+}
+#: The policy type of each class the thesis's rows and the contenders use; a class outside this
+#: table (a user's own) states its `policy_type` in its config entry.
+CLASS_POLICY_TYPES = {
+    "stable_baselines3.A2C": "on_policy",
+    "stable_baselines3.PPO": "on_policy",
+    "sb3_contrib.TRPO": "on_policy",
+    "drlbench.sb2.PPO1": "on_policy",
+    "drlbench.sb2.PPO2": "on_policy",
+    "drlbench.sb2.TRPO": "on_policy",
+    "stable_baselines3.DDPG": "deterministic_actor",
+    "stable_baselines3.TD3": "deterministic_actor",
+    "drlbench.algorithms.DDPG": "deterministic_actor",
+    "drlbench.sb2.DDPG": "deterministic_actor",
+    "drlbench.sb2.TD3": "deterministic_actor",
+    "stable_baselines3.SAC": "sac",
+    "drlbench.sb2.SAC": "sac",  # Stable Baselines 2.10's updates on SB3's structure (drlbench.protocol.sb2)
+    "sb3_contrib.TQC": "tqc",
+    "sb3_contrib.CrossQ": "crossq",
+}
+#: The top-level packages whose versions every run's manifest records (drlbench.plan.software):
+#: a class from any other package has its distribution's version in its runs' identity.
+STACK_MODULES = ("stable_baselines3", "sb3_contrib", "drlbench")
+
 #: Activation names, as torch.nn classes.
 ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU"}
 #: Optimizer names (policy_kwargs.optimizer_class): module and class.
@@ -52,19 +101,14 @@ OPTIMIZERS = {
 SCHEDULED = ("learning_rate", "critic_learning_rate", "clip_range")
 
 
-def is_on_policy(class_name: str) -> bool:
-    return class_name in ON_POLICY
+def policy_type_name(algorithm: Mapping[str, Any]) -> str:
+    """The policy type of a (resolved) algorithm entry: its class's in the table, else the
+    entry's `policy_type` (the config check makes sure there is one, and that the two agree)."""
+    return CLASS_POLICY_TYPES.get(algorithm["class"]) or algorithm["policy_type"]
 
 
-def has_entropy(class_name: str) -> bool:
-    """DDPG and TD3 have deterministic policies: no entropy."""
-    return class_name.rpartition(".")[2] not in ("DDPG", "TD3")
-
-
-def has_squashed_entropy(class_name: str) -> bool:
-    """Whether the policy is a tanh-squashed Gaussian (SAC), whose entropy the protocol's
-    `sac_entropy` chooses: the Gaussian's before the tanh, or a Monte-Carlo estimate after it."""
-    return class_name.rpartition(".")[2] == "SAC"
+def policy_type(algorithm: Mapping[str, Any]) -> PolicyType:
+    return POLICY_TYPES[policy_type_name(algorithm)]
 
 
 def depends_on_total_steps(algorithm: Mapping[str, Any]) -> bool:

@@ -15,9 +15,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from drlbench.plan import runs
+from drlbench.plan import runs, software
 from drlbench.plan.config import epoch_steps_of, resolve_algorithm, seeds_of, variants_of
-from drlbench.plan.registry import depends_on_total_steps, has_squashed_entropy
+from drlbench.plan.registry import depends_on_total_steps, policy_type
 
 
 @dataclass(frozen=True)
@@ -59,10 +59,13 @@ def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
     """The resolved configuration that changes a label's rows (see drlbench.runs), with the
     protocol version from version 2 on (runs.with_protocol_version)."""
     algorithm = resolve_algorithm(config, label.algo, label.variant)
+    package = software.package_of(algorithm["class"])
+    if package is not None:  # a class from outside the stack: its package's version is part of the identity
+        algorithm["package"] = package
     protocol = config["protocol"]
     entry = config["environments"][label.environment]
     evaluation = {"eval_steps": protocol["eval_steps"]}
-    if has_squashed_entropy(algorithm["class"]):
+    if policy_type(algorithm).squashed:
         evaluation["sac_entropy"] = protocol["sac_entropy"]
         if protocol["sac_entropy"] == "squashed":
             evaluation |= {"entropy_samples": protocol["entropy_samples"], "entropy_seed": protocol["entropy_seed"]}

@@ -17,7 +17,7 @@ from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecNormalize
 
 from drlbench.plan.registry import ACTIVATIONS, OPTIMIZERS, SCHEDULED
-from drlbench.protocol.classes import algorithm_class
+from drlbench.protocol.classes import algorithm_class, check_installed_package
 from drlbench.protocol.envs import make_env
 from drlbench.protocol.overhead import skip_dynamo_import
 
@@ -74,6 +74,7 @@ def make_training_env(identity: Mapping[str, Any]) -> VecEnv:
 
 def build_model(identity: Mapping[str, Any], env: VecEnv) -> BaseAlgorithm:
     algorithm = identity["algorithm"]
+    check_installed_package(algorithm)
     cls = algorithm_class(algorithm["class"])
     kwargs = model_kwargs(algorithm["hyperparameters"], env.action_space.shape[0])
     skip_dynamo_import()

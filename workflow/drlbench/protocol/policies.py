@@ -1,17 +1,21 @@
 """Greedy, frozen views of Stable-Baselines3 policies, batched, with the quantities Section 3.1
-measures: the greedy action, the value estimate at a state, and the policy's entropy.
+measures: the greedy action, the value estimate at a state, and the policy's entropy. One view
+per policy type; what each gives is stated in drlbench.plan.registry.POLICY_TYPES (the report
+prints it from there):
 
-- On-policy (A2C, TRPO, PPO): action = mean of the diagonal Gaussian, clipped to the action
-  bounds as SB3's `predict` does; V = the critic's V(s); entropy = the Gaussian's exact entropy.
-- DDPG: action = mu(s); V = Q(s, mu(s)); no entropy.
-- TD3: action = mu(s); V = min(Q1, Q2)(s, mu(s)); no entropy.
-- SAC: action = tanh(mean); V = min(Q1, Q2)(s, tanh(mean)) (Section 3.1: "the minimum value of
-  the two Q-value functions"); entropy by the protocol's `sac_entropy`:
+- on_policy (A2C, TRPO, PPO): the distribution's mode, clipped to the action bounds as SB3's
+  `predict` does; V = the critic's V(s); entropy = the distribution's exact entropy.
+- deterministic_actor (DDPG, TD3): mu(s); V = the smallest critic at (s, mu(s)); no entropy.
+- sac: tanh(mean); V = min(Q1, Q2)(s, tanh(mean)) (Section 3.1: "the minimum value of the two
+  Q-value functions"); entropy by the protocol's `sac_entropy`:
   'gaussian': the exact entropy of the Gaussian before the tanh, sum_i (log std_i + 0.5 log(2 pi e)),
   the `entropy` Stable Baselines 2's SAC policy exposes (sac/policies.py:218, formula :35);
   'squashed': the entropy of the squashed Gaussian (in SB3's [-1, 1] action scale) by a
   Monte-Carlo estimate -mean_k log pi(a_k | s) with a_k = tanh(mean + std * xi_k) for fixed
   samples xi_k ~ N(0, I) drawn once from a seed.
+- tqc: as sac, but V = the mean of the kept quantiles (TQC's target without its entropy term).
+- crossq: as sac; its batch renormalization runs in evaluation mode (running statistics, none
+  updated), and the caller restores the policy's mode afterwards.
 Critics see the action in the policy's own scale, as in training.
 With observation normalization, observations go through the snapshot's frozen statistics
 (ObservationNormalizer, VecNormalize's own transform).
@@ -25,12 +29,11 @@ from typing import Any
 
 import numpy as np
 import torch
-from stable_baselines3 import SAC, TD3
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.distributions import DiagGaussianDistribution
-from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
 from stable_baselines3.common.policies import BaseModel
 
+from drlbench.plan.registry import policy_type_name
 from drlbench.protocol.evaluation import GreedyPolicy
 
 
@@ -169,13 +172,26 @@ def squashed_gaussian_entropy(mean: torch.Tensor, log_std: torch.Tensor, noise: 
     return -(log_normal - log_det).sum(dim=-1).mean(dim=0)
 
 
-def greedy_policy(model: BaseAlgorithm, normalizer: ObservationNormalizer | None, evaluation: Mapping[str, Any]) -> FrozenPolicy:
-    """evaluation: the run identity's evaluation entry (for SAC: sac_entropy, and the samples and
-    seed of the squashed estimate)."""
-    if isinstance(model, OnPolicyAlgorithm):
-        return OnPolicyGreedy(model, normalizer)
-    if isinstance(model, SAC):
-        return SACGreedy(model, normalizer, evaluation)
-    if isinstance(model, TD3):  # DDPG is a TD3 in SB3
-        return DeterministicActorGreedy(model, normalizer)
-    raise TypeError(f"no greedy evaluation for {type(model).__name__}")
+class TQCGreedy(SACGreedy):
+    def _q(self, obs, actions):
+        """The mean of the kept quantiles: (K, n_critics, n_quantiles) pooled per row and sorted,
+        the top top_quantiles_to_drop_per_net x n_critics dropped, as TQC's target keeps them."""
+        critic = self.policy.critic
+        quantiles = critic(obs, actions).reshape(len(obs), -1)
+        kept = critic.quantiles_total - self.model.top_quantiles_to_drop_per_net * critic.n_critics
+        return torch.sort(quantiles, dim=1).values[:, :kept].mean(dim=1)
+
+
+#: The greedy view of each policy type (drlbench.plan.registry.POLICY_TYPES). CrossQ's critics
+#: are SAC's but for batch renormalization, which set_training_mode(False) freezes.
+GREEDY = {"on_policy": OnPolicyGreedy, "deterministic_actor": DeterministicActorGreedy, "sac": SACGreedy, "tqc": TQCGreedy, "crossq": SACGreedy}
+
+
+def greedy_policy(model: BaseAlgorithm, normalizer: ObservationNormalizer | None, identity: Mapping[str, Any]) -> FrozenPolicy:
+    """The frozen greedy view of a model of the run `identity` (its algorithm's policy type; for
+    a squashed Gaussian its evaluation entry's sac_entropy, and the samples and seed of the
+    squashed estimate)."""
+    view = GREEDY[policy_type_name(identity["algorithm"])]
+    if issubclass(view, SACGreedy):
+        return view(model, normalizer, identity["evaluation"])
+    return view(model, normalizer)

@@ -13,7 +13,7 @@ import pandas as pd
 from drlbench.analysis.comparisons import arm_names
 from drlbench.plan.claims import TESTED, VERDICTS
 from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of, spans
-from drlbench.plan.registry import is_on_policy
+from drlbench.plan.registry import policy_type
 from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
 from drlbench.protocol.classes import hyperparameter
@@ -150,7 +150,7 @@ def scaled_verdict(verdict: str, thesis_scale: bool) -> str:
 
 def updates(algorithm: Mapping[str, Any], total_steps: int) -> str:
     """How much learning a run of `total_steps` gets: on-policy updates, or off-policy gradient steps."""
-    if is_on_policy(algorithm["class"]):
+    if policy_type(algorithm).on_policy:
         return f"{total_steps // (hyperparameter(algorithm, 'n_steps') * algorithm['n_envs'])} updates"
     learning = max(0, total_steps - hyperparameter(algorithm, "learning_starts"))
     return f"{learning // hyperparameter(algorithm, 'train_freq') * hyperparameter(algorithm, 'gradient_steps'):,} gradient steps"
