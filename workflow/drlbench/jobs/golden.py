@@ -108,7 +108,9 @@ OVERLAY: dict[str, Any] = {
             "ddpg": {"hyperparameters": RATES["ddpg"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
             "td3": {"hyperparameters": RATES["td3"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
             "sac": {"hyperparameters": RATES["sac"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
-            "tqc": {"hyperparameters": RATES["tqc"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": {"net_arch": [8, 8], "n_quantiles": 5}}},
+            "tqc": {
+                "hyperparameters": RATES["tqc"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": {"net_arch": [8, 8], "n_quantiles": 5}}
+            },
             "crossq": {"hyperparameters": RATES["crossq"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
         },
         "variants": {},
