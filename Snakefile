@@ -25,6 +25,7 @@ include: "workflow/rules/plot.smk"
 include: "workflow/rules/statistics.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/pdf.smk"
+include: "workflow/rules/export.smk"
 
 
 rule all:

@@ -31,7 +31,7 @@ studies:
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]
     variants: [default]
     # Input normalization per task as the captions of Figures 4.1-4.19 name it; not listed: unnormalized.
-    variants_for:
+    variants_for: &general_variants
       gym/hopper: &on_policy_normalized {a2c: [normalized], trpo: [normalized], ppo1: [normalized], ppo2: [normalized]}
       gym/walker: *on_policy_normalized
       gym/cheetah: *on_policy_normalized
@@ -46,6 +46,21 @@ studies:
     seeds: 2              # a count n means seeds 0..n-1; a list names them
     epochs: 2
     figures: {one_per_metric: true}   # Figures 4.1-4.19: one per task and metric
+  contenders:
+    title: Contenders beyond the thesis (TQC and CrossQ)
+    note: >-
+      Two algorithms the thesis did not have, each set against the seven on the general study's
+      tasks under the same protocol, seeds and statistics: TQC (truncated quantile critics) and
+      CrossQ (batch-renormalized critics without target networks), both from sb3-contrib at its
+      documented defaults (the registry's entries). The seven's runs are the general study's. The
+      miniature runs one task; config/thesis.yaml runs all twelve with the general study's seeds.
+    environments: [gym/hopper]   # the miniature's; thesis: the general study's twelve
+    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac, tqc, crossq]
+    contenders: [tqc, crossq]
+    variants: [default]
+    variants_for: *general_variants   # the seven as the general study runs them
+    seeds: 2
+    epochs: 2
   normalization:
     title: Input normalization (Section 4.2)
     note: >-
@@ -472,6 +487,12 @@ scaling:
       hyperparameters:
         learning_starts: 78       # 10000 / 32768 of an epoch
         policy_kwargs: {net_arch: {pi: [64, 64], qf: [64, 64]}}
+    tqc:
+      hyperparameters:
+        policy_kwargs: {net_arch: [64, 64]}
+    crossq:                       # its critics stay 4 times wider than its actor, as 1024 is of 256
+      hyperparameters:
+        policy_kwargs: {net_arch: {pi: [64, 64], qf: [256, 256]}}
   variants:
     big:                          # the miniature's general study runs (64, 64): BigNet stays its run
       hyperparameters:

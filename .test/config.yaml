@@ -8,6 +8,11 @@ studies:
     algorithms: [a2c, trpo, ddpg, sac]
     seeds: 2
     epochs: 2
+  contenders:              # TQC and CrossQ against the general study's runs on one task
+    environments: [gym/hopper]
+    algorithms: [a2c, trpo, ddpg, sac, tqc, crossq]
+    seeds: 2
+    epochs: 2
   normalization:           # 64-step epochs: trpo's runs are the general study's, read at every other point
     environments: [gym/hopper]
     algorithms: [a2c, trpo]
@@ -29,3 +34,5 @@ scaling:
     trpo: {hyperparameters: {n_steps: 64}}
     sac: {hyperparameters: {learning_starts: 32}}
     ddpg: {hyperparameters: {train_freq: 64, gradient_steps: 32}}
+    tqc: {hyperparameters: {learning_starts: 32, policy_kwargs: {net_arch: [64, 64]}}}
+    crossq: {hyperparameters: {learning_starts: 32, policy_kwargs: {net_arch: {pi: [64, 64], qf: [256, 256]}}}}

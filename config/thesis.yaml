@@ -28,6 +28,10 @@ studies:
     algorithms: [ddpg, td3, sac]
     seeds: 25
     epochs: 100
+  contenders:              # beyond the thesis: TQC and CrossQ against the seven (the general study's runs)
+    environments: *all_twelve
+    seeds: 25
+    epochs: 100
   port:                    # beyond the thesis: Stable Baselines 2.10 against Stable-Baselines3
     environments: [gym/hopper, gym/cheetah, dmc/cheetah]   # terminations; Gym's fixed horizon; shimmy's truncation
     algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac]

@@ -338,3 +338,32 @@ def test_rankings_by_hand():
     # over all: a 5.5 / 3, b 6.5 / 3, c 6 / 3; sorted by it
     assert table["mean rank: all"].to_numpy() == pytest.approx([5.5 / 3, 2.0, 6.5 / 3])
     assert table.index.tolist() == ["a", "c", "b"]
+
+
+def test_a_contender_is_set_against_every_other_algorithm_in_its_own_holm_family():
+    arms = [("a2c", "normalized"), ("sac", "default"), ("tqc", "default"), ("crossq", "default")]
+    pairs = comparisons.pairs_of(arms, None, contenders=["tqc", "crossq"])
+    assert [(kind, group, a[0], b[0]) for kind, group, a, b in pairs] == [
+        ("algorithms", "", "tqc", "crossq"),  # the contenders against each other
+        ("contender", "tqc", "tqc", "a2c"),
+        ("contender", "tqc", "tqc", "sac"),
+        ("contender", "crossq", "crossq", "a2c"),
+        ("contender", "crossq", "crossq", "sac"),
+    ]  # a2c against sac is its own studies' comparison, not repeated here
+    base = {"a2c": 10.0, "sac": 30.0, "tqc": 60.0, "crossq": 20.0}
+    rows = [
+        ("contenders", "gym/hopper", algo, variant, seed, epoch, {"return": base[algo] + 7 * seed + 5 * epoch * (algo != "a2c")})
+        for algo, variant in arms
+        for seed in range(3)
+        for epoch in (0, 1)
+    ]
+    table = comparisons.comparisons(seed_table(rows), None, 0.05, 0.8, 1, contenders=["tqc", "crossq"])
+    final = table[(table["metric"] == "return") & (table["window"] == "final")]
+    tqc = final[final["family"] == "contenders: contender (tqc), gym/hopper, return, final"]
+    assert tqc["b"].tolist() == ["a2c", "sac"]
+    assert (tqc["family_size"] == 2).all()
+    assert tqc["p_holm"].tolist() == pytest.approx(hypothesis.holm(tqc["p"].to_numpy()))
+    # by hand: at epoch 1 the means over seeds 0-2 are tqc 60 + 5 + 7, a2c 10 + 7, sac 30 + 5 + 7
+    assert tqc["difference"].tolist() == pytest.approx([72.0 - 17.0, 72.0 - 42.0])
+    by_hand = stats.ttest_ind(60 + 5 + 7 * np.arange(3), 10 + 7 * np.arange(3), equal_var=False).pvalue
+    assert tqc["p"].iloc[0] == pytest.approx(by_hand)

@@ -3,6 +3,7 @@ studies): one train job per distinct run, a report with a chapter per study, exa
 deleted outputs rebuilt, an edited hyperparameter reruns exactly its runs, a partial report
 trains nothing, a bad config stops before any job, lint is clean."""
 
+import json
 import re
 import shutil
 import subprocess
@@ -321,3 +322,94 @@ def test_lint_is_clean(tmp_path):
     result = snakemake(tmp_path, "--lint", check=False)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "Congratulations" in result.stdout + result.stderr
+
+
+def user_overlay(tmp_path, **entry):
+    """A tiny study of a user's own class (tests/test_algorithm_classes.py's package), alone."""
+    from test_algorithm_classes import user_entry, write_user_package
+
+    site = write_user_package(tmp_path / "site")
+    algorithm = user_entry() | entry
+    overlay = {
+        "protocol": {"epoch_steps": 128},
+        "algorithms": {"mine": algorithm},
+        "studies": {
+            "mine": {
+                "title": "A user's own class",
+                "environments": ["gym/hopper"],
+                "algorithms": ["mine", "sac"],
+                "variants": ["default"],
+                "seeds": 2,
+                "epochs": 1,
+            }
+        },
+        "select_studies": ["mine"],
+    }
+    (tmp_path / "mine.yaml").write_text(yaml.safe_dump(overlay))
+    return site, tmp_path / "mine.yaml"
+
+
+def run_with_site(workdir, site, overlay, *args):
+    import os
+
+    command = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(workdir)]
+    command += ["--configfile", str(ROOT / "config.yaml"), str(overlay), *args]
+    env = os.environ | {"PYTHONPATH": os.pathsep.join(filter(None, [str(site), os.environ.get("PYTHONPATH", "")]))}
+    return subprocess.run(command, capture_output=True, text=True, cwd=workdir, env=env)
+
+
+def test_a_users_class_runs_through_a_tiny_study(tmp_path):
+    site, overlay = user_overlay(tmp_path)
+    result = run_with_site(tmp_path, site, overlay, "--cores", "2")
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    plan = plan_of(load_config(ROOT / "config.yaml", overlay))
+    mine = [key for label, key in plan.labels.items() if label.study == "mine" and label.algo == "mine"]
+    assert len(mine) == 2 and all("/MyAgent-" in key for key in mine)
+    manifest = json.loads((tmp_path / runs.run_outputs(mine[0])["manifest"]).read_text())
+    assert manifest["identity"]["algorithm"]["package"] == {"name": "myagents", "version": "0.1.0"}
+    seeds = pd.read_parquet(tmp_path / "results" / "mine" / "seeds.parquet")
+    assert set(seeds["algo"]) == {"mine", "sac"} and seeds.loc[seeds["algo"] == "mine", "entropy"].notna().all()
+    html = (tmp_path / "results" / "report" / "report.html").read_text()
+    assert "A user&#39;s own class" in html or "A user's own class" in html
+
+
+def test_a_bad_algorithm_entry_fails_before_any_job(tmp_path):
+    site, overlay = user_overlay(tmp_path, hyperparameters={"learning_starts": 50, "train_freq": 1, "extra_exploraton": 0.1})
+    result = run_with_site(tmp_path, site, overlay, "--cores", "1")
+    output = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "config key 'algorithms.mine.hyperparameters.extra_exploraton'" in output and "extra_exploration" in output
+    assert not (tmp_path / "results" / "runs").exists()
+
+
+def test_export_is_a_valid_data_package_that_reads_back_to_the_same_numbers(workdir, plan):
+    from frictionless import validate
+    from rliable import metrics
+
+    from drlbench.analysis.export import read_package, score_matrices
+
+    snakemake(workdir, "--cores", "1", "export")
+    descriptor = workdir / "results" / "export" / "datapackage.json"
+    report = validate(str(descriptor))
+    assert report.valid, report.flatten(["rowNumber", "fieldName", "type", "note"])[:10]
+    package = read_package(descriptor)
+    assert package.descriptor["version"] and package.descriptor["drlbench"]["protocol_version"] == runs.PROTOCOL_VERSION
+    # The runs' own rows, every one, in (run, timesteps, episode) order
+    own = pd.concat([pd.read_parquet(workdir / runs.run_outputs(key)["evaluation"]) for key in sorted(plan.specs)], ignore_index=True)
+    own = own.sort_values(["run", "timesteps", "episode"], kind="stable").reset_index(drop=True)
+    pd.testing.assert_frame_equal(package.tables["episodes"], own, check_dtype=False)
+    identities = {row.run: json.loads(row.identity) for row in package.tables["runs"].itertuples()}
+    assert identities == {key: spec["identity"] for key, spec in plan.specs.items()}
+    for study in ("general", "contenders"):
+        seeds = pd.read_parquet(workdir / "results" / study / "seeds.parquet")
+        exported = package.tables["seeds"][package.tables["seeds"]["study"] == study].reset_index(drop=True)
+        pd.testing.assert_frame_equal(exported, seeds)
+        # rliable's IQM on the exported scores is the report's (their bootstrap intervals differ by method)
+        matrices, tasks = score_matrices(package, study)
+        intervals = pd.read_parquet(workdir / "results" / "statistics" / "score_intervals.parquet")
+        scope = "all libraries" if len({task.split("/")[0] for task in tasks}) > 1 else tasks[0].split("/")[0]
+        iqm = intervals[(intervals["study"] == study) & (intervals["statistic"] == "IQM") & (intervals["scope"] == scope)]
+        assert set(matrices) == set(iqm["arm"])
+        for arm, matrix in matrices.items():
+            assert matrix.shape == (2, len(tasks))
+            assert metrics.aggregate_iqm(matrix) == pytest.approx(iqm.loc[iqm["arm"] == arm, "value"].iloc[0], rel=1e-12, abs=0)

@@ -89,7 +89,19 @@ def steps_into_episode(path, spec):
 @pytest.mark.parametrize("environment", ["gym/hopper", "pybullet/hopper", "dmc/cheetah"])
 @pytest.mark.parametrize("algo", ["ppo2", "sac"])
 def test_a_run_killed_with_sigkill_resumes_exactly(config, tmp_path, environment, algo):
-    spec = spec_of(config, environment, algo)
+    killed_and_resumed(spec_of(config, environment, algo), tmp_path)
+
+
+@pytest.mark.parametrize("algo", ["tqc", "crossq"])
+def test_a_contender_killed_with_sigkill_resumes_exactly(config, tmp_path, algo):
+    """The contenders' classes, from their config entries alone (TQC's quantile critics and
+    target; CrossQ's batch renormalization statistics and policy delay), on smaller networks."""
+    spec = spec_of(config, "gym/hopper", algo)
+    spec["identity"]["algorithm"]["hyperparameters"]["policy_kwargs"]["net_arch"] = {"pi": [64, 64], "qf": [64, 64]}
+    killed_and_resumed(spec, tmp_path)
+
+
+def killed_and_resumed(spec, tmp_path):
     plain = outputs(tmp_path / "plain")
     train.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert not (tmp_path / "plain" / "checkpoints").exists()  # removed once the run is complete

@@ -3,7 +3,7 @@ per second, evaluation steps per second, and the bytes of a snapshot and of a fi
 torch thread, thesis hyperparameters (scaling off). Writes the table the planner reads.
 
     python workflow/benchmarks/throughput.py [--environments gym/hopper ...] [--algorithms sac ...]
-        [--out workflow/resources/throughput.csv]
+        [--out workflow/resources/throughput.csv] [--off-policy-steps 1024]
 
 Off-policy algorithms are timed after their learning starts (learning_starts is lowered to one
 batch so that the measurement takes seconds, not hours; the replay buffer is then small, which
@@ -59,12 +59,16 @@ class CountingEnv:
         self.env.close()
 
 
-#: (algorithm, variant) pairs measured: the thesis's rows and the network study's SmallNet.
-MEASURED = [(a, "default") for a in ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")] + [(a, "small") for a in ("ddpg", "td3", "sac")]
+#: (algorithm, variant) pairs measured: the thesis's rows, the network study's SmallNet and the contenders.
+MEASURED = (
+    [(a, "default") for a in ("a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac")]
+    + [(a, "small") for a in ("ddpg", "td3", "sac")]
+    + [(a, "default") for a in ("tqc", "crossq")]
+)
 EVAL_STEPS = 4096
 
 
-def train_rate(identity) -> tuple[float, object]:
+def train_rate(identity, off_policy_steps: int = 1024) -> tuple[float, object]:
     algorithm = identity["algorithm"]
     env = make_training_env(identity)
     if policy_type(algorithm).on_policy:
@@ -79,7 +83,7 @@ def train_rate(identity) -> tuple[float, object]:
         model = build_model(identity, env)
         period = hyperparameter(algorithm, "train_freq")
         model.learn(period * max(1, -(-hyper["learning_starts"] // period)) + period)  # past the start, one update
-        steps = max(1024, 2 * period)
+        steps = max(off_policy_steps, 2 * period)
         start = time.perf_counter()
         model.learn(steps, reset_num_timesteps=False)
     seconds = time.perf_counter() - start
@@ -121,6 +125,7 @@ def main() -> None:
     parser.add_argument("--environments", nargs="*")
     parser.add_argument("--algorithms", nargs="*")
     parser.add_argument("--out", type=Path, default=THROUGHPUT)
+    parser.add_argument("--off-policy-steps", type=int, default=1024, help="off-policy steps timed after the first update (fewer for the slowest)")
     args = parser.parse_args()
     torch.set_num_threads(1)
     config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
@@ -132,7 +137,7 @@ def main() -> None:
             if args.algorithms and algo not in args.algorithms:
                 continue
             identity = identity_of(config, Label("general", library, task, algo, variant, 0))
-            train, model = train_rate(identity)
+            train, model = train_rate(identity, args.off_policy_steps)
             evaluate = eval_rate(identity, model)
             with tempfile.TemporaryDirectory() as directory:
                 snapshot, final = sizes(model, Path(directory))

@@ -200,6 +200,12 @@ properties:
             type: object
             additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         epoch_steps: {$ref: "#/$defs/positive_int"}
+        contenders:
+          description: "some of the study's algorithms, each set against all the others (Welch per contender, environment, metric and window, Holm within it) in the report's contenders chapter"
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: string}
         contrast:
           description: "two of the study's variants: the report tabulates their final-epoch difference (first - second) with Welch's 95% interval"
           type: array

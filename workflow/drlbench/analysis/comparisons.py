@@ -128,16 +128,28 @@ def compare(a: np.ndarray, b: np.ndarray) -> dict[str, Any]:
     return row | {name: float(values[0]) for name, values in welch_columns(pd.DataFrame([row])).items()}
 
 
-def pairs_of(arms: Sequence[tuple[str, str]], contrast: Sequence[str] | None) -> list[tuple[str, str, tuple[str, str], tuple[str, str]]]:
-    """One environment's comparisons, (kind, variant of an algorithm pair, arm a, arm b), arms as
-    (algo, variant) in the table's order: every pair of algorithms (within one variant where
-    the environment runs several of one algorithm), then per algorithm its arms (contrast[0]
-    against contrast[1], or every pair of its variants)."""
+def pairs_of(
+    arms: Sequence[tuple[str, str]], contrast: Sequence[str] | None, contenders: Sequence[str] = ()
+) -> list[tuple[str, str, tuple[str, str], tuple[str, str]]]:
+    """One environment's comparisons, (kind, group, arm a, arm b), arms as (algo, variant) in
+    the table's order: every pair of algorithms (within one variant where the environment runs
+    several of one algorithm; group: that variant), then per algorithm its arms (contrast[0]
+    against contrast[1], or every pair of its variants). In a study with `contenders`, each
+    contender is set against every other algorithm instead (kind 'contender', group: the
+    contender, so that Holm's family is one contender, environment, metric and window), the
+    contenders against each other as algorithm pairs, and the other algorithms' pairs, which
+    their own studies compare, not at all."""
     pairs = []
     several = max(sum(x == a for x, _ in arms) for a, _ in arms) > 1  # variants of one algorithm side by side
     for first, second in combinations(arms, 2):
-        if first[0] != second[0] and (not several or first[1] == second[1]):
+        if first[0] == second[0] or (several and first[1] != second[1]):
+            continue
+        if not contenders or (first[0] in contenders and second[0] in contenders):
             pairs.append(("algorithms", first[1] if several else "", first, second))
+    for contender in (arm for arm in arms if arm[0] in contenders):
+        for other in arms:
+            if other[0] not in contenders and (not several or other[1] == contender[1]):
+                pairs.append(("contender", contender[0], contender, other))
     for algo in dict.fromkeys(a for a, _ in arms):
         variants = [v for a, v in arms if a == algo]
         if contrast and set(contrast) <= set(variants):
@@ -187,7 +199,7 @@ def arm_summaries(values: pd.DataFrame) -> dict[tuple[str, ...], Summary]:
     return out
 
 
-def comparison_plans(arms: pd.DataFrame, contrast: Sequence[str] | None, last_k: int) -> list[tuple[Any, ...]]:
+def comparison_plans(arms: pd.DataFrame, contrast: Sequence[str] | None, last_k: int, contenders: Sequence[str] = ()) -> list[tuple[Any, ...]]:
     """Every comparison of a study but its metric, environment by environment in the table's
     order: (environment (study, library, task), kind, variant of an algorithm pair, arm a,
     arm b, window, epochs), at the last epoch both arms have reached (of any study's runs).
@@ -198,15 +210,15 @@ def comparison_plans(arms: pd.DataFrame, contrast: Sequence[str] | None, last_k:
         arms_of.setdefault((study, library, task), []).append((algo, variant))
     plans = []
     for env, env_arms in arms_of.items():
-        for kind, group, first, second in pairs_of(env_arms, contrast):
+        for kind, group, first, second in pairs_of(env_arms, contrast, contenders):
             epoch = int(min(last[(*env[1:], *first)], last[(*env[1:], *second)]))
             plans += [(env, kind, group, first, second, window, tuple(epochs)) for window, epochs in windows(epoch, last_k).items()]
     return plans
 
 
-def comparisons(seeds: pd.DataFrame, contrast: Sequence[str] | None, alpha: float, power: float, last_k: int) -> pd.DataFrame:
+def comparisons(seeds: pd.DataFrame, contrast: Sequence[str] | None, alpha: float, power: float, last_k: int, contenders: Sequence[str] = ()) -> pd.DataFrame:
     """Every pair of algorithms (kind 'algorithms': within one variant where the study runs
-    several) and, per algorithm, its arms (kind 'arms': contrast[0] against contrast[1], or every
+    several; with `contenders`, as `pairs_of` says) and, per algorithm, its arms (kind 'arms': contrast[0] against contrast[1], or every
     pair of its variants), per environment, metric and window (`windows`), at the last epoch both
     sides have reached (`comparison_plans`). Holm's correction runs within each family: one
     environment, metric, window and kind (and variant, for algorithm pairs). Columns:
@@ -216,7 +228,7 @@ def comparisons(seeds: pd.DataFrame, contrast: Sequence[str] | None, alpha: floa
     and each arm's summary is computed once (`arm_summaries`)."""
     arms, arm_of_row = arm_table(seeds)
     names = arm_names(arms)
-    plans = comparison_plans(arms, contrast, last_k)
+    plans = comparison_plans(arms, contrast, last_k, contenders)
     position = {tuple(arm): i for i, arm in enumerate(arms[["study", *ENV, *ARM]].itertuples(index=False, name=None))}
     readers: dict[tuple[int, ...], set[int]] = {}  # epochs -> the arms that read them
     for env, _, _, first, second, _, epochs in plans:

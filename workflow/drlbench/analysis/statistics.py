@@ -29,7 +29,14 @@ def statistics_tables(
     resamples, seed = options["bootstrap"]["resamples"], options["bootstrap"]["seed"]
     per_seed = {name: outputs.read_table(seeds[name]) for name in config["studies"]}
     compared = [
-        comparisons(table, config["studies"][name].get("contrast"), alpha, power, last_k_of(config, config["studies"][name]))
+        comparisons(
+            table,
+            config["studies"][name].get("contrast"),
+            alpha,
+            power,
+            last_k_of(config, config["studies"][name]),
+            config["studies"][name].get("contenders", ()),
+        )
         for name, table in per_seed.items()
         if len(table)
     ]

@@ -226,6 +226,9 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
             for index, name in enumerate(study[field]):
                 if name not in registry:
                     errors.append(_unknown(f"{prefix}.{field}[{index}]", name, registry))
+        for index, algo in enumerate(study.get("contenders", [])):
+            if algo not in study["algorithms"]:
+                errors.append(_unknown(f"{prefix}.contenders[{index}]", algo, study["algorithms"]))
         for index, variant in enumerate(study.get("contrast", [])):
             if variant not in study["variants"]:
                 errors.append(_unknown(f"{prefix}.contrast[{index}]", variant, study["variants"]))

@@ -21,7 +21,7 @@ from drlbench.jobs import outputs
 from drlbench.jobs.outputs import read_manifest
 from drlbench.plan.claims import TESTED, VERDICTS
 from drlbench.plan.config import METRICS, epoch_steps_of, last_k_of, seeds_of
-from drlbench.plan.thesis import THESIS_PROTOCOL
+from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES
 from drlbench.report import tables
 from drlbench.report.labels import METRIC_LABELS
 from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, THESIS_FIGURES
@@ -373,6 +373,71 @@ def across_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> dict
     return chapter("across", "Aggregates across tasks", intro, sections)
 
 
+def contenders_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> dict[str, Any] | None:
+    """Where each study's contenders stand against its other algorithms: ranks per task, the
+    Welch tests per contender, task and metric, the IQM, performance profiles and the probability
+    of improvement across tasks; with the seeds and scale it ran at."""
+    sections = []
+    for name, study in config["studies"].items():
+        contenders = study.get("contenders")
+        if not contenders:
+            continue
+        title = study.get("title", name)
+        steps = study["epochs"] * epoch_steps_of(config, study)
+        caveat = (
+            f"{title}: {len(seeds_of(study))} seeds per algorithm and task, {study['epochs']} epochs of {epoch_steps_of(config, study)} "
+            f"steps ({steps:,} training steps per run; the thesis's general study: {THESIS_STUDIES['general']['epochs'] * THESIS_PROTOCOL['epoch_steps']:,}). "
+            "Each algorithm runs at one setting for every task (the contenders at sb3-contrib's defaults, the seven at Table 3.1's), "
+            "so this places defaults, not tuned algorithms; the contenders bootstrap at time limits (Stable-Baselines3's behaviour), "
+            "the seven treat them as terminal (Stable Baselines 2's)."
+        )
+        if config["scaling"]["enabled"]:
+            caveat += " This is a miniature: its runs are far too short to say which algorithm is better; it shows what the chapter holds at scale."
+        files = {f["kind"]: f["file"] for f in analysis if f["study"] == name and f.get("task") is None}
+        compared = by_study(stats["comparisons"], name)
+        scores = by_study(stats["score_intervals"], name)
+        ranks = by_study(stats["rankings"], name)
+        blocks = [text(caveat, note=True)]
+        if len(ranks):
+            blocks.append(
+                table(tables.contender_ranks(ranks, contenders), f"{title}: each contender's rank among the study's algorithms by the mean final return R.")
+            )
+        for metric in ("return", "discounted_return"):
+            tests = tables.contender_tests(compared, metric)
+            if len(tests):
+                blocks.append(
+                    table(
+                        tests,
+                        f"{title}, {METRIC_LABELS[metric]}, final epoch: each contender against each other algorithm, ▲ significantly above, ▼ below, "
+                        "· no significant difference, with the p-value of Welch's two-sided t-test Holm-corrected within the family of one "
+                        "contender, environment, metric and window. Every test (and the last epochs' window) is in the comparisons chapter.",
+                    )
+                )
+        if len(scores):
+            blocks.append(
+                table(tables.iqm_table(scores), f"{title}: IQM of the normalized final scores, 95% stratified bootstrap interval, per library and over all.")
+            )
+        if "profiles" in files:
+            blocks.append(
+                figure(
+                    files["profiles"], f"{title}: performance profiles, the fraction of runs scoring above τ (mean over tasks), 95% stratified bootstrap bands."
+                )
+            )
+        improvement = tables.contender_improvement(by_study(stats["improvement"], name), contenders)
+        if len(improvement):
+            blocks.append(
+                table(
+                    improvement,
+                    f"{title}: probability of improvement P(contender > other), that a run of the contender scores above a run of the other on the "
+                    "same task, averaged over tasks, with its 95% stratified bootstrap interval (ties count half, so it is 1 − P(other > contender)).",
+                )
+            )
+        sections.append(section(title, *blocks))
+    if not sections:
+        return None
+    return chapter("contenders", "Where the contenders stand", [macro("across_method")], sections)
+
+
 def per_task_figures(analysis, name: str, title: str, kind: str, caption: str) -> dict[str, Any] | None:
     """A study's analysis figures of one kind, one per task, folded; caption: what a figure shows."""
     files = [f for f in analysis if f["study"] == name and f.get("kind") == kind]
@@ -505,13 +570,18 @@ def build_report(
     hyperparameters = tables.hyperparameter_table({m["key"]: m for m in loaded}, all_index) if loaded else None
     chapters = numbered(
         [
-            summary_chapter(config, aggregate, stats),
-            *[study_chapter(name, config, index[name], aggregate[name], timing[name], by_study(stats["comparisons"], name), figures) for name in studies],
-            claims_chapter(stats["claims"], config),
-            comparisons_chapter(config, stats["comparisons"]),
-            across_chapter(config, stats, analysis),
-            discussed_chapter(config, timing, stats, analysis),
-            method_chapter(config, environment_table, differing, tables.scaling_rows(config), hyperparameters),
+            chapter
+            for chapter in (
+                summary_chapter(config, aggregate, stats),
+                *[study_chapter(name, config, index[name], aggregate[name], timing[name], by_study(stats["comparisons"], name), figures) for name in studies],
+                claims_chapter(stats["claims"], config),
+                comparisons_chapter(config, stats["comparisons"]),
+                across_chapter(config, stats, analysis),
+                contenders_chapter(config, stats, analysis),
+                discussed_chapter(config, timing, stats, analysis),
+                method_chapter(config, environment_table, differing, tables.scaling_rows(config), hyperparameters),
+            )
+            if chapter is not None
         ]
     )
     miniature = tables.miniature_text(config)
@@ -526,6 +596,7 @@ def build_report(
             "finished": int(all_index.groupby("run")["finished"].all().sum()),
         },  # finished for every study
         protocol=tables.protocol_used(loaded),
+        policy_types=tables.policy_type_rows(config),
         thesis_protocol=THESIS_PROTOCOL,
         statistics=config["statistics"],
         later_epochs=", ".join(f"{last_k_of(config, study)} of {study['epochs']} epochs ({name})" for name, study in config["studies"].items()),

@@ -13,7 +13,7 @@ import pandas as pd
 from drlbench.analysis.comparisons import arm_names
 from drlbench.plan.claims import TESTED, VERDICTS
 from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, seeds_of, spans
-from drlbench.plan.registry import policy_type
+from drlbench.plan.registry import POLICY_TYPES, policy_type, policy_type_name
 from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
 from drlbench.protocol.classes import hyperparameter
@@ -539,3 +539,72 @@ def protocol_used(manifests: Sequence[Mapping[str, Any]]) -> dict[str, str]:
         "eval_envs": _used([m["execution"]["eval_envs"] for m in manifests]),
         "sac_entropy": "; ".join(sentences) if sentences else "no SAC run has finished",
     }
+
+
+def contender_ranks(rankings: pd.DataFrame, contenders: Sequence[str]) -> pd.DataFrame:
+    """Per contender (rows): its rank on each environment among the study's algorithms by the mean
+    final return (1 = highest, ties share the mean rank), written 'r of N', and its mean ranks."""
+    rankings = rankings.dropna(axis=1, how="all")  # the rankings table has every study's environments
+    arms = len(rankings)
+    rows = rankings[rankings["arm"].isin(contenders)].drop(columns="study").rename(columns={"arm": "contender"})
+    for column in rows.columns[1:]:
+        rows[column] = [f"{number(r)} of {arms}" if not column.startswith("mean rank") else number(r) for r in rows[column]]
+    return rows.reset_index(drop=True)
+
+
+def contender_tests(comparisons: pd.DataFrame, metric: str, window: str = "final") -> pd.DataFrame:
+    """Per contender and environment (rows), against each other algorithm (columns): ▲ above it,
+    ▼ below, · no significant difference, with the Holm-corrected p-value of Welch's test (family:
+    one contender, environment, metric and window)."""
+    c = comparisons[(comparisons["kind"] == "contender") & (comparisons["metric"] == metric) & (comparisons["window"] == window)]
+    cells: dict[tuple[str, str], dict[str, str]] = {}
+    for row in c.itertuples(index=False):
+        symbol = ("▲" if row.difference > 0 else "▼") if row.significant else "·"
+        cells.setdefault((row.a, f"{row.library}/{row.task}"), {})[row.b] = f"{symbol} {number(row.p_holm)}"
+    others = list(dict.fromkeys(c["b"]))
+    return pd.DataFrame([{"contender": a, "environment": env} | {b: found.get(b, "") for b in others} for (a, env), found in cells.items()])
+
+
+def contender_improvement(improvement: pd.DataFrame, contenders: Sequence[str]) -> pd.DataFrame:
+    """P(contender > other) per scope against every non-contender, from the improvement table's
+    pairs in either order: with ties counted half, P(Y > X) = 1 - P(X > Y), and so is every
+    bootstrap resample's, which turns the interval [low, high] into [1 - high, 1 - low]."""
+    rows = []
+    for row in improvement.itertuples(index=False):
+        if (row.x in contenders) == (row.y in contenders):
+            continue
+        flip = row.y in contenders
+        p, low, high = (1 - row.probability, 1 - row.high, 1 - row.low) if flip else (row.probability, row.low, row.high)
+        rows.append(
+            {
+                "scope": row.scope,
+                "contender": row.y if flip else row.x,
+                "against": row.x if flip else row.y,
+                "P(contender > against) [95% CI]": f"{number(p)} [{number(low)}, {number(high)}]",
+                "tasks": row.tasks,
+            }
+        )
+    return pd.DataFrame(rows, columns=["scope", "contender", "against", "P(contender > against) [95% CI]", "tasks"]).sort_values(
+        ["scope", "contender"], kind="stable"
+    )
+
+
+def iqm_table(score_intervals: pd.DataFrame) -> pd.DataFrame:
+    """The IQM of the normalized final scores per arm (rows, highest first in the last scope)
+    and scope (columns), as 'value [low, high]' (95% stratified bootstrap)."""
+    iqm = score_intervals[score_intervals["statistic"] == "IQM"]
+    last = iqm[iqm["scope"] == iqm["scope"].iloc[-1]].sort_values("value", ascending=False, kind="stable") if len(iqm) else iqm
+    text = iqm.assign(cell=[f"{number(v)} [{number(lo)}, {number(hi)}]" for v, lo, hi in zip(iqm["value"], iqm["low"], iqm["high"])])
+    table = text.pivot_table(index="arm", columns="scope", values="cell", aggfunc="first", sort=False).reindex(list(last["arm"]))
+    table.columns.name = None
+    return table.reset_index().rename(columns={"arm": "algorithm"})
+
+
+def policy_type_rows(config: Mapping[str, Any]) -> list[tuple[str, str, Any]]:
+    """(policy type, the studied algorithms of that type, its POLICY_TYPES entry), for the
+    method text: each fact stated once, in the registry."""
+    studied = dict.fromkeys(algo for study in config["studies"].values() for algo in study["algorithms"])
+    by_type: dict[str, list[str]] = {}
+    for algo in studied:
+        by_type.setdefault(policy_type_name(config["algorithms"][algo]), []).append(algo)
+    return [(name, ", ".join(by_type[name]), entry) for name, entry in POLICY_TYPES.items() if name in by_type]
