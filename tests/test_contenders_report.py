@@ -90,3 +90,21 @@ def test_the_method_text_lists_each_studied_policy_type_once(default_config):
     by_name = {name: (algorithms, entry) for name, algorithms, entry in rows}
     assert by_name["tqc"][0] == "tqc" and "kept quantiles" in by_name["tqc"][1].value
     assert by_name["deterministic_actor"][1].entropy is None and "ddpg" in by_name["deterministic_actor"][0]
+
+
+def test_contender_ranks_keep_only_the_studys_environments():
+    rankings = pd.DataFrame(
+        {
+            "study": "contenders",
+            "arm": ["tqc", "sac", "crossq"],
+            "gym/hopper": [1.0, 2.5, 2.5],
+            "dmc/cheetah": [np.nan] * 3,  # another study's environment: every study's columns share the table
+            "mean rank: gym": [1.0, 2.5, 2.5],
+            "mean rank: all": [1.0, 2.5, 2.5],
+        }
+    )
+    table = tables.contender_ranks(rankings, ["tqc", "crossq"])
+    assert table.to_dict("records") == [
+        {"contender": "tqc", "gym/hopper": "1 of 3", "mean rank: gym": "1", "mean rank: all": "1"},
+        {"contender": "crossq", "gym/hopper": "2.5 of 3", "mean rank: gym": "2.5", "mean rank: all": "2.5"},
+    ]

@@ -52,3 +52,27 @@ def test_an_old_module_path_is_the_module_itself_not_a_copy():
 
     assert drlbench.sb2.trpo is drlbench.protocol.sb2.trpo and drlbench.models is drlbench.protocol.models
     assert drlbench.protocol.sb2.trpo.__spec__.name == "drlbench.protocol.sb2.trpo"
+
+
+def test_every_name_the_scripts_and_benchmarks_import_from_drlbench_exists():
+    """A moved function breaks a benchmark only when it runs (hours later, or never in CI): each
+    `from drlbench... import name`, at any depth of a script or benchmark, names something there."""
+    import ast
+    import importlib
+
+    missing = []
+    for path in sorted([*(ROOT / "workflow" / "benchmarks").glob("*.py"), *(ROOT / "workflow" / "scripts").glob("*.py")]):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("drlbench"):
+                module = importlib.import_module(node.module)
+                missing += [f"{path.name}: {node.module}.{alias.name}" for alias in node.names if not _importable(module, alias.name)]
+    assert not missing, missing
+
+
+def _importable(module, name):
+    import importlib
+
+    try:
+        return hasattr(module, name) or bool(importlib.import_module(f"{module.__name__}.{name}"))
+    except ModuleNotFoundError:
+        return False

@@ -397,7 +397,7 @@ def test_export_is_a_valid_data_package_that_reads_back_to_the_same_numbers(work
     # The runs' own rows, every one, in (run, timesteps, episode) order
     own = pd.concat([pd.read_parquet(workdir / runs.run_outputs(key)["evaluation"]) for key in sorted(plan.specs)], ignore_index=True)
     own = own.sort_values(["run", "timesteps", "episode"], kind="stable").reset_index(drop=True)
-    pd.testing.assert_frame_equal(package.tables["episodes"], own, check_dtype=False)
+    pd.testing.assert_frame_equal(package.tables["episodes"], own)  # the same dtypes too: null entropy is not NaN
     identities = {row.run: json.loads(row.identity) for row in package.tables["runs"].itertuples()}
     assert identities == {key: spec["identity"] for key, spec in plan.specs.items()}
     for study in ("general", "contenders"):

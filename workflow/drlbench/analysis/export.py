@@ -76,16 +76,23 @@ def table_schema(path: str | Path) -> dict[str, Any]:
 
 def _episodes(paths: Sequence[str], target: Path) -> None:
     """Every run's evaluation rows into one file, in (run, timesteps, episode) order, by DuckDB
-    (millions of rows at thesis scale, never held in memory; one thread: the same file each time)."""
+    (millions of rows at thesis scale, streamed in batches, never held in memory), written with
+    the run files' own Parquet schema: pandas reads back the same dtypes (entropy's null, where a
+    policy has none, stays apart from NaN, a value that was not finite)."""
     import duckdb
+    import pyarrow as pa
 
     from drlbench.analysis.aggregation import DUCKDB
 
-    connection = duckdb.connect(config=DUCKDB)
-    with outputs.atomic_path(target) as tmp:
-        connection.execute(
-            f"COPY (SELECT * FROM read_parquet(?) ORDER BY run, timesteps, episode) TO '{tmp}' (FORMAT parquet, COMPRESSION zstd)", [list(paths)]
-        )
+    if not paths:
+        outputs.write_table(pd.DataFrame(columns=["run", "timesteps"]), target)  # nothing finished yet
+        return
+    schema = pq.read_schema(paths[0])
+    query = "SELECT * FROM read_parquet(?) ORDER BY run, timesteps, episode"
+    batches = duckdb.connect(config=DUCKDB).execute(query, [list(paths)]).to_arrow_reader(1_000_000)
+    with outputs.atomic_path(target) as tmp, pq.ParquetWriter(tmp, schema, compression="zstd") as writer:
+        for batch in batches:
+            writer.write_table(pa.Table.from_batches([batch]).cast(schema))
 
 
 def _runs_table(manifests: Sequence[str]) -> pd.DataFrame:
