@@ -188,9 +188,9 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
 
     from drlbench.jobs import snapshots
     from drlbench.plan.studies import identity_of
+    from drlbench.protocol.classes import hyperparameter
     from drlbench.protocol.envs import make_env
     from drlbench.protocol.evaluation import episode_seed, evaluate_snapshot
-    from drlbench.protocol.classes import hyperparameter
     from drlbench.protocol.models import build_model, make_training_env
     from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
 

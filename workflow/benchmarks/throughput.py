@@ -33,8 +33,8 @@ from drlbench.plan.config import load_config
 from drlbench.plan.planning import THROUGHPUT, net_of
 from drlbench.plan.registry import policy_type
 from drlbench.plan.studies import Label, identity_of
-from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.classes import hyperparameter
+from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
 
