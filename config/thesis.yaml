@@ -28,9 +28,12 @@ studies:
     algorithms: [ddpg, td3, sac]
     seeds: 25
     epochs: 100
-  contenders:              # beyond the thesis: TQC and CrossQ against the seven (the general study's runs)
+  contenders:              # beyond the thesis: TQC and CrossQ against the seven (the general study's runs, seeds 0-9)
     environments: *all_twelve
-    seeds: 25
+    # 10 seeds, not 25: on one CPU thread CrossQ trains at about 5 steps/s and TQC at 22 (the
+    # throughput table), so their 240 runs cost about 26,600 core-hours (the plan), twice all the
+    # rest of the plan (13,400); at 25 seeds, 66,400.
+    seeds: 10
     epochs: 100
   port:                    # beyond the thesis: Stable Baselines 2.10 against Stable-Baselines3
     environments: [gym/hopper, gym/cheetah, dmc/cheetah]   # terminations; Gym's fixed horizon; shimmy's truncation

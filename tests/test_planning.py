@@ -48,3 +48,15 @@ def test_every_thesis_figure_is_drawn(thesis_config):
     assert len(drawn) == 34
     assert THESIS_FIGURES[("general", "ant", "value_estimate")] == "4.17" and THESIS_FIGURES[("general", "ant", "length")] == "4.18"
     assert THESIS_FIGURES[("general", "cheetah", "entropy")] == "4.14"  # no length figure for the fixed-horizon Cheetah
+
+
+def test_every_run_of_the_thesis_plan_is_priced_from_a_measurement(thesis_config):
+    """The contenders too: a cluster request is priced from the throughput table, never guessed."""
+    from drlbench.plan.planning import first_labels, run_cost, throughput_rows
+    from drlbench.plan.studies import plan_of
+
+    plan = plan_of(thesis_config)
+    rows, first = throughput_rows(), first_labels(plan)
+    costs = [run_cost(key, spec, first[key], rows, "final") for key, spec in plan.specs.items()]
+    assert {cost["algo"] for cost in costs} >= {"tqc", "crossq"}
+    assert all(cost["measured"] for cost in costs), sorted({(c["environment"], c["algo"], c["net"]) for c in costs if not c["measured"]})

@@ -28,38 +28,44 @@ class PolicyType:
 _SQUASHED = "protocol.sac_entropy's: the Gaussian's before the tanh (gaussian) or a Monte-Carlo estimate after it (squashed)"
 POLICY_TYPES = {
     "on_policy": PolicyType(
-        True,
-        "stable_baselines3.common.on_policy_algorithm.OnPolicyAlgorithm",
-        "the distribution's mode, clipped to the action bounds",
-        "the critic's V(s0)",
-        "the distribution's exact entropy (a diagonal Gaussian's: sum_i log std_i + 0.5 log(2 pi e))",
+        on_policy=True,
+        base="stable_baselines3.common.on_policy_algorithm.OnPolicyAlgorithm",
+        action="the distribution's mode, clipped to the action bounds",
+        value="the critic's V(s0)",
+        entropy="the distribution's exact entropy (a diagonal Gaussian's: sum_i log std_i + 0.5 log(2 pi e))",
     ),
-    "deterministic_actor": PolicyType(False, "stable_baselines3.TD3", "mu(s)", "the smallest critic at (s0, mu(s0)); DDPG has one critic", None),
+    "deterministic_actor": PolicyType(
+        on_policy=False,
+        base="stable_baselines3.TD3",  # SB3's DDPG is a TD3
+        action="mu(s)",
+        value="the smallest critic at (s0, mu(s0)); DDPG has one critic",
+        entropy=None,
+    ),
     "sac": PolicyType(
-        False,
-        "stable_baselines3.SAC",
-        "tanh(mean)",
-        "min(Q1, Q2) at (s0, tanh(mean)), Section 3.1's 'minimum value of the two Q-value functions'",
-        _SQUASHED,
-        True,
+        on_policy=False,
+        base="stable_baselines3.SAC",
+        action="tanh(mean)",
+        value="min(Q1, Q2) at (s0, tanh(mean)), Section 3.1's 'minimum value of the two Q-value functions'",
+        entropy=_SQUASHED,
+        squashed=True,
     ),
     "tqc": PolicyType(
-        False,
-        "sb3_contrib.TQC",
-        "tanh(mean)",
-        "the mean of the kept quantiles at (s0, tanh(mean)): every critic's quantiles pooled and sorted, the top "
+        on_policy=False,
+        base="sb3_contrib.TQC",
+        action="tanh(mean)",
+        value="the mean of the kept quantiles at (s0, tanh(mean)): every critic's quantiles pooled and sorted, the top "
         "top_quantiles_to_drop_per_net x n_critics dropped, as in TQC's own target (without its entropy term)",
-        _SQUASHED,
-        True,
+        entropy=_SQUASHED,
+        squashed=True,
     ),
     "crossq": PolicyType(
-        False,
-        "sb3_contrib.CrossQ",
-        "tanh(mean)",
-        "the smallest critic at (s0, tanh(mean)), as CrossQ's own target (it has no target networks), with batch "
+        on_policy=False,
+        base="sb3_contrib.CrossQ",
+        action="tanh(mean)",
+        value="the smallest critic at (s0, tanh(mean)), as CrossQ's own target (it has no target networks), with batch "
         "renormalization in evaluation mode: its running statistics are used and none is updated",
-        _SQUASHED,
-        True,
+        entropy=_SQUASHED,
+        squashed=True,
     ),
 }
 #: The policy type of each class the thesis's rows and the contenders use; a class outside this
