@@ -209,7 +209,7 @@ def test_rerun_seed_reproduces_rows_and_nothing_else(workdir, plan):
     mtimes = {p: p.stat().st_mtime_ns for p in others}
     shutil.rmtree(workdir / runs.run_dir(key))
     counts = job_counts(snakemake(workdir, "-n", "--quiet", "rules"))
-    assert counts["train"] == 1 and counts["aggregate"] == 2  # the general and network studies read it
+    assert counts["train"] == 1 and counts["aggregate"] == 3  # the general, network and contenders studies read it
     snakemake(workdir, "--cores", "2")
     pd.testing.assert_frame_equal(before, pd.read_parquet(workdir / outputs["evaluation"]))
     pd.testing.assert_frame_equal(training_before, pd.read_parquet(workdir / outputs["training_episodes"]))
@@ -358,11 +358,16 @@ def run_with_site(workdir, site, overlay, *args):
     return subprocess.run(command, capture_output=True, text=True, cwd=workdir, env=env)
 
 
-def test_a_users_class_runs_through_a_tiny_study(tmp_path):
+def test_a_users_class_runs_through_a_tiny_study(tmp_path, monkeypatch):
+    from drlbench.plan import software
+
     site, overlay = user_overlay(tmp_path)
     result = run_with_site(tmp_path, site, overlay, "--cores", "2")
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    monkeypatch.syspath_prepend(str(site))  # for this process's plan, as PYTHONPATH was for Snakemake's
+    software._distributions.cache_clear()
     plan = plan_of(load_config(ROOT / "config.yaml", overlay))
+    software._distributions.cache_clear()
     mine = [key for label, key in plan.labels.items() if label.study == "mine" and label.algo == "mine"]
     assert len(mine) == 2 and all("/MyAgent-" in key for key in mine)
     manifest = json.loads((tmp_path / runs.run_outputs(mine[0])["manifest"]).read_text())

@@ -98,6 +98,7 @@ def test_a_contender_killed_with_sigkill_resumes_exactly(config, tmp_path, algo)
     target; CrossQ's batch renormalization statistics and policy delay), on smaller networks."""
     spec = spec_of(config, "gym/hopper", algo)
     spec["identity"]["algorithm"]["hyperparameters"]["policy_kwargs"]["net_arch"] = {"pi": [64, 64], "qf": [64, 64]}
+    spec["identity"]["evaluation"]["eval_steps"] = 1000  # CrossQ stands longer than 300 steps within 1024: a whole episode must fit
     killed_and_resumed(spec, tmp_path)
 
 

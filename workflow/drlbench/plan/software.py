@@ -59,4 +59,6 @@ def package_of(class_path: str) -> dict[str, str] | None:
     if class_path.partition(".")[0] in STACK_MODULES:
         return None
     distribution = distribution_of(class_path)
+    if distribution is None:  # the config check names this first, with the key
+        raise LookupError(f"no installed distribution provides package {class_path.partition('.')[0]!r} of {class_path!r}")
     return {"name": distribution, "version": metadata.version(distribution)}

@@ -345,7 +345,7 @@ def across_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> dict
     for name, study in config["studies"].items():
         files = {f["kind"]: f["file"] for f in analysis if f["study"] == name and f.get("task") is None}
         scores = by_study(stats["score_intervals"], name)
-        if not len(scores):
+        if not len(scores) or study.get("contenders"):  # a contenders study's aggregates are its own chapter's
             continue
         title = study.get("title", name)
         sections.append(
@@ -417,6 +417,14 @@ def contenders_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> 
             blocks.append(
                 table(tables.iqm_table(scores), f"{title}: IQM of the normalized final scores, 95% stratified bootstrap interval, per library and over all.")
             )
+            blocks.append(
+                figure(
+                    files["scores"],
+                    f"{title}: IQM, median, mean and optimality gap of the normalized final scores per algorithm, with 95% stratified bootstrap "
+                    "intervals, per library and over all of them.",
+                )
+            )
+            blocks.append(table(tables.score_table(scores), f"{title}: every aggregate of the figure above as numbers.", collapsed=True))
         if "profiles" in files:
             blocks.append(
                 figure(
