@@ -101,14 +101,22 @@ def _model(config, algo, **hyper):
     return run, build_model(run, make_training_env(run))
 
 
-def test_tqc_value_is_the_mean_of_the_kept_quantiles(config):
-    run, model = _model(config, "tqc")
-    obs = np.random.default_rng(0).normal(size=(6, 11)).astype(np.float32)
+def greedy_values(config, algo, rows):
+    """The greedy view's value estimates at random states, and the critic's own output at the
+    greedy actions (after the view set evaluation mode: CrossQ's batch renormalization is frozen)."""
+    run, model = _model(config, algo)
+    obs = np.random.default_rng(0).normal(size=(rows, 11)).astype(np.float32)
     values = greedy_policy(model, None, run).value(obs)
+    assert not model.policy.critic.training
     with torch.no_grad():
         x = torch.as_tensor(obs)
         mean, _, _ = model.policy.actor.get_action_dist_params(x)
-        quantiles = model.policy.critic(x, torch.tanh(mean)).numpy()  # (6, 2 critics, 25 quantiles)
+        return values, model.policy.critic(x, torch.tanh(mean))
+
+
+def test_tqc_value_is_the_mean_of_the_kept_quantiles(config):
+    values, critic = greedy_values(config, "tqc", rows=6)
+    quantiles = critic.numpy()  # (6, 2 critics, 25 quantiles)
     assert quantiles.shape == (6, 2, 25)
     pooled = np.sort(quantiles.reshape(6, 50), axis=1)
     by_hand = pooled[:, : 50 - 2 * 2].mean(axis=1)
@@ -135,14 +143,8 @@ def test_crossq_evaluation_leaves_the_model_unchanged(config):
 
 
 def test_crossq_value_is_the_smaller_critic_in_evaluation_mode(config):
-    run, model = _model(config, "crossq")
-    obs = np.random.default_rng(1).normal(size=(5, 11)).astype(np.float32)
-    values = greedy_policy(model, None, run).value(obs)
-    with torch.no_grad():
-        x = torch.as_tensor(obs)
-        mean, _, _ = model.policy.actor.get_action_dist_params(x)
-        q = torch.cat(model.policy.critic(x, torch.tanh(mean)), dim=1).numpy()
-    assert not model.policy.critic.training
+    values, critics = greedy_values(config, "crossq", rows=5)
+    q = torch.cat(critics, dim=1).numpy()
     assert np.allclose(values, q.min(axis=1))
 
 
