@@ -46,21 +46,6 @@ studies:
     seeds: 2              # a count n means seeds 0..n-1; a list names them
     epochs: 2
     figures: {one_per_metric: true}   # Figures 4.1-4.19: one per task and metric
-  contenders:
-    title: Contenders beyond the thesis (TQC and CrossQ)
-    note: >-
-      Two algorithms the thesis did not have, each set against the seven on the general study's
-      tasks under the same protocol, seeds and statistics: TQC (truncated quantile critics) and
-      CrossQ (batch-renormalized critics without target networks), both from sb3-contrib at its
-      documented defaults (the registry's entries). The seven's runs are the general study's. The
-      miniature runs one task; config/thesis.yaml runs all twelve with the general study's seeds.
-    environments: [gym/hopper]   # the miniature's; thesis: the general study's twelve
-    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac, tqc, crossq]
-    contenders: [tqc, crossq]
-    variants: [default]
-    variants_for: *general_variants   # the seven as the general study runs them
-    seeds: 2
-    epochs: 2
   normalization:
     title: Input normalization (Section 4.2)
     note: >-
@@ -117,6 +102,23 @@ studies:
       groups: {a2c: [a2c], trpo: [trpo], ppo1: [ppo1], ppo2: [ppo2], ddpg: [ddpg], td3: [td3], sac: [sac]}
       metrics: [discounted_return, return, value_estimate]
       one_per_metric: false
+
+  contenders:
+    title: Contenders beyond the thesis (TQC and CrossQ)
+    note: >-
+      Two algorithms the thesis did not have, each set against the seven on the general study's
+      tasks under the same protocol, seeds and statistics: TQC (truncated quantile critics) and
+      CrossQ (batch-renormalized critics without target networks), both from sb3-contrib at its
+      documented defaults (the registry's entries). The seven's runs are the general study's. The
+      miniature runs one task; config/thesis.yaml runs all twelve with 10 seeds (the general study's
+      first ten).
+    environments: [gym/hopper]   # the miniature's; thesis: the general study's twelve
+    algorithms: [a2c, trpo, ppo1, ppo2, ddpg, td3, sac, tqc, crossq]
+    contenders: [tqc, crossq]
+    variants: [default]
+    variants_for: *general_variants   # the seven as the general study runs them
+    seeds: 2
+    epochs: 2
 
 # Beyond the thesis's intervals (drlbench.analysis, drlbench.claims): the report's comparisons,
 # the thesis's claims tested, and the aggregates across tasks. Every comparison is Welch's
