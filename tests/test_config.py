@@ -83,7 +83,7 @@ def test_partial_flag_spelled_as_snakemake_reads_it(config):
 def test_selecting_studies(config):
     from drlbench.plan.config import selected_studies
 
-    assert list(selected_studies(config)) == ["general", "normalization", "network", "port"]
+    assert list(selected_studies(config)) == ["general", "normalization", "network", "port", "contenders"]
     config["select_studies"] = ["network"]
     assert list(selected_studies(config)) == ["network"]
     config["select_studies"] = ["networks"]

@@ -42,7 +42,9 @@ def test_the_first_screen_sentence(miniature, thesis):
 
 
 def test_at_the_thesis_scale_nothing_is_labelled(thesis):
-    assert all(tables.study_scale(thesis, name)["thesis_scale"] for name in thesis["studies"])
+    assert all(tables.study_scale(thesis, name)["thesis_scale"] for name in thesis["studies"] if name != "contenders")
+    # the contenders run 10 seeds: their chapter says so, and the thesis's report is no miniature for it
+    assert tables.study_scale(thesis, "contenders")["seeds"] == 10 and tables.miniature_text(thesis) is None
     claims = pd.DataFrame({"study": ["general", "general"], "section": ["4.1.1", "4.1.1"], "verdict": ["contradicted", "not run here"]})
     assert tables.scaled_verdict("contradicted", True) == "contradicted"
     assert "contradicted" in tables.verdict_counts(claims, thesis).columns

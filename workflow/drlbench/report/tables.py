@@ -115,8 +115,9 @@ def study_scale(config: Mapping[str, Any], name: str) -> dict[str, Any]:
 def miniature_text(config: Mapping[str, Any]) -> str | None:
     """One sentence on how a configuration's studies fall short of the thesis's scale, or None
     where every study is at it: 'Each run trains 512 to 896 steps (the thesis's: 3,276,800 and
-    5,734,400), over 2 seeds (25), ...'."""
-    sizes = [study_scale(config, name) for name in config["studies"]]
+    5,734,400), over 2 seeds (25), ...'. A contenders study is left out: its chapter states its
+    own seeds and scale (the thesis configuration runs it at 10 seeds)."""
+    sizes = [study_scale(config, name) for name, study in config["studies"].items() if not study.get("contenders")]
     if all(size["thesis_scale"] for size in sizes):
         return None
 
