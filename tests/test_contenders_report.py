@@ -24,9 +24,10 @@ def test_improvement_is_turned_to_the_contenders_side_with_its_interval():
             "tasks": 1,
         }
     )
-    table = tables.contender_improvement(rows, ["tqc", "crossq"])
-    assert table[["contender", "against"]].values.tolist() == [["tqc", "a2c"], ["tqc", "sac"]]  # neither two contenders nor two others
-    assert table["P(contender > against) [95% CI]"].tolist() == ["0.75 [0.6, 0.9]", "0.7 [0.55, 0.85]"]
+    table = tables.contender_improvement(rows, ["tqc", "crossq"], ["sac", "a2c", "tqc", "crossq"])
+    # neither two contenders nor two others; in the study's order of algorithms
+    assert table[["contender", "against"]].values.tolist() == [["tqc", "sac"], ["tqc", "a2c"]]
+    assert table["P(contender > against) [95% CI]"].tolist() == ["0.7 [0.55, 0.85]", "0.75 [0.6, 0.9]"]
 
 
 def test_the_flip_is_exact_on_a_resampled_table():
@@ -62,11 +63,12 @@ def test_contender_tests_mark_the_holm_corrected_verdicts():
             "p_holm": [0.001, 0.02, 0.5, 0.01],
         }
     )
-    table = tables.contender_tests(comparisons, "return")
-    assert table.to_dict("records") == [
-        {"contender": "tqc", "environment": "gym/hopper", "a2c": "▲ 0.001", "sac": "▼ 0.02"},
-        {"contender": "crossq", "environment": "gym/hopper", "a2c": "· 0.5", "sac": ""},
+    table = tables.contender_tests(comparisons, "return", ["sac", "a2c", "crossq", "tqc"])
+    assert table.to_dict("records") == [  # rows and columns in the study's order of algorithms
+        {"contender": "crossq", "environment": "gym/hopper", "sac": "", "a2c": "· 0.5"},
+        {"contender": "tqc", "environment": "gym/hopper", "sac": "▼ 0.02", "a2c": "▲ 0.001"},
     ]
+    assert list(table.columns) == ["contender", "environment", "sac", "a2c"]
 
 
 def test_iqm_table_orders_by_the_last_scope():

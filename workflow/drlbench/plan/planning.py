@@ -26,7 +26,8 @@ BYTES_PER_ROW = 40
 
 
 def net_of(algorithm: Mapping[str, Any]) -> str:
-    """The policy's hidden layers, e.g. '400x300' (the actor's; critics have the same here)."""
+    """The actor's hidden layers, e.g. '400x300': the throughput table's key (critics of another
+    size, as CrossQ's 1024 units, are priced by their algorithm's row)."""
     arch = algorithm["hyperparameters"].get("policy_kwargs", {}).get("net_arch", {})
     layers = arch.get("pi", []) if isinstance(arch, Mapping) else arch
     return "x".join(map(str, layers)) or "default"

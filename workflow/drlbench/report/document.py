@@ -403,7 +403,7 @@ def contenders_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> 
                 table(tables.contender_ranks(ranks, contenders), f"{title}: each contender's rank among the study's algorithms by the mean final return R.")
             )
         for metric in ("return", "discounted_return"):
-            tests = tables.contender_tests(compared, metric)
+            tests = tables.contender_tests(compared, metric, study["algorithms"])
             if len(tests):
                 blocks.append(
                     table(
@@ -431,7 +431,7 @@ def contenders_chapter(config, stats, analysis: Sequence[Mapping[str, Any]]) -> 
                     files["profiles"], f"{title}: performance profiles, the fraction of runs scoring above τ (mean over tasks), 95% stratified bootstrap bands."
                 )
             )
-        improvement = tables.contender_improvement(by_study(stats["improvement"], name), contenders)
+        improvement = tables.contender_improvement(by_study(stats["improvement"], name), contenders, study["algorithms"])
         if len(improvement):
             blocks.append(
                 table(
@@ -450,7 +450,8 @@ def per_task_figures(analysis, name: str, title: str, kind: str, caption: str) -
     """A study's analysis figures of one kind, one per task, folded; caption: what a figure shows."""
     files = [f for f in analysis if f["study"] == name and f.get("kind") == kind]
     return fold(
-        f"{len(files)} figures, one per task ({', '.join(f['task'] for f in files)})", *[figure(f["file"], f"{title}, {f['task']}: {caption}") for f in files]
+        f"{len(files)} figure{'' if len(files) == 1 else 's'}, one per task ({', '.join(f['task'] for f in files)})",
+        *[figure(f["file"], f"{title}, {f['task']}: {caption}") for f in files],
     )
 
 

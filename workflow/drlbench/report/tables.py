@@ -553,23 +553,25 @@ def contender_ranks(rankings: pd.DataFrame, contenders: Sequence[str]) -> pd.Dat
     return rows.reset_index(drop=True)
 
 
-def contender_tests(comparisons: pd.DataFrame, metric: str, window: str = "final") -> pd.DataFrame:
-    """Per contender and environment (rows), against each other algorithm (columns): ▲ above it,
-    ▼ below, · no significant difference, with the Holm-corrected p-value of Welch's test (family:
-    one contender, environment, metric and window)."""
+def contender_tests(comparisons: pd.DataFrame, metric: str, order: Sequence[str], window: str = "final") -> pd.DataFrame:
+    """Per contender and environment (rows), against each other algorithm (columns, in `order`,
+    the study's): ▲ above it, ▼ below, · no significant difference, with the Holm-corrected p-value
+    of Welch's test (family: one contender, environment, metric and window)."""
     c = comparisons[(comparisons["kind"] == "contender") & (comparisons["metric"] == metric) & (comparisons["window"] == window)]
     cells: dict[tuple[str, str], dict[str, str]] = {}
     for row in c.itertuples(index=False):
         symbol = ("▲" if row.difference > 0 else "▼") if row.significant else "·"
         cells.setdefault((row.a, f"{row.library}/{row.task}"), {})[row.b] = f"{symbol} {number(row.p_holm)}"
-    others = list(dict.fromkeys(c["b"]))
-    return pd.DataFrame([{"contender": a, "environment": env} | {b: found.get(b, "") for b in others} for (a, env), found in cells.items()])
+    others = sorted(set(c["b"]), key=list(order).index)
+    rows = sorted(cells.items(), key=lambda item: order.index(item[0][0]))  # stable: environments as compared
+    return pd.DataFrame([{"contender": a, "environment": env} | {b: found.get(b, "") for b in others} for (a, env), found in rows])
 
 
-def contender_improvement(improvement: pd.DataFrame, contenders: Sequence[str]) -> pd.DataFrame:
-    """P(contender > other) per scope against every non-contender, from the improvement table's
-    pairs in either order: with ties counted half, P(Y > X) = 1 - P(X > Y), and so is every
-    bootstrap resample's, which turns the interval [low, high] into [1 - high, 1 - low]."""
+def contender_improvement(improvement: pd.DataFrame, contenders: Sequence[str], order: Sequence[str]) -> pd.DataFrame:
+    """P(contender > other) per scope against every non-contender (rows by scope, then contender
+    and other in `order`, the study's), from the improvement table's pairs in either order: with
+    ties counted half, P(Y > X) = 1 - P(X > Y), and so is every bootstrap resample's, which turns
+    the interval [low, high] into [1 - high, 1 - low]."""
     rows = []
     for row in improvement.itertuples(index=False):
         if (row.x in contenders) == (row.y in contenders):
@@ -585,8 +587,11 @@ def contender_improvement(improvement: pd.DataFrame, contenders: Sequence[str]) 
                 "tasks": row.tasks,
             }
         )
-    return pd.DataFrame(rows, columns=["scope", "contender", "against", "P(contender > against) [95% CI]", "tasks"]).sort_values(
-        ["scope", "contender"], kind="stable"
+    rank = {algo: i for i, algo in enumerate(order)}
+    table = pd.DataFrame(rows, columns=["scope", "contender", "against", "P(contender > against) [95% CI]", "tasks"])
+    scopes = {scope: i for i, scope in enumerate(dict.fromkeys(table["scope"]))}
+    return table.sort_values(["scope", "contender", "against"], key=lambda c: c.map(scopes if c.name == "scope" else rank), kind="stable").reset_index(
+        drop=True
     )
 
 

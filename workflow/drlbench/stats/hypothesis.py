@@ -1,8 +1,8 @@
 """Small pure functions over arrays for comparisons that hold up: Welch's test, Holm's correction,
 effect size and the seeds a comparison needs, and the aggregates of normalized scores across tasks
 (interquartile mean, median, mean, optimality gap, performance profiles, probability of
-improvement) with stratified bootstrap intervals (Agarwal et al. 2021, without rliable: its
-`arch<8` pin does not install beside pandas 3).
+improvement) with stratified bootstrap intervals (Agarwal et al. 2021, by scipy: rliable would bring
+arch, statsmodels and absl-py into every job; the tests check its IQM against ours).
 
 A "sample" is one value per seed (run) of one arm; "per-task samples" are one such array per task."""
 

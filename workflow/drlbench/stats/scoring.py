@@ -1,6 +1,7 @@
 """The aggregates of normalized scores across tasks (interquartile mean, median, mean, optimality
 gap, performance profiles, probability of improvement) with stratified bootstrap intervals
-(Agarwal et al. 2021, without rliable: its `arch<8` pin does not install beside pandas 3).
+(Agarwal et al. 2021, by scipy: rliable would bring arch, statsmodels and absl-py into every job;
+the tests check its IQM against ours).
 
 Small pure functions over arrays; "per-task samples" are one array of per-run values per task.
 Many items (arms, pairs of arms) with the same task sizes share one bootstrap and its draws
