@@ -42,7 +42,7 @@ from drlbench.plan.config import (
     THESIS_ALGORITHMS,
     spans,
 )
-from drlbench.report.labels import AXIS_LABELS, METRIC_LABELS
+from drlbench.report.labels import AXIS_LABELS, METRIC_LABELS, arm_rank
 from drlbench.stats.intervals import t_half_width
 from drlbench.stats.scoring import AGGREGATES
 
@@ -142,8 +142,7 @@ def _arm_styles(arms: Iterable[str], algorithms: Sequence[str]) -> Style:
 
 def _sort_arms(arms: Iterable[str], algorithms: Sequence[str]) -> list[str]:
     """Labels whose first word is an algorithm, in the algorithms' order, then by name."""
-    order = algorithm_order(algorithms)
-    return sorted(set(arms), key=lambda arm: (order.index(arm.split(" ")[0]) if arm.split(" ")[0] in order else len(order), arm))
+    return sorted(set(arms), key=arm_rank(algorithm_order(algorithms)))
 
 
 def _grid(rows: int, columns: int, *, width: float = 4.6, height: float = 3.4, **share: Any) -> tuple[plt.Figure, np.ndarray]:

@@ -17,7 +17,7 @@ from drlbench.plan.registry import POLICY_TYPES, policy_type, policy_type_name
 from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
 from drlbench.protocol.classes import hyperparameter
-from drlbench.report.labels import METRIC_LABELS
+from drlbench.report.labels import METRIC_LABELS, arm_rank
 from drlbench.stats.hypothesis import MOST_SEEDS
 
 
@@ -562,8 +562,9 @@ def contender_tests(comparisons: pd.DataFrame, metric: str, order: Sequence[str]
     for row in c.itertuples(index=False):
         symbol = ("▲" if row.difference > 0 else "▼") if row.significant else "·"
         cells.setdefault((row.a, f"{row.library}/{row.task}"), {})[row.b] = f"{symbol} {number(row.p_holm)}"
-    others = sorted(set(c["b"]), key=list(order).index)
-    rows = sorted(cells.items(), key=lambda item: order.index(item[0][0]))  # stable: environments as compared
+    rank = arm_rank(order)
+    others = sorted(set(c["b"]), key=rank)
+    rows = sorted(cells.items(), key=lambda item: rank(item[0][0]))  # stable: environments as compared
     return pd.DataFrame([{"contender": a, "environment": env} | {b: found.get(b, "") for b in others} for (a, env), found in rows])
 
 
@@ -587,12 +588,9 @@ def contender_improvement(improvement: pd.DataFrame, contenders: Sequence[str], 
                 "tasks": row.tasks,
             }
         )
-    rank = {algo: i for i, algo in enumerate(order)}
-    table = pd.DataFrame(rows, columns=["scope", "contender", "against", "P(contender > against) [95% CI]", "tasks"])
-    scopes = {scope: i for i, scope in enumerate(dict.fromkeys(table["scope"]))}
-    return table.sort_values(["scope", "contender", "against"], key=lambda c: c.map(scopes if c.name == "scope" else rank), kind="stable").reset_index(
-        drop=True
-    )
+    rank, scopes = arm_rank(order), list(dict.fromkeys(row["scope"] for row in rows))
+    rows.sort(key=lambda row: (scopes.index(row["scope"]), rank(row["contender"]), rank(row["against"])))
+    return pd.DataFrame(rows, columns=["scope", "contender", "against", "P(contender > against) [95% CI]", "tasks"])
 
 
 def iqm_table(score_intervals: pd.DataFrame) -> pd.DataFrame:
