@@ -21,6 +21,16 @@ protocol:
   threads: 1              # torch threads per training job; more than one changes the rows of big networks
   snapshots: all          # evaluation points that keep a policy snapshot: all, final, or {every: k}
 
+# Execution on a cluster (docs/cluster.md): none of it enters a run's identity, key or the train
+# rule's params, so changing it retrains nothing. A train job asks SLURM for at most max_runtime
+# minutes on every attempt (checked against the partition's and the QOS's maximum before the first
+# submission); a run that needs longer stops itself before its allocation ends and is requeued, as
+# often as it needs, resuming exactly from its checkpoint.
+cluster:
+  max_runtime: 1440       # minutes per allocation: 24 hours, a common partition limit; 48 hours: 2880
+  checkpoint_every: 10    # minutes between checkpoints inside an epoch: what a crash can lose at most
+  stop_before: 5          # minutes before the allocation's end that training stops, checkpoints and requeues
+
 # Which runs to make, as three studies (Chapter 4) in miniature. A study is environments x
 # algorithms x variants x seeds for `epochs` epochs; `variants_for` names other variants per
 # environment and algorithm. A run that several studies need is trained once (drlbench.runs).

@@ -2,6 +2,7 @@
 per-run cost (with the safety factor, growing with the attempt), memory from the replay buffer
 as SB3 allocates it and the measured spaces of every configured environment."""
 
+import copy
 import math
 
 import numpy as np
@@ -27,6 +28,8 @@ def test_threads_are_the_runs_torch_threads(config):
 
 
 def test_runtime_is_the_planners_cost_times_the_safety_factor_and_the_attempt(thesis_config):
+    thesis_config = copy.deepcopy(thesis_config)
+    thesis_config["cluster"]["max_runtime"] = 10**6  # no cap: the estimate itself
     plan = plan_of(thesis_config)
     throughput = read_throughput()
     costs = planned_costs(thesis_config, plan, throughput).set_index("run")
@@ -41,6 +44,22 @@ def test_runtime_is_the_planners_cost_times_the_safety_factor_and_the_attempt(th
         run_cost(key, plan.specs[key], first[key], throughput.to_dict("index"), thesis_config["protocol"]["snapshots"])["core_hours"]
         == costs.loc[key, "core_hours"]
     )
+
+
+@pytest.mark.parametrize("hours", [24, 48])
+def test_no_thesis_job_asks_for_more_than_the_limit_on_any_attempt(thesis_config, hours):
+    """Every one of the thesis's 5040 runs, on its first three attempts: a run estimated longer
+    asks for the limit, and is trained over several allocations instead."""
+    thesis_config = copy.deepcopy(thesis_config)
+    thesis_config["cluster"]["max_runtime"] = hours * 60
+    plan = plan_of(thesis_config)
+    jobs = JobResources(thesis_config, plan)
+    asked = {key: [jobs.runtime(key, attempt) for attempt in (1, 2, 3)] for key in plan.specs}
+    assert len(asked) == 5040
+    assert max(max(minutes) for minutes in asked.values()) == hours * 60
+    capped = [key for key, minutes in asked.items() if jobs.seconds(key) / 60 * resources.RUNTIME_SAFETY > hours * 60]
+    assert capped and all(asked[key] == [hours * 60] * 3 for key in capped)  # CrossQ's, TQC's, the big SAC's
+    assert all(minutes == sorted(minutes) for minutes in asked.values())
 
 
 def test_a_short_run_asks_for_the_minimum(default_config):

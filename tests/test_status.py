@@ -37,7 +37,7 @@ def checkpoint(root, run, epochs=(), heartbeat_age=None, failure=None):
     directory = layout.checkpoint_dir(run, root)
     directory.mkdir(parents=True)
     for epoch in epochs:
-        layout.epoch_dir(directory, epoch * EPOCH).mkdir()
+        layout.checkpoint_at(directory, epoch * EPOCH).mkdir()
     (directory / f".epoch-{9 * EPOCH:010d}.tmp").mkdir()  # half-written: never counted
     if heartbeat_age is not None:
         path = layout.heartbeat_path(directory)

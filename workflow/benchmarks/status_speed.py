@@ -28,7 +28,7 @@ def fabricate(root: Path, keys: list[str]) -> None:
         elif i % 5 == 1:
             directory = layout.checkpoint_dir(key, root)
             (directory / "snapshots").mkdir(parents=True)
-            layout.epoch_dir(directory, 32768 * (i % 50)).mkdir()
+            layout.checkpoint_at(directory, 32768 * (i % 50)).mkdir()
             beat = layout.heartbeat_path(directory)
             beat.write_text(json.dumps({"host": "node", "pid": i, "slurm_job_id": str(i)}))
             if i % 25 != 1:

@@ -4,7 +4,7 @@ description: >-
   variant) and step-count divisibility are checked by drlbench.config.check_config.
 type: object
 additionalProperties: false
-required: [protocol, studies, environments, algorithms, variants, scaling, statistics]
+required: [protocol, cluster, studies, environments, algorithms, variants, scaling, statistics]
 $defs:
   positive_int: {type: integer, minimum: 1}
   metric: {enum: [discounted_return, return, length, value_estimate, entropy]}
@@ -157,6 +157,23 @@ properties:
           properties:
             score: {type: number}
             source: {type: string, minLength: 1}
+  cluster:
+    description: "execution on a cluster, never part of a run's identity (drlbench.plan.resources, drlbench.jobs.allocation)"
+    type: object
+    additionalProperties: false
+    required: [max_runtime, checkpoint_every, stop_before]
+    properties:
+      max_runtime:
+        description: "minutes a train job asks for at most, on every attempt; at most the partition's MaxTime and the QOS's MaxWall"
+        $ref: "#/$defs/positive_int"
+      checkpoint_every:
+        description: "minutes between checkpoints inside an epoch (at the first rollout after); an epoch boundary always checkpoints"
+        type: number
+        exclusiveMinimum: 0
+      stop_before:
+        description: "minutes before an allocation's end at which training checkpoints and its job requeues itself"
+        type: number
+        exclusiveMinimum: 0
   protocol:
     type: object
     additionalProperties: false

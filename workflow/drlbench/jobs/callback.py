@@ -12,6 +12,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from drlbench.jobs import checkpoints
+from drlbench.jobs.allocation import Allocation, AllocationEnds
 from drlbench.jobs.logs import RunLog
 from drlbench.jobs.snapshots import save_snapshot, snapshot_state
 from drlbench.plan import runs
@@ -30,8 +31,11 @@ class EvaluationCallback(BaseCallback):
     exactly as it would without it.
 
     At every point inside training (an epoch boundary) the whole training state is checkpointed
-    after the evaluation, through `checkpoint(timesteps, state)`; `resume_from` is a checkpoint
-    to restore once `learn` has set itself up.
+    after the evaluation, through `checkpoint(timesteps, state, inside_epoch)`; inside an epoch it
+    is checkpointed at the first rollout start once `allocation.checkpoint_every` seconds have
+    passed since the last, and where the allocation is about to end, before training stops with
+    AllocationEnds. A rollout start follows an update, so a checkpoint there resumes exactly
+    wherever it falls. `resume_from` is a checkpoint to restore once `learn` has set itself up.
     """
 
     def __init__(
@@ -44,6 +48,7 @@ class EvaluationCallback(BaseCallback):
         progress: RunLog,
         checkpoint: Any = None,
         resume_from: Mapping[str, Any] | None = None,
+        allocation: Allocation | None = None,
     ):
         super().__init__()
         self.identity = identity
@@ -60,6 +65,12 @@ class EvaluationCallback(BaseCallback):
         self.checkpoint = checkpoint
         self.resume_from = resume_from
         self.resumed_at: list[int] = []  # the checkpoints this run was resumed from, in order
+        self.allocation = allocation or Allocation()
+        self.start_steps = self.checkpointed = 0 if resume_from is None else resume_from["timesteps"]
+        # Training time of the epoch so far, before the last checkpoint inside it (its timing row sums both).
+        self.epoch_wall = self.epoch_cpu = 0.0
+        self.last_checkpoint = self.last_rollout = self.allocation.clock()
+        self.longest_rollout = 0.0  # the longest stretch between two rollout starts (an update, an evaluation, a checkpoint)
         if resume_from is not None:
             self.set_state(resume_from["extra"])
             self.resumed_at.append(resume_from["timesteps"])
@@ -74,6 +85,7 @@ class EvaluationCallback(BaseCallback):
             "evaluation_frames": self.evaluator.frames,
             "evaluation_timing": self.evaluator.timing,
             "resumed_at": self.resumed_at,
+            "epoch_time": (self.epoch_wall, self.epoch_cpu),
         }
 
     def set_state(self, state: Mapping[str, Any]) -> None:
@@ -85,6 +97,7 @@ class EvaluationCallback(BaseCallback):
         self.snapshot_bytes = dict(state["snapshot_bytes"])
         self.evaluator.frames, self.evaluator.timing = list(state["evaluation_frames"]), list(state["evaluation_timing"])
         self.resumed_at = list(state["resumed_at"])
+        self.epoch_wall, self.epoch_cpu = state.get("epoch_time", (0.0, 0.0))  # a checkpoint before mid-epoch ones: at a boundary
 
     def evaluate(self, train_wall: float = float("nan"), train_cpu: float = float("nan")) -> None:
         timesteps = self.points[self.next]
@@ -130,6 +143,7 @@ class EvaluationCallback(BaseCallback):
                 ) from error
             self.resume_from = None
         self._start_clock()
+        self.last_rollout = self.allocation.clock()
 
     def _start_clock(self) -> None:
         self.wall0, self.cpu0 = time.perf_counter(), time.process_time()
@@ -142,16 +156,29 @@ class EvaluationCallback(BaseCallback):
         return True
 
     def _on_rollout_start(self) -> None:
-        if self.next < len(self.points) and self.num_timesteps >= self.points[self.next]:
+        now = self.allocation.clock()
+        self.longest_rollout = max(self.longest_rollout, now - self.last_rollout)
+        at_point = self.next < len(self.points) and self.num_timesteps >= self.points[self.next]
+        if at_point:
             self._point()
-            if self.checkpoint is not None:
-                self.checkpoint(self.num_timesteps, self.state())
-                self._start_clock()  # the checkpoint's time is neither training nor evaluation
+        ending = self.allocation.ends_within(2 * self.longest_rollout)
+        due = ending or now - self.last_checkpoint >= self.allocation.checkpoint_every
+        if self.checkpoint is not None and (at_point or (due and self.num_timesteps > self.checkpointed)):
+            if not at_point:  # the epoch's training so far, kept for its timing row
+                self.epoch_wall += time.perf_counter() - self.wall0
+                self.epoch_cpu += time.process_time() - self.cpu0
+            self.checkpoint(self.num_timesteps, self.state(), not at_point)
+            self.last_checkpoint, self.checkpointed = self.allocation.clock(), self.num_timesteps
+            self._start_clock()  # the checkpoint's time is neither training nor evaluation
+        if ending and self.checkpoint is not None:
+            raise AllocationEnds(self.num_timesteps, self.num_timesteps > self.start_steps, self.allocation.seconds_left())
+        self.last_rollout = self.allocation.clock()
 
     def _on_training_end(self) -> None:
         self._point()
 
     def _point(self) -> None:
-        wall, cpu = time.perf_counter() - self.wall0, time.process_time() - self.cpu0
+        wall, cpu = time.perf_counter() - self.wall0 + self.epoch_wall, time.process_time() - self.cpu0 + self.epoch_cpu
+        self.epoch_wall = self.epoch_cpu = 0.0
         self.evaluate(wall, cpu)
         self._start_clock()

@@ -26,7 +26,7 @@ from stable_baselines3.common.save_util import recursive_getattr, recursive_seta
 from stable_baselines3.common.vec_env import VecEnv
 
 from drlbench.jobs import simulators
-from drlbench.jobs.layout import epoch_dir, finished_checkpoints
+from drlbench.jobs.layout import checkpoint_at, finished_checkpoints
 
 # ---- Writing and reading a checkpoint -------------------------------------------------------
 
@@ -171,10 +171,11 @@ def _fsync(path: Path) -> None:
         os.close(fd)
 
 
-def save(directory: Path, timesteps: int, identification: Mapping[str, Any], model: Any, extra: Any) -> Path:
+def save(directory: Path, timesteps: int, identification: Mapping[str, Any], model: Any, extra: Any, inside_epoch: bool = False) -> Path:
     """Write the checkpoint of `model` at `timesteps` into the run's checkpoint `directory`
     atomically, then remove the older ones. `identification`: what a resume must match (the run
-    key and the digest of its spec); `extra`: the caller's own state (picklable).
+    key and the digest of its spec); `extra`: the caller's own state (picklable); `inside_epoch`:
+    taken between two evaluation points (named `step-*`, not `epoch-*`).
 
     The replay buffer's filled part only is written, one .npy file per array."""
     directory = Path(directory)
@@ -221,7 +222,7 @@ def save(directory: Path, timesteps: int, identification: Mapping[str, Any], mod
         (tmp / _META).write_text(json.dumps(meta, indent=2, sort_keys=True))
         for path in [*files, tmp / _META]:
             _fsync(path)
-        final = epoch_dir(directory, timesteps)
+        final = checkpoint_at(directory, timesteps, inside_epoch)
         if final.exists():
             shutil.rmtree(final)
         os.replace(tmp, final)

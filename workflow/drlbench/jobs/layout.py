@@ -3,10 +3,11 @@
 Snakemake deletes a failed job's declared outputs, so the state a retry resumes from lives under
 results/checkpoints/<run key>/, which no rule declares:
 
-- `epoch-<timesteps:010d>/`: the checkpoint taken at that evaluation point (an epoch boundary).
-  Written as `.epoch-<timesteps>.<random>.tmp/` (every file fsynced), then renamed; a directory named
-  `epoch-*` is therefore complete. Once it is in place the older ones are removed, so at most
-  one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
+- `epoch-<timesteps:010d>/`: the checkpoint taken at that evaluation point (an epoch boundary);
+  `step-<timesteps:010d>/`: one taken inside an epoch (every `cluster.checkpoint_every`, and
+  before an allocation ends: drlbench.jobs.allocation). Written as `.epoch-<timesteps>.<random>.tmp/`
+  (every file fsynced), then renamed; a directory named `epoch-*` or `step-*` is therefore complete.
+  Once it is in place the older ones are removed, so at most one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
   and schedule) and each file's size.
 - `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
   output is made from it when the run finishes.
@@ -33,20 +34,21 @@ HEARTBEAT_SECONDS = 30
 HEARTBEAT_STALE_SECONDS = 120
 
 
-_EPOCH = re.compile(r"epoch-(\d{10})")
+_CHECKPOINT = re.compile(r"(?:epoch|step)-(\d{10})")
 
 
 def checkpoint_dir(key: str, root: str | Path = ".") -> Path:
     return Path(root) / CHECKPOINTS_DIR / key
 
 
-def epoch_dir(directory: Path, timesteps: int) -> Path:
-    return Path(directory) / f"epoch-{timesteps:010d}"
+def checkpoint_at(directory: Path, timesteps: int, inside_epoch: bool = False) -> Path:
+    """A checkpoint's directory: `epoch-<timesteps>` at an evaluation point, `step-<timesteps>` inside an epoch."""
+    return Path(directory) / f"{'step' if inside_epoch else 'epoch'}-{timesteps:010d}"
 
 
 def checkpoint_steps(name: str) -> int | None:
-    """The timesteps of a complete checkpoint's directory name (`epoch-<timesteps>`), else None."""
-    match = _EPOCH.fullmatch(name)
+    """The timesteps of a complete checkpoint's directory name (`epoch-<timesteps>`, `step-<timesteps>`), else None."""
+    match = _CHECKPOINT.fullmatch(name)
     return int(match.group(1)) if match else None
 
 

@@ -10,7 +10,8 @@ A run's state, first match wins:
 - failed: its failure record names an error that is not a signal, or its heartbeat is stale and
   it has no checkpoint and no failure record (killed before its first checkpoint, e.g. out of
   memory);
-- resumable: it was stopped by a signal (a time limit or preemption), or it has a checkpoint;
+- resumable: it was stopped by a signal (a time limit or preemption) or before its allocation's
+  end (its requeued job goes on in the next), or it has a checkpoint;
   the next train job continues from the newest checkpoint (from the start without one);
 - not started: none of these files.
 """
@@ -101,6 +102,8 @@ def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | N
         message = str(failure.get("error") or "").strip().splitlines()
         if failure.get("signal"):
             return RunState(key, "resumable", timesteps, f"stopped by {failure['signal']}")
+        if failure.get("continues"):
+            return RunState(key, "resumable", timesteps, "stopped before its allocation's end; its job goes on in the next")
         return RunState(key, "failed", timesteps, message[0] if message else "failure.json names no error")
     if timesteps is None and "heartbeat" in names:
         return RunState(key, "failed", None, "heartbeat stale, no checkpoint, no failure.json: killed before its first checkpoint")

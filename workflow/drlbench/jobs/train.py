@@ -17,6 +17,7 @@ import pandas as pd
 import torch
 
 from drlbench.jobs import checkpoints, layout, outputs
+from drlbench.jobs.allocation import Allocation, AllocationEnds, continue_in_next
 from drlbench.jobs.callback import EvaluationCallback
 from drlbench.jobs.logs import RunLog
 from drlbench.jobs.signals import heartbeat, stop_on_signals
@@ -28,13 +29,22 @@ from drlbench.protocol.models import build_model, make_training_env, resolved_hy
 log = logging.getLogger(__name__)
 
 
-def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep_snapshots: Any, checkpoint_dir: Path | None = None) -> None:
+def train(
+    spec: Mapping[str, Any],
+    out: Mapping[str, Path],
+    eval_envs: int,
+    keep_snapshots: Any,
+    checkpoint_dir: Path | None = None,
+    allocation: Allocation | None = None,
+) -> None:
     """Run the protocol for one run and write its outputs (`out`: runs.OUTPUTS names to paths),
     resuming from the run's latest checkpoint if it has one.
 
-    spec: runs.run_spec data. eval_envs and keep_snapshots are execution settings: they change
-    neither the rows nor the identity. checkpoint_dir: where the run's checkpoints live
-    (default layout.checkpoint_dir(key)); it is removed once the outputs are complete."""
+    spec: runs.run_spec data. eval_envs, keep_snapshots and allocation are execution settings:
+    they change neither the rows nor the identity. checkpoint_dir: where the run's checkpoints live
+    (default layout.checkpoint_dir(key)); it is removed once the outputs are complete.
+    allocation: when the job's time runs out and how often to checkpoint inside an epoch (default:
+    never, no end); training raises AllocationEnds at a checkpoint before its end."""
     directory = Path(checkpoint_dir) if checkpoint_dir is not None else layout.checkpoint_dir(spec["key"])
     directory.mkdir(parents=True, exist_ok=True)
     layout.failure_path(directory).unlink(missing_ok=True)
@@ -42,13 +52,15 @@ def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep
     reached = {"timesteps": None}
     try:
         with heartbeat(directory, spec["key"]), stop_on_signals():
-            _train(spec, out, eval_envs, keep_snapshots, directory, progress, reached)
+            _train(spec, out, eval_envs, keep_snapshots, directory, progress, reached, allocation)
     except BaseException as error:
         failure = {
             "error": f"{type(error).__name__}: {error}",
             "signal": getattr(error, "signal_name", None) or ("SIGINT" if isinstance(error, KeyboardInterrupt) else None),
             "timesteps": reached["timesteps"],
             "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            # Stopped for its allocation's end, to go on in the next: not a failure (drlbench.jobs.status).
+            "continues": isinstance(error, AllocationEnds) and error.progressed,
         }
         with contextlib.suppress(OSError):
             outputs.write_text(json.dumps(failure), layout.failure_path(directory))
@@ -56,7 +68,7 @@ def train(spec: Mapping[str, Any], out: Mapping[str, Path], eval_envs: int, keep
     shutil.rmtree(directory, ignore_errors=True)
 
 
-def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict) -> None:
+def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict, allocation: Allocation | None) -> None:
     identity = spec["identity"]
     if runs.protocol_version_of(identity) != runs.PROTOCOL_VERSION:
         # Its rows would be this code's under a key that names another version's.
@@ -74,12 +86,12 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     snapshots = layout.snapshots_dir(directory)
     keep = runs.kept_snapshots(points, keep_snapshots)
 
-    def save(timesteps: int, state: Mapping[str, Any]) -> None:
-        checkpoints.save(directory, timesteps, identification, model, state)
+    def save(timesteps: int, state: Mapping[str, Any], inside_epoch: bool) -> None:
+        checkpoints.save(directory, timesteps, identification, model, state, inside_epoch)
         reached["timesteps"] = timesteps
 
     def callback_from(resume_from):
-        return EvaluationCallback(identity, points, evaluator, snapshots, keep, progress, save, resume_from)
+        return EvaluationCallback(identity, points, evaluator, snapshots, keep, progress, save, resume_from, allocation)
 
     resume_from = checkpoints.latest(directory, identification, discard=progress.warning)
     callback = None
@@ -93,9 +105,11 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         callback = callback_from(None)
     callback.init_callback(model)
     progress.info("%d training steps, %d evaluation points, %d threads", total, len(points), identity["threads"])
+    if allocation is not None and allocation.end is not None:
+        progress.info("SLURM job %s: its allocation ends in %.0f s; training stops %.0f s before", allocation.job_id, allocation.seconds_left(), allocation.stop_before)
     if callback.resume_from is not None:
         reached["timesteps"] = resume_from["timesteps"]
-        progress.info("resuming from checkpoint at step %d (evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)
+        progress.info("resuming from checkpoint at step %d (after evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)
         checkpoints.prepare(model, resume_from)
         model.learn(total_timesteps=total - model.num_timesteps, reset_num_timesteps=False, callback=callback)
     else:
@@ -137,3 +151,14 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     }
     outputs.write_manifest(manifest, out["manifest"])  # last: a run with a manifest is finished
     Path(out["manifest"]).with_name(runs.DAMAGED_MANIFEST).unlink(missing_ok=True)
+
+
+def run_job(spec: Mapping[str, Any], out: Mapping[str, Path], protocol: Mapping[str, Any], cluster: Mapping[str, Any]) -> None:
+    """The train rule's job: train in this process's allocation (its SLURM job's, if any) with
+    the config's execution settings, and where the allocation ends first, requeue the job to go
+    on in the next."""
+    allocation = Allocation.of_this_job(cluster)
+    try:
+        train(spec, out, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], allocation=allocation)
+    except AllocationEnds as stopped:
+        continue_in_next(allocation, stopped, RunLog(log, {"run": spec["key"]}))

@@ -282,10 +282,20 @@ def _divisibility_errors(config: Mapping[str, Any]) -> list[str]:
     return errors
 
 
+def _cluster_errors(cluster: Mapping[str, Any]) -> list[str]:
+    """An allocation must leave time to train between its start and the stop before its end."""
+    if cluster["stop_before"] >= cluster["max_runtime"]:
+        return [
+            f"config key 'cluster.stop_before': {cluster['stop_before']} minutes is not less than cluster.max_runtime "
+            f"({cluster['max_runtime']} minutes): every allocation would stop before it trains"
+        ]
+    return []
+
+
 def check_config(config: Mapping[str, Any]) -> None:
     """Raise ConfigError naming every bad key (schema first, then cross-references, then step
     counts)."""
-    errors = _schema_errors(config) or _names_errors(config) or _divisibility_errors(config)
+    errors = _schema_errors(config) or _names_errors(config) or _divisibility_errors(config) or _cluster_errors(config["cluster"])
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))
 

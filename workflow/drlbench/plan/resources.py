@@ -3,8 +3,10 @@
 - threads: the run's torch threads (its identity's `threads`).
 - runtime (minutes): the planner's per-run estimate (planning.run_cost, from the measured
   single-thread throughput table), times RUNTIME_SAFETY, times the attempt, so that a job killed
-  by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES. More threads are
-  not counted as faster: the table was measured on one.
+  by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES, and never over
+  `cluster.max_runtime`, on any attempt: a run that needs longer is trained over several
+  allocations (drlbench.jobs.allocation). More threads are not counted as faster: the table was
+  measured on one.
 - mem_mb: BASE_MB (interpreter, torch, Stable-Baselines3 and the model), the environment
   library's imports (import_mb) and each of the job's environments (env_mb: a PyBullet
   environment holds 29 MB, a DeepMind Control one 14 MB, a Gymnasium MuJoCo one 1 MB; a job has
@@ -90,9 +92,13 @@ def core_hours(cost: Mapping[str, Any], rows: Mapping[tuple[str, str, str], Mapp
     return (cost["train_steps"] / slowest["train_steps_per_s"] + cost["eval_steps"] / slowest["eval_steps_per_s"]) / 3600
 
 
-def runtime_minutes(hours: float, attempt: int = 1) -> int:
-    """Minutes asked for attempt `attempt` (1, 2, ...) of a run estimated at `hours` core-hours."""
-    return max(MIN_RUNTIME_MINUTES, math.ceil(hours * 60 * RUNTIME_SAFETY * attempt))
+def runtime_minutes(hours: float, attempt: int = 1, limit: int | None = None) -> int:
+    """Minutes asked for attempt `attempt` (1, 2, ...) of a run estimated at `hours` core-hours,
+    at most `limit` (cluster.max_runtime)."""
+    minutes = max(MIN_RUNTIME_MINUTES, math.ceil(hours * 60 * RUNTIME_SAFETY * attempt))
+    return minutes if limit is None else min(minutes, limit)
+
+
 
 
 class JobResources:
@@ -120,7 +126,7 @@ class JobResources:
         return self._core_hours[key]
 
     def runtime(self, key: str, attempt: int = 1) -> int:
-        return runtime_minutes(self._hours(key), attempt)
+        return runtime_minutes(self._hours(key), attempt, self.config["cluster"]["max_runtime"])
 
     def seconds(self, key: str) -> float:
         """The planner's estimate of the run on one thread (its scheduling priority)."""
