@@ -34,9 +34,7 @@ class EndsAtRollout(Allocation):
 STOPS = {"ppo2": (6, 3), "sac": (600, 300)}
 
 
-@pytest.mark.parametrize(
-    "environment, algo", [("gym/hopper", "ppo2"), ("gym/hopper", "sac"), ("pybullet/hopper", "sac"), ("dmc/cheetah", "sac")]
-)
+@pytest.mark.parametrize("environment, algo", [("gym/hopper", "ppo2"), ("gym/hopper", "sac"), ("pybullet/hopper", "sac"), ("dmc/cheetah", "sac")])
 def test_a_run_over_three_allocations_is_the_run_trained_in_one_go(config, tmp_path, environment, algo):
     spec = spec_of(config, environment, algo)
     plain = outputs(tmp_path / "plain")
@@ -77,7 +75,9 @@ def test_checkpoints_inside_every_epoch_change_no_row(config, tmp_path):
     train.checkpoints.save = counted
     try:
         every = outputs(tmp_path / "every")
-        train.train(spec, every, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "every" / "checkpoints", allocation=Allocation(checkpoint_every=0))
+        train.train(
+            spec, every, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "every" / "checkpoints", allocation=Allocation(checkpoint_every=0)
+        )
     finally:
         train.checkpoints.save = save
     assert saved == list(range(128, 1536, 128))  # at every rollout start inside training

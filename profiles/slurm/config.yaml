@@ -9,9 +9,17 @@ jobs: 200                  # jobs queued or running at once
 default-resources:
   slurm_account: $SBATCH_ACCOUNT
   slurm_partition: $SBATCH_PARTITION
-# A job killed by its time limit, a preemption or a node failure is submitted again, asking for
-# `attempt` times its runtime (workflow/rules/common.smk); training resumes from its checkpoint.
+# A job that fails (a node failure, an out-of-memory kill, a cancelled or preempted job, one that
+# could never start: drlbench.jobs.slurm) is submitted again, up to twice, and training resumes
+# from its checkpoint; no attempt asks for more than cluster.max_runtime. A run longer than that
+# is not a failure: its job requeues itself before its time limit and goes on in a new allocation
+# under the same job id, spending no retry (drlbench.jobs.allocation).
 retries: 2
+# --requeue on every job, so that a long run's job may requeue itself (and SLURM requeues it after
+# a node failure) whatever the cluster's JobRequeue default.
+slurm-requeue: true
+# A run that fails on every attempt stops the others from nothing: the rest go on.
+keep-going: true
 rerun-incomplete: true
 show-failed-logs: true
 # Finished training is never rerun for an edited script or a new software environment, only for a

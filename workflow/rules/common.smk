@@ -48,12 +48,23 @@ def per_job(function):
     return function
 
 
-def check_algorithms_to_train():
-    """The full check of the algorithm entries whose runs are about to train (each class
-    imported, its policy type's base, every hyperparameter against its constructor), before the
-    first job starts: the config check could only find the classes' packages. A rule would not
-    do: as an input of every train job it would retrain each finished run recorded without it."""
-    keys = {job.wildcards.run for job in workflow.dag.needrun_jobs() if job.rule.name == "train"}
+def before_training():
+    """What is checked once the DAG is known and before the first job starts (onstart: never in a
+    dry run, never inside a job). A rule would not do: as an input of every train job it would
+    retrain each finished run recorded without it.
+
+    - The algorithm entries whose runs are about to train, in full (each class imported, its
+      policy type's base, every hyperparameter against its constructor): the config check could
+      only find the classes' packages.
+    - Under `--executor slurm`: cluster.max_runtime against each train job's partition and QOS,
+      and the executor's status check taught the endings it would wait on for ever
+      (drlbench.jobs.slurm)."""
+    jobs = [job for job in workflow.dag.needrun_jobs() if job.rule.name == "train"]
+    keys = {job.wildcards.run for job in jobs}
+    if workflow.executor_plugin is not None and workflow.executor_plugin.name == "slurm":
+        from drlbench.jobs import slurm
+
+        slurm.on_start(workflow, config, jobs)
     if keys:
         from drlbench.protocol.classes import check_algorithms
 

@@ -24,4 +24,4 @@ rule train:
 
 
 onstart:
-    check_algorithms_to_train()
+    before_training()

@@ -109,8 +109,7 @@ def continue_in_next(allocation: Allocation, stopped: AllocationEnds, log) -> No
     got nowhere (a requeue would repeat it for ever)."""
     if not stopped.progressed:
         raise RuntimeError(
-            f"{stopped}, and this allocation trained nothing past the checkpoint it resumed from: raise cluster.max_runtime "
-            "or lower cluster.stop_before"
+            f"{stopped}, and this allocation trained nothing past the checkpoint it resumed from: raise cluster.max_runtime or lower cluster.stop_before"
         )
     allocation.requeue()
     log.info("SLURM job %s requeued: it continues from step %d in its next allocation", allocation.job_id, stopped.timesteps)

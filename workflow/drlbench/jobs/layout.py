@@ -14,7 +14,12 @@ results/checkpoints/<run key>/, which no rule declares:
 - `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
   process refreshes every HEARTBEAT_SECONDS while it runs.
 - `failure.json`: written when a training process ends with an error: {"error", "signal",
-  "timesteps", "time"}; `signal` is the signal's name ("SIGTERM") when it was stopped by one.
+  "timesteps", "time", "continues"}; `signal` is the signal's name ("SIGTERM") when it was
+  stopped by one; `continues` is true when it stopped before its allocation's end to go on in the
+  next.
+- `scheduler.json`: written by the Snakemake process when SLURM ended the run's job in a way the
+  executor plugin does not see (cancelled, preempted, pending for ever: drlbench.jobs.slurm):
+  {"slurm_job_id", "error", "time"}; removed when a training process starts.
 
 The whole directory is removed once the run's outputs are complete (its manifest is written).
 """
@@ -69,6 +74,10 @@ def heartbeat_path(directory: Path) -> Path:
 
 def failure_path(directory: Path) -> Path:
     return Path(directory) / "failure.json"
+
+
+def scheduler_path(directory: Path) -> Path:
+    return Path(directory) / "scheduler.json"
 
 
 def snapshots_dir(directory: Path) -> Path:

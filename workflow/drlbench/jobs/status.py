@@ -7,7 +7,9 @@ A run's state, first match wins:
 - finished: its manifest exists (training writes it last);
 - running: its heartbeat was refreshed less than HEARTBEAT_STALE_SECONDS ago (and, where it
   names this host, its process is alive);
-- failed: its failure record names an error that is not a signal, or its heartbeat is stale and
+- failed: SLURM ended its job in a way the executor plugin does not see (its scheduler record:
+  cancelled, preempted, pending for ever), or its failure record names an error that is not a
+  signal, or its heartbeat is stale and
   it has no checkpoint and no failure record (killed before its first checkpoint, e.g. out of
   memory);
 - resumable: it was stopped by a signal (a time limit or preemption) or before its allocation's
@@ -46,9 +48,9 @@ class RunState:
     note: str | None = None
 
 
-def _failure(directory: Path) -> dict[str, Any]:
+def _failure(path: Path) -> dict[str, Any]:
     try:
-        return json.loads(layout.failure_path(directory).read_text())
+        return json.loads(path.read_text())
     except (OSError, ValueError) as error:  # being written, or corrupt: still a failure
         return {"error": f"unreadable failure.json ({error})", "signal": None}
 
@@ -97,8 +99,11 @@ def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | N
             beat = _heartbeat(directory)
             if not _dead_here(beat):
                 return RunState(key, "running", timesteps, _where(beat))
+    if "scheduler.json" in names:  # SLURM ended its job after the trainer's last word, if any
+        failure = _failure(layout.scheduler_path(directory))
+        return RunState(key, "failed", timesteps, str(failure.get("error") or "scheduler.json names no error"))
     if "failure.json" in names:
-        failure = _failure(directory)
+        failure = _failure(layout.failure_path(directory))
         message = str(failure.get("error") or "").strip().splitlines()
         if failure.get("signal"):
             return RunState(key, "resumable", timesteps, f"stopped by {failure['signal']}")

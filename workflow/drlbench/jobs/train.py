@@ -48,6 +48,7 @@ def train(
     directory = Path(checkpoint_dir) if checkpoint_dir is not None else layout.checkpoint_dir(spec["key"])
     directory.mkdir(parents=True, exist_ok=True)
     layout.failure_path(directory).unlink(missing_ok=True)
+    layout.scheduler_path(directory).unlink(missing_ok=True)
     progress = RunLog(log, {"run": spec["key"]})
     reached = {"timesteps": None}
     try:
@@ -106,7 +107,9 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     callback.init_callback(model)
     progress.info("%d training steps, %d evaluation points, %d threads", total, len(points), identity["threads"])
     if allocation is not None and allocation.end is not None:
-        progress.info("SLURM job %s: its allocation ends in %.0f s; training stops %.0f s before", allocation.job_id, allocation.seconds_left(), allocation.stop_before)
+        progress.info(
+            "SLURM job %s: its allocation ends in %.0f s; training stops %.0f s before", allocation.job_id, allocation.seconds_left(), allocation.stop_before
+        )
     if callback.resume_from is not None:
         reached["timesteps"] = resume_from["timesteps"]
         progress.info("resuming from checkpoint at step %d (after evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)

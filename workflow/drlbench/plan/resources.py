@@ -99,8 +99,6 @@ def runtime_minutes(hours: float, attempt: int = 1, limit: int | None = None) ->
     return minutes if limit is None else min(minutes, limit)
 
 
-
-
 class JobResources:
     """The train rule's resources per run key, from the plan; tables read once, on first use."""
 
