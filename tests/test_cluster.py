@@ -53,12 +53,12 @@ def test_the_limit_is_checked_against_the_partition_and_its_qos():
     slurm.check_time_limit(1440, "day", run=run)
     slurm.check_time_limit(1440, None, run=run)  # the default partition: day
     with pytest.raises(
-        ValueError, match=r"'cluster.max_runtime' is 1440 minutes, but partition 'short' \(MaxTime\) allows at most 5 minutes: set cluster.max_runtime to 5"
+        ValueError, match=r"'cluster.max_runtime' is 1440 minutes, but partition 'short' \(MaxTime\) allows at most 5 min: set cluster.max_runtime to 5"
     ):
         slurm.check_time_limit(1440, "short", run=run)
-    with pytest.raises(ValueError, match=r"the partition's QOS 'halfday' \(MaxWall\) allows at most 720 minutes"):
+    with pytest.raises(ValueError, match=r"the partition's QOS 'halfday' \(MaxWall\) allows at most 720 min"):
         slurm.check_time_limit(1440, "capped", run=run)
-    with pytest.raises(ValueError, match=r"the requested QOS 'tiny' \(MaxWall\) allows at most 30 minutes"):
+    with pytest.raises(ValueError, match=r"the requested QOS 'tiny' \(MaxWall\) allows at most 30 min"):
         slurm.check_time_limit(60, "day", "tiny", run=run)
     slurm.check_time_limit(720, "capped", run=run)
     with pytest.raises(ValueError, match=r"SLURM partition 'nowhere' cannot be read \(Partition nowhere not found\)"):

@@ -93,7 +93,10 @@ StorageLoc=slurm_acct_db
 CONF
   chmod 600 "$ETC/slurmdbd.conf"  # slurmdbd refuses a file others can read
   # No cgroups here (no systemd): processes tracked by parent pid, no task containment. A low
-  # KillWait, so that a cancelled job's processes are killed 2 s after its SIGTERM.
+  # KillWait, so that a cancelled job's processes are killed 2 s after its SIGTERM. A requeued job
+# waits cred_expire + 1 s before it may start again (SLURM's default: 120 s). Partitions: debug
+# (no limit), short (MaxTime 1 minute: a run trained over several allocations) and urgent,
+# whose jobs preempt (cancel) the others'.
   cat >"$ETC/slurm.conf" <<CONF
 ClusterName=drlbench
 SlurmctldHost=$host(127.0.0.1)
@@ -113,11 +116,17 @@ MpiDefault=none
 ReturnToService=2
 KillWait=2
 MinJobAge=300
+AuthInfo=cred_expire=10
+SchedulerParameters=sched_interval=5
+PreemptType=preempt/partition_prio
+PreemptMode=CANCEL
 AccountingStorageType=accounting_storage/slurmdbd
 AccountingStorageHost=localhost
 JobAcctGatherType=jobacct_gather/linux
 $(slurmd -C | head -1) NodeAddr=127.0.0.1 State=UNKNOWN
-PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE PriorityTier=1 State=UP
+PartitionName=short Nodes=ALL MaxTime=1 PriorityTier=1 State=UP
+PartitionName=urgent Nodes=ALL MaxTime=INFINITE PriorityTier=2 State=UP
 CONF
 
   slurmdbd
@@ -128,7 +137,7 @@ CONF
   slurmctld
   slurmd
   wait_for 30 "an idle node" sh -c 'sinfo -h -o %T | grep -qx idle'
-  echo "ACCOUNT=$ACCOUNT PARTITION=debug"
+  echo "ACCOUNT=$ACCOUNT PARTITION=debug SHORT=short URGENT=urgent"
 }
 
 case $ACTION in

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import socket
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -71,9 +72,12 @@ class EvaluationCallback(BaseCallback):
         self.epoch_wall = self.epoch_cpu = 0.0
         self.last_checkpoint = self.last_rollout = self.allocation.clock()
         self.longest_rollout = 0.0  # the longest stretch between two rollout starts (an update, an evaluation, a checkpoint)
+        # Where each process that trained the run ran, and from which step (Snakemake's log of a job is rewritten by each attempt).
+        self.allocations: list[dict[str, Any]] = []
         if resume_from is not None:
             self.set_state(resume_from["extra"])
             self.resumed_at.append(resume_from["timesteps"])
+        self.allocations.append({"from_step": self.start_steps, "slurm_job_id": self.allocation.job_id, "host": socket.gethostname()})
 
     def state(self) -> dict[str, Any]:
         """What the callback and the evaluator have accumulated: part of a checkpoint."""
@@ -86,6 +90,7 @@ class EvaluationCallback(BaseCallback):
             "evaluation_timing": self.evaluator.timing,
             "resumed_at": self.resumed_at,
             "epoch_time": (self.epoch_wall, self.epoch_cpu),
+            "allocations": self.allocations,
         }
 
     def set_state(self, state: Mapping[str, Any]) -> None:
@@ -97,7 +102,9 @@ class EvaluationCallback(BaseCallback):
         self.snapshot_bytes = dict(state["snapshot_bytes"])
         self.evaluator.frames, self.evaluator.timing = list(state["evaluation_frames"]), list(state["evaluation_timing"])
         self.resumed_at = list(state["resumed_at"])
-        self.epoch_wall, self.epoch_cpu = state.get("epoch_time", (0.0, 0.0))  # a checkpoint before mid-epoch ones: at a boundary
+        # A checkpoint written before these were kept: taken at a boundary, its processes unrecorded.
+        self.epoch_wall, self.epoch_cpu = state.get("epoch_time", (0.0, 0.0))
+        self.allocations = list(state.get("allocations", []))
 
     def evaluate(self, train_wall: float = float("nan"), train_cpu: float = float("nan")) -> None:
         timesteps = self.points[self.next]

@@ -9,9 +9,8 @@ from collections.abc import Iterator
 
 
 @contextlib.contextmanager
-def job_log(path: str, append: bool = False) -> Iterator[logging.Logger]:
-    """append: keep the file's lines (a run trained over several allocations or attempts keeps every one's)."""
-    logging.basicConfig(filename=path, filemode="a" if append else "w", level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s", force=True)
+def job_log(path: str) -> Iterator[logging.Logger]:
+    logging.basicConfig(filename=path, filemode="w", level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s", force=True)
     logging.captureWarnings(True)
     logger = logging.getLogger("drlbench")
     try:

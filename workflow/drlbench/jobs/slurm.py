@@ -113,8 +113,8 @@ def check_time_limit(max_runtime: int, partition: str | None, qos: str | None = 
         if limit.minutes is not None and max_runtime > limit.minutes:
             raise ValueError(
                 f"config key 'cluster.max_runtime' is {max_runtime} minutes, but {limit.source} allows at most "
-                f"{limit.minutes:g} minutes: set cluster.max_runtime to {int(limit.minutes)} or less "
-                f"(--config cluster='{{max_runtime: {int(limit.minutes)}}}', or in your overlay), or choose another partition"
+                f"{limit.minutes:g} min: set cluster.max_runtime to {int(limit.minutes)} or less "
+                f"(in an overlay: cluster: {{max_runtime: {int(limit.minutes)}}}), or choose another partition"
             )
 
 

@@ -142,9 +142,15 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         "protocol_version": runs.PROTOCOL_VERSION,
         "identity": identity,
         "schedule": spec["schedule"],
-        # resumed_at: the checkpoints (steps) the run went on from after a kill; its rows are those
-        # of an uninterrupted run all the same (tests/test_resume.py).
-        "execution": {"eval_envs": eval_envs, "keep_snapshots": keep_snapshots, "resumed_at": callback.resumed_at},
+        # resumed_at: the checkpoints (steps) the run went on from after a kill or an allocation's
+        # end; its rows are those of an uninterrupted run all the same (tests/test_resume.py,
+        # tests/test_allocations.py). allocations: each training process's SLURM job, host and first step.
+        "execution": {
+            "eval_envs": eval_envs,
+            "keep_snapshots": keep_snapshots,
+            "resumed_at": callback.resumed_at,
+            "allocations": callback.allocations,
+        },
         "snapshot_bytes": {str(t): b for t, b in sorted(callback.snapshot_bytes.items())},
         "final_bytes": sum(path.stat().st_size for path in Path(out["final"]).iterdir()),
         "model": resolved_hyperparameters(model),
