@@ -328,7 +328,7 @@ train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=2, keep_snapshots="a
 
 
 def sbatch(*arguments):
-    return sh("sbatch", "--parsable", *arguments).strip().split(";")[0]
+    return sh("sbatch", "--parsable", "--output", "/dev/null", *arguments).strip().split(";")[0]
 
 
 def wait_until(condition, seconds=120):
