@@ -18,7 +18,7 @@ protocol:
   sac_entropy: gaussian   # SAC's entropy: of the Gaussian before the tanh, which Stable Baselines 2's SAC policy exposes; squashed: after it
   entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy (sac_entropy: squashed)
   entropy_seed: 0         # seed of those samples (the same samples for every state)
-  threads: 1              # torch threads per training job; more than one changes the rows of big networks
+  threads: 1              # torch threads per training job (an algorithm entry's `threads` overrides it); more than one changes the rows of big networks
   snapshots: all          # evaluation points that keep a policy snapshot: all, final, or {every: k}
 
 # Execution on a cluster (docs/cluster.md): none of it enters a run's identity, key or the train
@@ -30,6 +30,8 @@ cluster:
   max_runtime: 1440       # minutes per allocation: 24 hours, a common partition limit; 48 hours: 2880
   checkpoint_every: 10    # minutes between checkpoints inside an epoch: what a crash can lose at most
   stop_before: 5          # minutes before the allocation's end that training stops, checkpoints and requeues
+  cores: 200              # cores at once, and
+  jobs: 200               # jobs at once (as profiles/slurm's `jobs:`): what `snakemake plan`'s makespan assumes
 
 # Which runs to make, as three studies (Chapter 4) in miniature. A study is environments x
 # algorithms x variants x seeds for `epochs` epochs; `variants_for` names other variants per

@@ -63,10 +63,10 @@ def uniform_throughput(config, plan, train_rate, eval_rate, snapshot_bytes):
     rows = {}
     for label, key in plan.labels.items():
         net = net_of(plan.specs[key]["identity"]["algorithm"])
-        rows[(label.environment, label.algo, net)] = {
+        rows[(label.environment, label.algo, net, 1)] = {
             "train_steps_per_s": train_rate,
             "eval_steps_per_s": eval_rate,
             "snapshot_bytes": snapshot_bytes,
             "final_bytes": 1000,
         }
-    return pd.DataFrame(rows.values(), index=pd.MultiIndex.from_tuples(rows, names=["environment", "algo", "net"]))
+    return pd.DataFrame(rows.values(), index=pd.MultiIndex.from_tuples(rows, names=["environment", "algo", "net", "threads"]))

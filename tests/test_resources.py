@@ -80,7 +80,7 @@ def test_an_unmeasured_run_is_priced_at_the_slowest_rate_of_its_algorithm(thesis
     assert not cost["measured"]
     slowest = without.xs(("sac", measured["net"]), level=("algo", "net"))
     hours = (cost["train_steps"] / slowest["train_steps_per_s"].min() + cost["eval_steps"] / slowest["eval_steps_per_s"].min()) / 3600
-    assert resources.core_hours(cost, without.to_dict("index")) == pytest.approx(hours)
+    assert resources.wall_hours(cost, without.to_dict("index")) == pytest.approx(hours)
 
 
 def test_replay_buffer_bytes_are_what_sb3_allocates():

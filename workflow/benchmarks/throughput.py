@@ -1,9 +1,13 @@
-"""Measure what the planner needs, per algorithm, network size and environment: training steps
-per second, evaluation steps per second, and the bytes of a snapshot and of a final model. One
-torch thread, thesis hyperparameters (scaling off). Writes the table the planner reads.
+"""Measure what the planner needs, per algorithm, network size, environment and torch thread
+count: training steps per second, evaluation steps per second, and the bytes of a snapshot and of
+a final model. Thesis hyperparameters (scaling off). Writes the table the planner reads.
 
     python workflow/benchmarks/throughput.py [--environments gym/hopper ...] [--algorithms sac ...]
-        [--out workflow/resources/throughput.csv] [--off-policy-steps 1024]
+        [--threads 1 2] [--out workflow/resources/throughput.csv] [--off-policy-steps 1024]
+
+Each thread count is measured right after the others, on a model built alike, so that
+their ratio is this machine's, side by side. On a cluster's node, `--threads 1 2 4 8` (with
+`--out` a copy of the table) measures what more cores per job buy there.
 
 Off-policy algorithms are timed after their learning starts (learning_starts is lowered to one
 batch so that the measurement takes seconds, not hours; the replay buffer is then small, which
@@ -123,8 +127,8 @@ def main() -> None:
     parser.add_argument("--algorithms", nargs="*")
     parser.add_argument("--out", type=Path, default=THROUGHPUT)
     parser.add_argument("--off-policy-steps", type=int, default=1024, help="off-policy steps timed after the first update (fewer for the slowest)")
+    parser.add_argument("--threads", type=int, nargs="+", default=[1], help="torch thread counts, each measured in turn")
     args = parser.parse_args()
-    torch.set_num_threads(1)
     config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
     environments = args.environments or list(config["environments"])
     table = pd.read_csv(args.out) if args.out.exists() else pd.DataFrame()
@@ -134,28 +138,31 @@ def main() -> None:
             if args.algorithms and algo not in args.algorithms:
                 continue
             identity = identity_of(config, Label("general", library, task, algo, variant, 0))
-            train, model = train_rate(identity, args.off_policy_steps)
-            evaluate = eval_rate(identity, model)
-            with tempfile.TemporaryDirectory() as directory:
-                snapshot, final = sizes(model, Path(directory))
-            row = {
-                "environment": environment,
-                "algo": algo,
-                "net": net_of(identity["algorithm"]),
-                "train_steps_per_s": round(train, 1),
-                "eval_steps_per_s": round(evaluate, 1),
-                "snapshot_bytes": snapshot,
-                "final_bytes": final,
-                "cpu": cpu_name(),
-                "date": datetime.date.today().isoformat(),
-            }
-            print(row, flush=True)
-            if len(table):
-                same = (table["environment"] == environment) & (table["algo"] == algo) & (table["net"] == row["net"])
-                table = table[~same]
-            table = pd.concat([table, pd.DataFrame([row])], ignore_index=True)
-            args.out.parent.mkdir(parents=True, exist_ok=True)
-            table.sort_values(["environment", "algo", "net"]).to_csv(args.out, index=False)
+            for threads in args.threads:
+                torch.set_num_threads(threads)
+                train, model = train_rate(identity, args.off_policy_steps)
+                evaluate = eval_rate(identity, model)
+                with tempfile.TemporaryDirectory() as directory:
+                    snapshot, final = sizes(model, Path(directory))
+                row = {
+                    "environment": environment,
+                    "algo": algo,
+                    "net": net_of(identity["algorithm"]),
+                    "threads": threads,
+                    "train_steps_per_s": round(train, 1),
+                    "eval_steps_per_s": round(evaluate, 1),
+                    "snapshot_bytes": snapshot,
+                    "final_bytes": final,
+                    "cpu": cpu_name(),
+                    "date": datetime.date.today().isoformat(),
+                }
+                print(row, flush=True)
+                if len(table):
+                    same = (table["environment"] == environment) & (table["algo"] == algo) & (table["net"] == row["net"]) & (table["threads"] == threads)
+                    table = table[~same]
+                table = pd.concat([table, pd.DataFrame([row])], ignore_index=True)
+                args.out.parent.mkdir(parents=True, exist_ok=True)
+                table.sort_values(["environment", "algo", "net", "threads"]).to_csv(args.out, index=False)
 
 
 if __name__ == "__main__":

@@ -50,8 +50,8 @@ def per_job(function):
 
 def before_training():
     """What is checked once the DAG is known and before the first job starts (onstart: never in a
-    dry run, never inside a job). A rule would not do: as an input of every train job it would
-    retrain each finished run recorded without it.
+    dry run, never inside a job), not as a job: as an input of every train job it would retrain
+    each finished run recorded without it.
 
     - The algorithm entries whose runs are about to train, in full (each class imported, its
       policy type's base, every hyperparameter against its constructor): the config check could

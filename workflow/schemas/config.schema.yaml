@@ -40,6 +40,9 @@ $defs:
       normalize: {$ref: "#/$defs/normalize"}
       time_limits: {$ref: "#/$defs/time_limits"}
       hyperparameters: {$ref: "#/$defs/hyperparameters"}
+      threads:
+        description: "torch threads of this algorithm's training jobs (default: protocol.threads); part of a run's identity, so a change makes new runs"
+        $ref: "#/$defs/positive_int"
       variants:
         description: "this algorithm's own overrides for named variants, merged after the variant's"
         type: object
@@ -55,6 +58,7 @@ $defs:
       normalize: {$ref: "#/$defs/normalize"}
       time_limits: {$ref: "#/$defs/time_limits"}
       hyperparameters: {$ref: "#/$defs/hyperparameters"}
+      threads: {$ref: "#/$defs/positive_int"}
   schedule:
     description: "a positive number, or {schedule: linear, initial: x} for x * progress_remaining"
     oneOf:
@@ -161,8 +165,14 @@ properties:
     description: "execution on a cluster, never part of a run's identity (drlbench.plan.resources, drlbench.jobs.allocation)"
     type: object
     additionalProperties: false
-    required: [max_runtime, checkpoint_every, stop_before]
+    required: [max_runtime, checkpoint_every, stop_before, cores, jobs]
     properties:
+      cores:
+        description: "cores the cluster gives this workflow at once: the plan's makespan (a job holds its threads' cores)"
+        $ref: "#/$defs/positive_int"
+      jobs:
+        description: "jobs at once: the plan's makespan; keep it equal to the SLURM profile's `jobs:`"
+        $ref: "#/$defs/positive_int"
       max_runtime:
         description: "minutes a train job asks for at most, on every attempt; at most the partition's MaxTime and the QOS's MaxWall"
         $ref: "#/$defs/positive_int"

@@ -87,18 +87,50 @@ def figures_of(config: Mapping[str, Any], study: str) -> list[Figure]:
     return result
 
 
-def throughput_rows(path: Path = THROUGHPUT) -> dict[tuple[str, str, str], dict[str, Any]]:
-    """The measured throughput table as {(environment, algo, net): row}: its one reader (the
-    report's DataFrame is made from it). Byte counts are ints and rates floats, as in the file."""
+def throughput_rows(path: Path = THROUGHPUT) -> dict[tuple[str, str, str, int], dict[str, Any]]:
+    """The measured throughput table as {(environment, algo, net, threads): row}: its one reader
+    (the report's DataFrame is made from it). Byte counts are ints and rates floats, as in the
+    file; `threads` is the torch threads a row was measured at."""
 
     def number(text: str) -> int | float:
         return int(text) if text.lstrip("-").isdigit() else float(text)
 
     with open(path, newline="") as handle:
         return {
-            (row.pop("environment"), row.pop("algo"), row.pop("net")): {k: v if k in ("cpu", "date") else number(v) for k, v in row.items()}
+            (row.pop("environment"), row.pop("algo"), row.pop("net"), int(row.pop("threads"))): {
+                k: v if k in ("cpu", "date") else number(v) for k, v in row.items()
+            }
             for row in csv.DictReader(handle)
         }
+
+
+RATES = ("train_steps_per_s", "eval_steps_per_s")
+
+
+def rates_of(rows: Mapping[tuple, Mapping[str, Any]], environment: str, algo: str, net: str, threads: int) -> tuple[dict[str, float] | None, str]:
+    """A run's training and evaluation steps per second on `threads` torch threads, and how
+    they were found:
+
+    - 'measured': the table's row for the environment, algorithm, network and thread count;
+    - 'scaled': the environment's one-thread row times the smallest speedup measured at that
+      count for the algorithm and network on another environment (each rate on its own);
+    - 'as one thread': the count was never measured for the algorithm and network, so no speedup
+      is counted (the conservative price, named in the plan);
+    - (None, 'unmeasured'): no row for the environment, algorithm and network at all."""
+    row = rows.get((environment, algo, net, threads))
+    if row is not None:
+        return {name: float(row[name]) for name in RATES}, "measured"
+    base = rows.get((environment, algo, net, 1))
+    if base is None:
+        return None, "unmeasured"
+    speedups = [
+        {name: measured[name] / rows[(env, algo, net, 1)][name] for name in RATES}
+        for (env, a, n, t), measured in rows.items()
+        if (a, n, t) == (algo, net, threads) and (env, algo, net, 1) in rows
+    ]
+    if not speedups:
+        return {name: float(base[name]) for name in RATES}, "as one thread"
+    return {name: float(base[name]) * min(speedup[name] for speedup in speedups) for name in RATES}, "scaled"
 
 
 def first_labels(plan: Plan) -> dict[str, Any]:
@@ -110,25 +142,32 @@ def first_labels(plan: Plan) -> dict[str, Any]:
 
 
 def run_cost(key: str, spec: Mapping[str, Any], label: Any, rows: Mapping[tuple, Mapping[str, Any]], keep: Any) -> dict[str, Any]:
-    """One run's steps, estimated core-hours (NaN where the table has no row for its environment,
-    algorithm and network) and disk: the planner's row, and the basis of a job's runtime. rows:
-    the throughput table's, by (environment, algo, net): `throughput.to_dict("index")`, once, since
-    a pandas .loc per run was most of the cost of pricing thousands."""
+    """One run's steps, estimated wall-clock hours on its torch threads and core-hours (wall x
+    threads; NaN where the table has no row for its environment, algorithm and network, `rates`
+    says how they were found: rates_of) and disk: the planner's row, and the basis of a job's
+    runtime. rows: planning.throughput_rows, read once, since a pandas .loc per run was most of
+    the cost of pricing thousands."""
     schedule = runs.Schedule.from_data(spec["schedule"])
     points = schedule.points()
     net = net_of(spec["identity"]["algorithm"])
+    threads = int(spec["identity"]["threads"])
     train_steps, eval_steps = schedule.total_steps, len(points) * spec["identity"]["evaluation"]["eval_steps"]
-    row = rows.get((label.environment, label.algo, net))
-    measured = row is not None
+    rates, basis = rates_of(rows, label.environment, label.algo, net, threads)
+    row = rows.get((label.environment, label.algo, net, 1)) or rows.get((label.environment, label.algo, net, threads))
+    measured = rates is not None
+    wall = (train_steps / rates["train_steps_per_s"] + eval_steps / rates["eval_steps_per_s"]) / 3600 if measured else float("nan")
     return {
         "run": key,
         "environment": label.environment,
         "algo": label.algo,
         "net": net,
+        "threads": threads,
         "measured": measured,
+        "rates": basis,
         "train_steps": train_steps,
         "eval_steps": eval_steps,
-        "core_hours": (train_steps / row["train_steps_per_s"] + eval_steps / row["eval_steps_per_s"]) / 3600 if measured else float("nan"),
+        "wall_hours": wall,
+        "core_hours": wall * threads,
         "snapshot_bytes": len(runs.kept_snapshots(points, keep)) * row["snapshot_bytes"] if measured else float("nan"),
         "all_snapshot_bytes": len(points) * row["snapshot_bytes"] if measured else float("nan"),
         "final_bytes": row["final_bytes"] if measured else float("nan"),

@@ -1,12 +1,12 @@
 """What a training job asks a cluster for: CPUs, time and memory, from the run's spec alone.
 
 - threads: the run's torch threads (its identity's `threads`).
-- runtime (minutes): the planner's per-run estimate (planning.run_cost, from the measured
-  single-thread throughput table), times RUNTIME_SAFETY, times the attempt, so that a job killed
-  by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES, and never over
-  `cluster.max_runtime`, on any attempt: a run that needs longer is trained over several
-  allocations (drlbench.jobs.allocation). More threads are not counted as faster: the table was
-  measured on one.
+- runtime (minutes): the planner's per-run estimate of its wall-clock on its threads
+  (planning.run_cost, from the measured throughput table at that thread count, or priced
+  conservatively: planning.rates_of), times RUNTIME_SAFETY, times the attempt, so that a job
+  killed by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES, and never
+  over `cluster.max_runtime`, on any attempt: a run that needs longer is trained over several
+  allocations (drlbench.jobs.allocation).
 - mem_mb: BASE_MB (interpreter, torch, Stable-Baselines3 and the model), the environment
   library's imports (import_mb) and each of the job's environments (env_mb: a PyBullet
   environment holds 29 MB, a DeepMind Control one 14 MB, a Gymnasium MuJoCo one 1 MB; a job has
@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from drlbench.plan.config import WORKFLOW
-from drlbench.plan.planning import first_labels, run_cost, throughput_rows
+from drlbench.plan.planning import RATES, first_labels, run_cost, throughput_rows
 
 #: Measured spaces per configured environment (benchmarks/spaces.py).
 SPACES = WORKFLOW / "resources" / "spaces.csv"
@@ -80,21 +80,22 @@ def mem_mb(algorithm: Mapping[str, Any], space: Mapping[str, float], eval_envs: 
     return math.ceil((BASE_MB + environments + BUFFER_COPIES * replay_buffer_bytes(algorithm, space) / 2**20) * MEMORY_MARGIN)
 
 
-def core_hours(cost: Mapping[str, Any], rows: Mapping[tuple[str, str, str], Mapping[str, Any]]) -> float:
-    """planning.run_cost's core_hours; for a run the table has not measured (a task or algorithm
-    added since), the slowest rates measured for its algorithm and network, else the slowest of all.
-    rows: planning.throughput_rows."""
+def wall_hours(cost: Mapping[str, Any], rows: Mapping[tuple[str, str, str, int], Mapping[str, Any]]) -> float:
+    """planning.run_cost's wall_hours; for a run the table has not measured (a task or algorithm
+    added since), the slowest one-thread rates measured for its algorithm and network, else the
+    slowest of all. rows: planning.throughput_rows."""
     if cost["measured"]:
-        return float(cost["core_hours"])
-    same = [row for (_, algo, net), row in rows.items() if (algo, net) == (cost["algo"], cost["net"])]
-    rates = same or list(rows.values())
-    slowest = {name: min(row[name] for row in rates) for name in ("train_steps_per_s", "eval_steps_per_s")}
+        return float(cost["wall_hours"])
+    one_thread = [row for (_, _, _, threads), row in rows.items() if threads == 1]
+    same = [row for (_, algo, net, threads), row in rows.items() if (algo, net, threads) == (cost["algo"], cost["net"], 1)]
+    rates = same or one_thread
+    slowest = {name: min(row[name] for row in rates) for name in RATES}
     return (cost["train_steps"] / slowest["train_steps_per_s"] + cost["eval_steps"] / slowest["eval_steps_per_s"]) / 3600
 
 
 def runtime_minutes(hours: float, attempt: int = 1, limit: int | None = None) -> int:
-    """Minutes asked for attempt `attempt` (1, 2, ...) of a run estimated at `hours` core-hours,
-    at most `limit` (cluster.max_runtime)."""
+    """Minutes asked for attempt `attempt` (1, 2, ...) of a run estimated at `hours` of
+    wall-clock, at most `limit` (cluster.max_runtime)."""
     minutes = max(MIN_RUNTIME_MINUTES, math.ceil(hours * 60 * RUNTIME_SAFETY * attempt))
     return minutes if limit is None else min(minutes, limit)
 
@@ -106,7 +107,7 @@ class JobResources:
         self.config, self.plan = config, plan
         self._first = None
         self._rows = None
-        self._core_hours: dict[str, float] = {}
+        self._wall_hours: dict[str, float] = {}
         self._spaces = None
 
     def _label(self, key: str):
@@ -115,19 +116,19 @@ class JobResources:
         return self._first[key]
 
     def _hours(self, key: str) -> float:
-        """The planner's core-hours for the run, computed once per run."""
-        if key not in self._core_hours:
+        """The planner's wall-clock hours for the run on its threads, computed once per run."""
+        if key not in self._wall_hours:
             if self._rows is None:
                 self._rows = throughput_rows()
             cost = run_cost(key, self.plan.specs[key], self._label(key), self._rows, self.config["protocol"]["snapshots"])
-            self._core_hours[key] = core_hours(cost, self._rows)
-        return self._core_hours[key]
+            self._wall_hours[key] = wall_hours(cost, self._rows)
+        return self._wall_hours[key]
 
     def runtime(self, key: str, attempt: int = 1) -> int:
         return runtime_minutes(self._hours(key), attempt, self.config["cluster"]["max_runtime"])
 
     def seconds(self, key: str) -> float:
-        """The planner's estimate of the run on one thread (its scheduling priority)."""
+        """The planner's estimate of the run's wall-clock on its threads (its scheduling priority)."""
         return round(self._hours(key) * 3600, 1)
 
     def mem_mb(self, key: str) -> int:

@@ -59,6 +59,9 @@ def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
     """The resolved configuration that changes a label's rows (see drlbench.runs), with the
     protocol version from version 2 on (runs.with_protocol_version)."""
     algorithm = resolve_algorithm(config, label.algo, label.variant)
+    # The run's threads, at the identity's top level where protocol.threads has always been: an
+    # entry that leaves them at protocol.threads keeps its runs' keys.
+    threads = algorithm.pop("threads", config["protocol"]["threads"])
     package = software.package_of(algorithm["class"])
     if package is not None:  # a class from outside the stack: its package's version is part of the identity
         algorithm["package"] = package
@@ -73,7 +76,7 @@ def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
         "environment": {"id": entry["id"], "kwargs": entry.get("kwargs", {}), "wrappers": entry.get("wrappers", [])},
         "algorithm": algorithm,
         "evaluation": evaluation,
-        "threads": protocol["threads"],
+        "threads": threads,
         "seed": label.seed,
     }
     if depends_on_total_steps(algorithm):

@@ -9,15 +9,16 @@ from typing import Any
 
 import pandas as pd
 
+from drlbench.plan import schedule
 from drlbench.plan.config import seeds_of
-from drlbench.plan.planning import EPISODES_PER_EVALUATION, THROUGHPUT, first_labels, run_cost, throughput_rows
+from drlbench.plan.planning import EPISODES_PER_EVALUATION, THROUGHPUT, first_labels, rates_of, run_cost, throughput_rows
 from drlbench.plan.studies import Plan, labels_of, study_steps
 
 
 def read_throughput(path: Path = THROUGHPUT) -> pd.DataFrame:
-    """The measured throughput table (planning.throughput_rows), indexed by (environment, algo, net)."""
+    """The measured throughput table (planning.throughput_rows), indexed by (environment, algo, net, threads)."""
     rows = throughput_rows(path)
-    return pd.DataFrame(list(rows.values()), index=pd.MultiIndex.from_tuples(list(rows), names=["environment", "algo", "net"]))
+    return pd.DataFrame(list(rows.values()), index=pd.MultiIndex.from_tuples(list(rows), names=["environment", "algo", "net", "threads"]))
 
 
 def planned_costs(config: Mapping[str, Any], plan: Plan, throughput):
@@ -66,13 +67,13 @@ def plan_text(config: Mapping[str, Any], plan: Plan, throughput) -> str:
         "",
     ]
     by_algo = (
-        costs.groupby(["algo", "net"], sort=False)
+        costs.groupby(["algo", "net", "threads"], sort=False)
         .agg(
             runs=("run", "size"),
             train_steps=("train_steps", "sum"),
             eval_steps=("eval_steps", "sum"),
             core_hours=("core_hours", "sum"),
-            unmeasured=("measured", lambda m: int((~m).sum())),
+            rates=("rates", lambda r: ", ".join(sorted(set(r)))),
             disk=("snapshot_bytes", "sum"),
             final=("final_bytes", "sum"),
         )
@@ -82,19 +83,96 @@ def plan_text(config: Mapping[str, Any], plan: Plan, throughput) -> str:
     by_algo["core_hours"] = by_algo["core_hours"].round(0).astype("int64")
     for column in ("train_steps", "eval_steps"):
         by_algo[column] = [f"{steps:,}" for steps in by_algo[column]]
-    by_algo = by_algo.drop(columns="final").rename(columns={"core_hours": "core-hours (1 thread)", "disk": "snapshots + final models"})
+    by_algo = by_algo.drop(columns="final").rename(columns={"core_hours": "core-hours", "disk": "snapshots + final models"})
     lines += [
         "## Cost per algorithm and network",
         "",
         by_algo.to_markdown(index=False),
         "",
         f"Core-hours in total: {costs['core_hours'].sum():,.0f} (training {costs['train_steps'].sum():,} steps and "
-        f"evaluation at the measured steps per second of each algorithm, network and environment; "
-        f"{int((~costs['measured']).sum())} runs have no measurement and are not counted).",
+        f"evaluation at the measured steps per second of each algorithm, network, environment and thread count, "
+        f"times the threads; {int((~costs['measured']).sum())} runs have no measurement and are not counted). "
+        "Rates: measured at the run's threads; scaled (the one-thread rate times the smallest speedup measured at "
+        "that count for the algorithm elsewhere); as one thread (a count never measured: no speedup counted).",
         f"Disk: snapshots {_bytes(costs['snapshot_bytes'].sum())} (protocol.snapshots: {config['protocol']['snapshots']}; "
         f"{_bytes(costs['all_snapshot_bytes'].sum())} if every evaluation point kept one), "
         f"final models {_bytes(costs['final_bytes'].sum())}, tables about {_bytes(costs['table_bytes'].sum())} "
         f"(assuming {EPISODES_PER_EVALUATION} episodes per evaluation).",
-        f"Throughput table: {THROUGHPUT.relative_to(THROUGHPUT.parents[2])}, re-measured by `python workflow/benchmarks/throughput.py` (one torch thread).",
+        f"Throughput table: {THROUGHPUT.relative_to(THROUGHPUT.parents[2])}, re-measured by `python workflow/benchmarks/throughput.py` "
+        "(`--threads 1 2 4 8` on a cluster's node).",
+        "",
+        *makespan_lines(config, costs, throughput),
     ]
     return "\n".join(lines) + "\n"
+
+
+def makespan_lines(config: Mapping[str, Any], costs: pd.DataFrame, throughput) -> list[str]:
+    """When the plan ends on `cluster.cores` cores and `cluster.jobs` jobs at once, under
+    `cluster.max_runtime` (drlbench.plan.schedule's model), per algorithm and in all, and the
+    measured thread counts that would end it soonest."""
+    cluster = config["cluster"]
+    limit, stop = cluster["max_runtime"], cluster["stop_before"]
+    priced = costs[costs["measured"]]
+    if priced.empty:
+        return ["No run is priced: no makespan."]
+    jobs = schedule.plan_jobs(priced.to_dict("records"), limit, stop)
+    ends = schedule.makespan(jobs, cluster["cores"], cluster["jobs"])
+    bound = schedule.lower_bound(jobs, cluster["cores"])
+    table = (
+        priced.assign(allocations=[schedule.allocations(h, limit, stop) for h in priced["wall_hours"]])
+        .groupby(["algo", "threads"], sort=False)
+        .agg(
+            runs=("run", "size"),
+            allocations=("allocations", lambda a: f"{a.min()}" if a.min() == a.max() else f"{a.min()}-{a.max()}"),
+            longest=("wall_hours", "max"),
+            core_hours=("core_hours", "sum"),
+        )
+        .reset_index()
+    )
+    table["longest"] = table["longest"].round(1)
+    table["core_hours"] = table["core_hours"].round(0).astype("int64")
+    table = table.rename(columns={"allocations": "allocations per run", "longest": "longest run (h)", "core_hours": "core-hours"})
+    lines = [
+        "## When it ends",
+        "",
+        f"On {cluster['cores']} cores and {cluster['jobs']} jobs at once (cluster.cores, cluster.jobs), allocations of at most "
+        f"{limit} minutes (cluster.max_runtime), each stopping {stop:g} minutes before its end (cluster.stop_before):",
+        "",
+        table.to_markdown(index=False),
+        "",
+        f"Makespan: {ends:,.1f} hours ({ends / 24:,.1f} days); no schedule ends before {bound:,.1f} hours "
+        f"(max(core-hours / cores, the longest run)). Model (drlbench.plan.schedule): each run takes the estimate, not the "
+        f"padded request, plus {schedule.REQUEUE_SECONDS} s per requeue; no queue wait; the longest start first, and "
+        "whenever a job ends every waiting job that fits starts.",
+    ]
+    counts = {algo: sorted({threads for (_, a, _, threads) in throughput.index if a == algo}) for algo in priced["algo"].unique()}
+    if all(len(options) <= 1 for options in counts.values()):
+        return lines
+    rows = throughput.to_dict("index")
+    walls = {
+        algo: {
+            threads: [wall_at(cost, rows, threads) for cost in priced[priced["algo"] == algo].to_dict("records")]
+            for threads in sorted(set(options) | set(priced.loc[priced["algo"] == algo, "threads"]))
+        }
+        for algo, options in counts.items()
+    }
+    start = {algo: int(priced.loc[priced["algo"] == algo, "threads"].iloc[0]) for algo in walls}
+    best, best_end = schedule.best_threads(walls, start, cluster["cores"], cluster["jobs"], limit, stop)
+    best_core_hours = sum(hours * best[algo] for algo in walls for hours in walls[algo][best[algo]])
+    changed = {algo: threads for algo, threads in best.items() if threads != start[algo]}
+    lines += ["", "## Threads that end it sooner", ""]
+    if not changed:
+        return [*lines, f"Of the thread counts measured ({counts}), none ends this plan sooner than the threads configured."]
+    return [
+        *lines,
+        f"Of the thread counts measured per algorithm ({counts}), these end it soonest: {changed} (threads of an algorithm "
+        f"entry: `algorithms.<name>.threads`; a new count makes new runs). Makespan {best_end:,.1f} hours against "
+        f"{ends:,.1f}; core-hours {best_core_hours:,.0f} against {priced['core_hours'].sum():,.0f} "
+        f"({best_core_hours / priced['core_hours'].sum() - 1:+.1%}).",
+    ]
+
+
+def wall_at(cost: Mapping[str, Any], rows: Mapping[tuple, Mapping[str, Any]], threads: int) -> float:
+    """A priced run's wall-clock hours had it `threads` torch threads (planning.rates_of's prices)."""
+    rates, _ = rates_of(rows, cost["environment"], cost["algo"], cost["net"], threads)
+    return (cost["train_steps"] / rates["train_steps_per_s"] + cost["eval_steps"] / rates["eval_steps_per_s"]) / 3600
