@@ -109,9 +109,7 @@ def best_threads(
     walls: {algo: {threads: each of its runs' wall-clock hours on that many threads}}."""
 
     def jobs_of(choice: Mapping[str, int]) -> list[Job]:
-        return [
-            Job(with_requeues(hours, limit_minutes, stop_before_minutes), threads) for algo, threads in choice.items() for hours in walls[algo][threads]
-        ]
+        return [Job(with_requeues(hours, limit_minutes, stop_before_minutes), threads) for algo, threads in choice.items() for hours in walls[algo][threads]]
 
     def score(choice: Mapping[str, int]) -> tuple[float, float]:
         jobs = jobs_of(choice)

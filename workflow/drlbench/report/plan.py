@@ -159,14 +159,15 @@ def makespan_lines(config: Mapping[str, Any], costs: pd.DataFrame, throughput) -
     start = {algo: int(priced.loc[priced["algo"] == algo, "threads"].iloc[0]) for algo in walls}
     best, best_end = schedule.best_threads(walls, start, cluster["cores"], cluster["jobs"], limit, stop)
     best_core_hours = sum(hours * best[algo] for algo in walls for hours in walls[algo][best[algo]])
-    changed = {algo: threads for algo, threads in best.items() if threads != start[algo]}
+    changed = ", ".join(f"{algo} {threads}" for algo, threads in best.items() if threads != start[algo])
+    measured = "; ".join(f"{algo} {', '.join(map(str, options))}" for algo, options in counts.items())
     lines += ["", "## Threads that end it sooner", ""]
     if not changed:
-        return [*lines, f"Of the thread counts measured ({counts}), none ends this plan sooner than the threads configured."]
+        return [*lines, f"Of the thread counts measured ({measured}), none ends this plan sooner than the threads configured."]
     return [
         *lines,
-        f"Of the thread counts measured per algorithm ({counts}), these end it soonest: {changed} (threads of an algorithm "
-        f"entry: `algorithms.<name>.threads`; a new count makes new runs). Makespan {best_end:,.1f} hours against "
+        f"Of the thread counts measured ({measured}), these end it soonest: {changed} (an algorithm entry's "
+        f"`threads`; a new count makes new runs). Makespan {best_end:,.1f} hours against "
         f"{ends:,.1f}; core-hours {best_core_hours:,.0f} against {priced['core_hours'].sum():,.0f} "
         f"({best_core_hours / priced['core_hours'].sum() - 1:+.1%}).",
     ]
