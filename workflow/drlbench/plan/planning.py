@@ -107,6 +107,11 @@ def throughput_rows(path: Path = THROUGHPUT) -> dict[tuple[str, str, str, int], 
 RATES = ("train_steps_per_s", "eval_steps_per_s")
 
 
+def hours_of(train_steps: int, eval_steps: int, rates: Mapping[str, float]) -> float:
+    """Wall-clock hours of a run's training and evaluation steps at `rates` (RATES, steps per second)."""
+    return (train_steps / rates["train_steps_per_s"] + eval_steps / rates["eval_steps_per_s"]) / 3600
+
+
 def rates_of(rows: Mapping[tuple, Mapping[str, Any]], environment: str, algo: str, net: str, threads: int) -> tuple[dict[str, float] | None, str]:
     """A run's training and evaluation steps per second on `threads` torch threads, and how
     they were found:
@@ -155,7 +160,7 @@ def run_cost(key: str, spec: Mapping[str, Any], label: Any, rows: Mapping[tuple,
     rates, basis = rates_of(rows, label.environment, label.algo, net, threads)
     row = rows.get((label.environment, label.algo, net, 1)) or rows.get((label.environment, label.algo, net, threads))
     measured = rates is not None
-    wall = (train_steps / rates["train_steps_per_s"] + eval_steps / rates["eval_steps_per_s"]) / 3600 if measured else float("nan")
+    wall = hours_of(train_steps, eval_steps, rates) if measured else float("nan")
     return {
         "run": key,
         "environment": label.environment,

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from drlbench.plan.config import WORKFLOW
-from drlbench.plan.planning import RATES, first_labels, run_cost, throughput_rows
+from drlbench.plan.planning import RATES, first_labels, hours_of, run_cost, throughput_rows
 
 #: Measured spaces per configured environment (benchmarks/spaces.py).
 SPACES = WORKFLOW / "resources" / "spaces.csv"
@@ -89,8 +89,7 @@ def wall_hours(cost: Mapping[str, Any], rows: Mapping[tuple[str, str, str, int],
     one_thread = [row for (_, _, _, threads), row in rows.items() if threads == 1]
     same = [row for (_, algo, net, threads), row in rows.items() if (algo, net, threads) == (cost["algo"], cost["net"], 1)]
     rates = same or one_thread
-    slowest = {name: min(row[name] for row in rates) for name in RATES}
-    return (cost["train_steps"] / slowest["train_steps_per_s"] + cost["eval_steps"] / slowest["eval_steps_per_s"]) / 3600
+    return hours_of(cost["train_steps"], cost["eval_steps"], {name: min(row[name] for row in rates) for name in RATES})
 
 
 def runtime_minutes(hours: float, attempt: int = 1, limit: int | None = None) -> int:

@@ -11,7 +11,7 @@ import pandas as pd
 
 from drlbench.plan import schedule
 from drlbench.plan.config import seeds_of
-from drlbench.plan.planning import EPISODES_PER_EVALUATION, THROUGHPUT, first_labels, rates_of, run_cost, throughput_rows
+from drlbench.plan.planning import EPISODES_PER_EVALUATION, THROUGHPUT, first_labels, hours_of, rates_of, run_cost, throughput_rows
 from drlbench.plan.studies import Plan, labels_of, study_steps
 
 
@@ -176,4 +176,4 @@ def makespan_lines(config: Mapping[str, Any], costs: pd.DataFrame, throughput) -
 def wall_at(cost: Mapping[str, Any], rows: Mapping[tuple, Mapping[str, Any]], threads: int) -> float:
     """A priced run's wall-clock hours had it `threads` torch threads (planning.rates_of's prices)."""
     rates, _ = rates_of(rows, cost["environment"], cost["algo"], cost["net"], threads)
-    return (cost["train_steps"] / rates["train_steps_per_s"] + cost["eval_steps"] / rates["eval_steps_per_s"]) / 3600
+    return hours_of(cost["train_steps"], cost["eval_steps"], rates)
