@@ -71,7 +71,7 @@ class EvaluationCallback(BaseCallback):
         # Training time of the epoch so far, before the last checkpoint inside it (its timing row sums both).
         self.epoch_wall = self.epoch_cpu = 0.0
         self.last_checkpoint = self.last_rollout = self.allocation.clock()
-        self.longest_rollout = 0.0  # the longest stretch between two rollout starts (an update, an evaluation, a checkpoint)
+        self.longest_rollout = 0.0  # the longest stretch between two checks of the allocation's end, at rollout starts
         # Where each process that trained the run ran, and from which step (Snakemake's log of a job is rewritten by each attempt).
         self.allocations: list[dict[str, Any]] = []
         if resume_from is not None:
@@ -163,11 +163,12 @@ class EvaluationCallback(BaseCallback):
         return True
 
     def _on_rollout_start(self) -> None:
-        now = self.allocation.clock()
-        self.longest_rollout = max(self.longest_rollout, now - self.last_rollout)
         at_point = self.next < len(self.points) and self.num_timesteps >= self.points[self.next]
         if at_point:
             self._point()
+        # From the last check to this one: the last checkpoint, a rollout and its update, this evaluation.
+        now = self.allocation.clock()
+        self.longest_rollout, self.last_rollout = max(self.longest_rollout, now - self.last_rollout), now
         ending = self.allocation.ends_within(2 * self.longest_rollout)
         due = ending or now - self.last_checkpoint >= self.allocation.checkpoint_every
         if self.checkpoint is not None and (at_point or (due and self.num_timesteps > self.checkpointed)):
@@ -179,7 +180,6 @@ class EvaluationCallback(BaseCallback):
             self._start_clock()  # the checkpoint's time is neither training nor evaluation
         if ending and self.checkpoint is not None:
             raise AllocationEnds(self.num_timesteps, self.num_timesteps > self.start_steps, self.allocation.seconds_left())
-        self.last_rollout = self.allocation.clock()
 
     def _on_training_end(self) -> None:
         self._point()
