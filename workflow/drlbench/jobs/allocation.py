@@ -14,6 +14,7 @@ only checkpoints inside long epochs, every `checkpoint_every`.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import subprocess
@@ -21,6 +22,8 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from datetime import datetime
+
+from drlbench.jobs.slurm import command_output
 
 #: How long a requeued job waits for SLURM's SIGTERM before it exits by itself.
 REQUEUE_WAIT_SECONDS = 300
@@ -44,7 +47,7 @@ def slurm_end_time(job_id: str, environ: Mapping[str, str] = os.environ, run: Ca
     """The job's end as a Unix time, or None (no time limit, or squeue cannot say)."""
     if environ.get("SLURM_JOB_END_TIME", "").isdigit():
         return float(environ["SLURM_JOB_END_TIME"])
-    run = run or (lambda *command: subprocess.run(command, capture_output=True, text=True, timeout=60, check=True).stdout)
+    run = run or command_output
     try:
         text = run("squeue", "-h", "-j", job_id, "-o", "%e").strip()
     except (OSError, subprocess.SubprocessError):
@@ -90,7 +93,7 @@ class Allocation:
         again in a new allocation. Needs a requeueable job (the profile submits with --requeue)."""
         if self.job_id is None:
             raise RequeueFailed("not a SLURM job: nothing to requeue; the next snakemake run resumes from the checkpoint")
-        run = run or (lambda *command: subprocess.run(command, capture_output=True, text=True, timeout=120, check=True))
+        run = run or functools.partial(command_output, timeout=120)
         try:
             run("scontrol", "requeue", self.job_id)
         except subprocess.CalledProcessError as error:

@@ -52,8 +52,9 @@ PER_JOB_LIMIT = re.compile(r"(QOS|Assoc)Max\w*PerJob\w*")
 Run = Callable[..., str]
 
 
-def _run(*command: str) -> str:
-    return subprocess.run(command, capture_output=True, text=True, timeout=60, check=True).stdout
+def command_output(*command: str, timeout: float = 60) -> str:
+    """A SLURM command's standard output; CalledProcessError (with its stderr) where it fails."""
+    return subprocess.run(command, capture_output=True, text=True, timeout=timeout, check=True).stdout
 
 
 def slurm_minutes(text: str) -> float | None:
@@ -80,7 +81,7 @@ class Limit:
     source: str
 
 
-def partition_limits(partition: str | None, qos: str | None = None, run: Run = _run) -> list[Limit]:
+def partition_limits(partition: str | None, qos: str | None = None, run: Run = command_output) -> list[Limit]:
     """The partition's MaxTime, its QOS's MaxWall and the requested QOS's MaxWall (`partition`
     None: the cluster's default partition)."""
     if partition is None:
@@ -106,7 +107,7 @@ def partition_limits(partition: str | None, qos: str | None = None, run: Run = _
     return limits
 
 
-def check_time_limit(max_runtime: int, partition: str | None, qos: str | None = None, run: Run = _run) -> None:
+def check_time_limit(max_runtime: int, partition: str | None, qos: str | None = None, run: Run = command_output) -> None:
     """Raise ValueError naming the partition (or QOS) and both values where cluster.max_runtime
     exceeds what it allows: such a job would pend for ever (or be refused)."""
     for limit in partition_limits(partition, qos, run):
@@ -147,7 +148,7 @@ def ending(queued: tuple[str, str] | None, accounted: str | None) -> Ending | No
     return None
 
 
-def ended_jobs(name: str, job_ids: Iterable[str], run: Run = _run) -> dict[str, Ending]:
+def ended_jobs(name: str, job_ids: Iterable[str], run: Run = command_output) -> dict[str, Ending]:
     """{job id: Ending} for those of `job_ids` (of the jobs named `name`: one Snakemake run's) that
     have ended in a way the plugin does not see; {} where squeue cannot be asked."""
     job_ids = list(job_ids)
@@ -185,7 +186,7 @@ def record_ending(key: str, job_id: str, end: Ending, root: str | Path = ".") ->
     outputs.write_text(json.dumps(record), layout.scheduler_path(directory))
 
 
-def install(executor_class: Any, run: Run = _run) -> None:
+def install(executor_class: Any, run: Run = command_output) -> None:
     """Wrap the plugin's `check_active_jobs` (the executor interface's hook: it reports each
     finished job and yields the running ones) so that the endings above are reported as errors,
     which Snakemake retries like any failed job. Idempotent."""
@@ -215,7 +216,7 @@ def install(executor_class: Any, run: Run = _run) -> None:
     executor_class.check_active_jobs = check_active_jobs
 
 
-def on_start(workflow: Any, config: Mapping[str, Any], train_jobs: list[Any], run: Run = _run) -> None:
+def on_start(workflow: Any, config: Mapping[str, Any], train_jobs: list[Any], run: Run = command_output) -> None:
     """The workflow's `onstart` under the SLURM executor: the limit checked against the partition
     every train job is submitted to, then the status hook installed."""
     plugin = workflow.executor_plugin
