@@ -19,7 +19,7 @@ class TrainingStopped(RuntimeError):
     """Training stopped by a signal (SLURM sends SIGTERM before a time limit or a preemption)."""
 
     def __init__(self, signal_name: str):
-        super().__init__(f"stopped by {signal_name}; the last epoch boundary's checkpoint stands")
+        super().__init__(f"stopped by {signal_name}; its last checkpoint stands")
         self.signal_name = signal_name
 
 
