@@ -240,7 +240,7 @@ environments:
 # where Stable-Baselines3 differs; each difference is stated once, with its source lines in both
 # code bases, in the report's differences table (drlbench/report/reference.py). Each entry's `variants.sb3` is Stable-Baselines3's own
 # behaviour (what this pipeline ran before the port), for the `port` study.
-# `class`: a class of stable_baselines3, sb3_contrib, drlbench.protocol.algorithms or
+# `class`: a class of stable_baselines3, sb3_contrib, drlbench.protocol.ddpg_two_rates or
 #   drlbench.protocol.sb2 (Stable Baselines 2's updates on SB3's structure), by its module path.
 # `n_envs`: training environments. `normalize`: observations only, never rewards: true is
 #   VecNormalize (clip 10); {clip_obs, min_var} is Stable Baselines 2 DDPG's own normalizer.
@@ -376,7 +376,7 @@ algorithms:
         optimizer_kwargs: {eps: 1.0e-8}
     variants:
       sb3:
-        class: drlbench.protocol.algorithms.DDPG  # SB3's DDPG with an actor and a critic learning rate
+        class: drlbench.protocol.ddpg_two_rates.DDPG  # SB3's DDPG with an actor and a critic learning rate
         normalize: true
         time_limits: bootstrap
         hyperparameters:

@@ -17,7 +17,7 @@ import pandas as pd
 
 from drlbench.plan import runs
 from drlbench.plan.config import resolve_algorithm
-from drlbench.plan.planning import net_of
+from drlbench.plan.products import net_of
 from drlbench.plan.studies import Label, identity_of, labels_of
 
 ROOT = Path(__file__).resolve().parent.parent

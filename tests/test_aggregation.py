@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 from drlbench.analysis.aggregation import aggregate_study, seed_means
-from drlbench.jobs import outputs
 from drlbench.plan import runs
 from drlbench.report.tables import completeness_table
+from drlbench.store import outputs
 
 EPOCH = 100
 RUNS = {0: "Hopper-v4/TD3-0123456789/0", 1: "Hopper-v4/TD3-0123456789/1"}

@@ -14,8 +14,8 @@ from helpers import ROOT, USER_PACKAGE, identity, user_entry, write_user_package
 from drlbench.plan import software
 from drlbench.plan.config import ConfigError, check_config, resolve_algorithm
 from drlbench.plan.registry import CLASS_POLICY_TYPES, POLICY_TYPES
-from drlbench.protocol import classes
-from drlbench.protocol.classes import AlgorithmClassError, algorithm_class, check_algorithms, entry_errors
+from drlbench.protocol import algorithm_classes
+from drlbench.protocol.algorithm_classes import AlgorithmClassError, algorithm_class, check_algorithms, entry_errors
 from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.policies import greedy_policy
@@ -81,16 +81,16 @@ def test_the_full_check_names_each_bad_entry(config):
 
 def test_every_table_class_is_of_its_types_base():
     for name, type_name in CLASS_POLICY_TYPES.items():
-        assert issubclass(algorithm_class(name), classes._import(POLICY_TYPES[type_name].base)), name
+        assert issubclass(algorithm_class(name), algorithm_classes._import(POLICY_TYPES[type_name].base)), name
 
 
 def test_a_job_names_a_missing_package_or_another_version(config):
     algorithm = resolve_algorithm(config, "sac", "default") | {"package": {"name": "no-such-distribution", "version": "1.0"}}
     with pytest.raises(AlgorithmClassError, match="package 'no-such-distribution' is not installed on this machine"):
-        classes.check_installed_package(algorithm)
+        algorithm_classes.check_installed_package(algorithm)
     algorithm["package"] = {"name": "stable-baselines3", "version": "0.0.1"}
     with pytest.raises(AlgorithmClassError, match="names stable-baselines3 0.0.1, but this machine has"):
-        classes.check_installed_package(algorithm)
+        algorithm_classes.check_installed_package(algorithm)
 
 
 def _model(config, algo, **hyper):

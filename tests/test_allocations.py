@@ -11,9 +11,9 @@ import pandas as pd
 import pytest
 from helpers import assert_same_run, outputs, spec_of
 
-from drlbench.jobs import layout, status, train
+from drlbench.jobs import checkpoint_paths, status, train
 from drlbench.jobs.allocation import Allocation, AllocationEnds, continue_in_next
-from drlbench.jobs.outputs import read_manifest
+from drlbench.store.outputs import read_manifest
 
 pytestmark = pytest.mark.slow
 
@@ -46,9 +46,9 @@ def test_a_run_over_three_allocations_is_the_run_trained_in_one_go(config, tmp_p
         with pytest.raises(AllocationEnds) as stopped:
             train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory, allocation=EndsAtRollout(rollouts=rollouts))
         assert stopped.value.progressed
-        ((steps, path),) = layout.finished_checkpoints(directory)
+        ((steps, path),) = checkpoint_paths.finished_checkpoints(directory)
         assert path.name.startswith("step-") and steps % 512 and steps == stopped.value.timesteps  # inside an epoch
-        assert json.loads(layout.failure_path(directory).read_text())["continues"] is True
+        assert json.loads(checkpoint_paths.failure_path(directory).read_text())["continues"] is True
         stopped_at.append(steps)
         assert not out["manifest"].exists()
     assert stopped_at == sorted(stopped_at) and len(set(stopped_at)) == 2
@@ -87,7 +87,7 @@ def test_checkpoints_inside_every_epoch_change_no_row(config, tmp_path):
 def test_a_stopped_run_is_resumable_in_the_status_command(config, tmp_path):
     spec = spec_of(config, "gym/hopper", "ppo2")
     root = tmp_path
-    directory = layout.checkpoint_dir(spec["key"], root)
+    directory = checkpoint_paths.checkpoint_dir(spec["key"], root)
     with pytest.raises(AllocationEnds):
         train.train(spec, outputs(tmp_path / "out"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory, allocation=EndsAtRollout(rollouts=6))
     state = status.run_state(spec["key"], spec["schedule"]["total_steps"], root)
@@ -103,7 +103,7 @@ def test_an_allocation_that_trains_nothing_does_not_requeue(config, tmp_path):
     with pytest.raises(AllocationEnds) as stopped:  # resumed, and its allocation ends at once
         train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory, allocation=EndsAtRollout(rollouts=1))
     assert not stopped.value.progressed
-    assert json.loads(layout.failure_path(directory).read_text())["continues"] is False
+    assert json.loads(checkpoint_paths.failure_path(directory).read_text())["continues"] is False
     requeued = []
     job = Allocation(job_id="17")
     job.requeue = lambda: requeued.append(True)

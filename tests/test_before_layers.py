@@ -12,12 +12,12 @@ import pandas as pd
 import pytest
 from stable_baselines3.common.vec_env import VecNormalize
 
-from drlbench.jobs.outputs import read_manifest
 from drlbench.jobs.train import train
 from drlbench.plan import runs
-from drlbench.protocol.classes import algorithm_class
+from drlbench.protocol.algorithm_classes import algorithm_class
 from drlbench.protocol.models import make_training_env
 from drlbench.protocol.sb2.ddpg import DDPG
+from drlbench.store.outputs import read_manifest
 
 DATA = Path(__file__).parent / "data" / "before_layers"
 

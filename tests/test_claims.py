@@ -13,7 +13,7 @@ import yaml
 from scipy import stats
 
 from drlbench.analysis import claims as claims_module
-from drlbench.analysis.claims import claim_epochs, decide, evaluate
+from drlbench.analysis.claims import claim_epochs, decide, verdicts
 from drlbench.plan.claims import VERDICTS, check_claims, load_claims
 from drlbench.plan.config import METRICS, ConfigError, check_config, last_k_of, load_config
 from drlbench.stats import hypothesis
@@ -237,7 +237,7 @@ OVER = {k: v for k, v in OVER.items() if v is not None}
 UNDER = OVER | {"id": "sac-under", "claim": "underestimates"}
 
 
-def verdicts(table):
+def verdict_of(table):
     return dict(zip(table["id"], table["verdict"]))
 
 
@@ -248,18 +248,18 @@ def test_toy_claims_are_valid(tmp_path, toy_config):
 
 def test_better_flips_with_the_data(toy_config):
     # sac 100 + noise against td3 50 + noise: confirmed; swapped: contradicted
-    ahead = evaluate([BETTER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})).iloc[0]
+    ahead = verdicts([BETTER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})).iloc[0]
     assert ahead["verdict"] == "confirmed" and ahead["difference"] == pytest.approx(50.0)
     assert ahead["window"] == "epoch 5" and ahead["n"] == SEEDS and ahead["tests"] == 1
-    behind = evaluate([BETTER], toy_config, toy_seeds({"sac": 50.0, "td3": 100.0, "ddpg": 20.0})).iloc[0]
+    behind = verdicts([BETTER], toy_config, toy_seeds({"sac": 50.0, "td3": 100.0, "ddpg": 20.0})).iloc[0]
     assert behind["verdict"] == "contradicted" and behind["difference"] == pytest.approx(-50.0)
     # the same values in another seed order: equal means, t = 0, p = 1
-    equal = evaluate([BETTER], toy_config, toy_seeds({"sac": 80.0, "td3": 80.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1]})).iloc[0]
+    equal = verdicts([BETTER], toy_config, toy_seeds({"sac": 80.0, "td3": 80.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1]})).iloc[0]
     assert equal["verdict"] == "not significant" and equal["p"] == pytest.approx(1.0) and equal["difference"] == pytest.approx(0.0)
 
 
 def test_better_p_is_welchs_at_the_final_epoch(toy_config):
-    row = evaluate([BETTER], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
+    row = verdicts([BETTER], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
     expected = stats.ttest_ind(60 + 5 + NOISE, 59 + 5 + 2 * NOISE[::-1], equal_var=False).pvalue
     assert row["p"] == pytest.approx(expected) and row["p_holm"] == pytest.approx(expected)  # a family of one
     assert expected < 0.05 and row["verdict"] == "confirmed"
@@ -268,7 +268,7 @@ def test_better_p_is_welchs_at_the_final_epoch(toy_config):
 def test_better_last_k_window(toy_config):
     # the later epochs, the last 2 of 5 (statistics.last_fraction 0.4): per seed the mean of epochs 4 and 5
     toy_config["statistics"]["last_fraction"] = 0.4
-    row = evaluate([claim(id="late", epochs="last_k")], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
+    row = verdicts([claim(id="late", epochs="last_k")], toy_config, toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})).iloc[0]
     assert row["window"] == "epochs 4-5"
     expected = stats.ttest_ind(60 + 4.5 + NOISE, 59 + 4.5 + 2 * NOISE[::-1], equal_var=False).pvalue
     assert row["p"] == pytest.approx(expected)
@@ -276,42 +276,42 @@ def test_better_last_k_window(toy_config):
 
 def test_best_is_an_intersection_union_test(toy_config):
     # above both: confirmed
-    assert verdicts(evaluate([BEST], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}))) == {"sac-best": "confirmed"}
+    assert verdict_of(verdicts([BEST], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}))) == {"sac-best": "confirmed"}
     # clearly above ddpg but level with td3: one test is not significant, so the claim is not
-    table = evaluate([BEST], toy_config, toy_seeds({"sac": 100.0, "td3": 100.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1]}))
+    table = verdicts([BEST], toy_config, toy_seeds({"sac": 100.0, "td3": 100.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1]}))
     row = table.iloc[0]
     assert row["verdict"] == "not significant" and row["tests"] == 2 and row["p"] == pytest.approx(1.0)
     # below one of them: contradicted
-    assert verdicts(evaluate([BEST], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 120.0}))) == {"sac-best": "contradicted"}
+    assert verdict_of(verdicts([BEST], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 120.0}))) == {"sac-best": "contradicted"}
 
 
 def test_worse_and_worst_point_the_other_way(toy_config):
     worse = claim(id="td3-worse-sac", algorithm="td3", claim="worse", versus=["sac"])
     worst = {k: v for k, v in claim(id="ddpg-worst", algorithm="ddpg", claim="worst", versus=None).items() if v is not None}
-    table = evaluate([worse, worst], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})).set_index("id")
+    table = verdicts([worse, worst], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})).set_index("id")
     assert table["verdict"].to_dict() == {"td3-worse-sac": "confirmed", "ddpg-worst": "confirmed"}
     assert table.loc["td3-worse-sac", "difference"] == pytest.approx(50.0)  # claimed higher (sac) - claimed lower (td3)
     assert table.loc["ddpg-worst", "tests"] == 2
     # ddpg above td3: not the worst
-    table = evaluate([worst], toy_config, toy_seeds({"sac": 100.0, "td3": 10.0, "ddpg": 20.0}))
-    assert verdicts(table) == {"ddpg-worst": "contradicted"}
+    table = verdicts([worst], toy_config, toy_seeds({"sac": 100.0, "td3": 10.0, "ddpg": 20.0}))
+    assert verdict_of(table) == {"ddpg-worst": "contradicted"}
 
 
 def test_over_and_underestimation(toy_config):
     # V - J = BIAS per seed, all positive: overestimates confirmed, underestimates contradicted
     seeds = toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}, bias={"sac": BIAS})
-    table = evaluate([OVER, UNDER], toy_config, seeds).set_index("id")
+    table = verdicts([OVER, UNDER], toy_config, seeds).set_index("id")
     assert table.loc["sac-over", "verdict"] == "confirmed" and table.loc["sac-under", "verdict"] == "contradicted"
     assert table.loc["sac-over", "difference"] == pytest.approx(BIAS.mean())  # 11.2 / 5 = 2.24
     assert BIAS.mean() == pytest.approx(2.24)
     assert table.loc["sac-over", "p"] == pytest.approx(stats.ttest_1samp(BIAS, 0.0).pvalue)
     assert table.loc["sac-under", "difference"] == pytest.approx(-2.24)
     # flipped: V below J
-    table = evaluate([OVER, UNDER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}, bias={"sac": -BIAS}))
-    assert verdicts(table) == {"sac-over": "contradicted", "sac-under": "confirmed"}
+    table = verdicts([OVER, UNDER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}, bias={"sac": -BIAS}))
+    assert verdict_of(table) == {"sac-over": "contradicted", "sac-under": "confirmed"}
     # centred on 0: neither
-    table = evaluate([OVER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}, bias={"sac": BIAS - BIAS.mean()}))
-    assert verdicts(table) == {"sac-over": "not significant"}
+    table = verdicts([OVER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}, bias={"sac": BIAS - BIAS.mean()}))
+    assert verdict_of(table) == {"sac-over": "not significant"}
 
 
 def test_not_run_here(toy_config):
@@ -321,7 +321,7 @@ def test_not_run_here(toy_config):
     no_runs = claim(id="no-runs", environment="dmc/cheetah")  # run by the study, no results yet
     other_study = claim(id="network", study="network", claim="big_better", versus=None)
     other_study = {k: v for k, v in other_study.items() if v is not None}
-    table = evaluate([elsewhere, unknown, no_runs, other_study, BETTER], toy_config, seeds).set_index("id")
+    table = verdicts([elsewhere, unknown, no_runs, other_study, BETTER], toy_config, seeds).set_index("id")
     assert (table.loc[["elsewhere", "no-ppo2", "no-runs", "network"], "verdict"] == "not run here").all()
     assert "pybullet/hopper" in table.loc["elsewhere", "reason"] and "ppo2" in table.loc["no-ppo2", "reason"]
     assert table.loc["sac-better-td3", "verdict"] == "confirmed"
@@ -336,7 +336,7 @@ def test_not_reached_yet(toy_config):
     late = claim(id="late", epochs={"from": 81, "to": 100})  # epoch 5 of 5
     partly = claim(id="partly", epochs={"from": 21, "to": 60})  # epochs 2-3: partly beyond
     early = claim(id="early", epochs={"from": 1, "to": 20})  # epoch 1: reached
-    table = evaluate([late, partly, early, BETTER], toy_config, seeds).set_index("id")
+    table = verdicts([late, partly, early, BETTER], toy_config, seeds).set_index("id")
     assert table.loc["late", "verdict"] == "not reached yet" and table.loc["late", "window"] == "epoch 5"
     assert table.loc["late", "reason"] == "the window needs epoch 5 of 5; reached so far: sac (default) epoch 2, td3 (default) epoch 2"
     assert table.loc["partly", "verdict"] == "not reached yet" and table.loc["partly", "window"] == "epochs 2-3"
@@ -349,7 +349,7 @@ def test_not_reached_yet(toy_config):
     # one arm behind: the reason names it alone; the window is read once both arms reach it
     frame = toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0})["general"]
     frame = frame[(frame["algo"] != "td3") | (frame["epoch"] <= 3)]
-    table = evaluate([late, partly], toy_config, {"general": frame}).set_index("id")
+    table = verdicts([late, partly], toy_config, {"general": frame}).set_index("id")
     assert table.loc["late", "reason"] == "the window needs epoch 5 of 5; reached so far: td3 (default) epoch 3"
     assert table.loc["partly", "verdict"] == "confirmed"
     assert set(table["verdict"]) <= set(VERDICTS)
@@ -359,7 +359,7 @@ def test_holm_across_a_section(toy_config):
     # BETTER (1 test) and BEST (2 tests: vs td3 and ddpg) are in section 4.1.1: one family of 3;
     # OVER is alone in 4.1.2
     levels, noise = {"sac": 60.0, "td3": 59.0, "ddpg": 58.5}, {"td3": NOISE[::-1] * 2, "ddpg": np.array([0.5, -0.5, 1.0, 0.0, -1.0])}
-    table = evaluate([BETTER, BEST, OVER], toy_config, toy_seeds(levels, noise=noise, bias={"sac": BIAS})).set_index("id")
+    table = verdicts([BETTER, BEST, OVER], toy_config, toy_seeds(levels, noise=noise, bias={"sac": BIAS})).set_index("id")
     assert table.loc["sac-better-td3", "family"] == table.loc["sac-best", "family"] == "section 4.1.1: 3 tests"
     assert table.loc["sac-over", "family"] == "section 4.1.2: 1 tests"
     final = {algo: level + 5 + noise.get(algo, NOISE) for algo, level in levels.items()}
@@ -384,7 +384,7 @@ def test_family_counts_only_the_tests_made(toy_config):
     seeds = toy_seeds({"sac": 60.0, "td3": 59.0, "ddpg": 20.0}, noise={"td3": NOISE[::-1] * 2})
     one_seed = seeds["general"][seeds["general"]["seed"] == 0].assign(library="dmc", task="cheetah")
     seeds = {"general": pd.concat([seeds["general"], one_seed], ignore_index=True)}
-    table = evaluate([BETTER, claim(id="one-seed", environment="dmc/cheetah")], toy_config, seeds).set_index("id")
+    table = verdicts([BETTER, claim(id="one-seed", environment="dmc/cheetah")], toy_config, seeds).set_index("id")
     assert table.loc["one-seed", "verdict"] == "not significant" and "fewer than 2 seeds" in table.loc["one-seed", "reason"]
     assert (table["family"] == "section 4.1.1: 1 tests").all()
     row = table.loc["sac-better-td3"]
@@ -412,7 +412,7 @@ def test_decide():
 
 
 def test_verdicts_are_the_listed_ones(toy_config):
-    table = evaluate([BETTER, BEST, OVER, UNDER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}))
+    table = verdicts([BETTER, BEST, OVER, UNDER], toy_config, toy_seeds({"sac": 100.0, "td3": 50.0, "ddpg": 20.0}))
     assert list(table.columns) == claims_module.CLAIM_COLUMNS
     assert set(table["verdict"]) <= set(VERDICTS)
 
@@ -421,7 +421,7 @@ def test_the_real_claims_evaluate_on_a_toy():
     # every claim of the file gets a verdict (here mostly 'not run here': only gym/hopper has data)
     config = load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")
     seeds = toy_seeds({algo: 10.0 * i for i, algo in enumerate(config["studies"]["general"]["algorithms"])})
-    table = evaluate(load_claims(), config, seeds)
+    table = verdicts(load_claims(), config, seeds)
     assert len(table) == len(load_claims()) and table["verdict"].isin(VERDICTS).all()
     general_hopper = table[(table["study"] == "general") & (table["environment"] == "gym/hopper")]
     assert (general_hopper["verdict"] != "not run here").any()

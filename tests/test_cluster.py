@@ -12,7 +12,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from drlbench.jobs import layout, slurm, status
+from drlbench.jobs import checkpoint_paths, slurm, status
 from drlbench.jobs.allocation import Allocation, RequeueFailed, slurm_end_time
 
 
@@ -149,7 +149,7 @@ def test_the_hook_reports_endings_cancels_what_sits_in_the_queue_and_records_the
     assert ("scancel", "13") in calls and ("scancel", "12") not in calls
     state = status.run_state("gym-Hopper-v5/A2C-0123456789/13", 1000, tmp_path)
     assert state.state == "failed" and "PartitionTimeLimit" in state.note
-    record = json.loads(layout.scheduler_path(layout.checkpoint_dir("gym-Hopper-v5/A2C-0123456789/12", tmp_path)).read_text())
+    record = json.loads(checkpoint_paths.scheduler_path(checkpoint_paths.checkpoint_dir("gym-Hopper-v5/A2C-0123456789/12", tmp_path)).read_text())
     assert record["slurm_job_id"] == "12" and "cancelled" in record["error"]
 
 

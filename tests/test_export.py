@@ -18,10 +18,10 @@ from helpers import ROOT
 
 from drlbench.analysis.aggregation import aggregate_study
 from drlbench.analysis.export import read_package, score_matrices, write_package
-from drlbench.analysis.statistics import statistics_tables
-from drlbench.jobs import outputs
+from drlbench.analysis.statistics_tables import statistics_tables
 from drlbench.plan import runs
 from drlbench.plan.claims import CLAIMS_PATH
+from drlbench.store import outputs
 
 EPOCH = 100
 R1 = 1010.5  # gym/hopper's reference score here

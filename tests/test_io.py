@@ -3,7 +3,7 @@
 import pandas as pd
 import pytest
 
-from drlbench.jobs import outputs
+from drlbench.store import outputs
 
 
 def test_failed_write_leaves_nothing(tmp_path):
@@ -79,7 +79,8 @@ def test_missing_and_other_tables_say_what_to_delete(tmp_path):
 
 
 def test_garbage_snapshot_and_manifest_are_named(tmp_path, monkeypatch):
-    from drlbench.jobs import outputs, snapshots
+    from drlbench.jobs import snapshots
+    from drlbench.store import outputs
 
     monkeypatch.chdir(tmp_path)
     snapshot, manifest = tmp_path / RUN / "snapshots/0000001024.pt", tmp_path / RUN / "manifest.json"

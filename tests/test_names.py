@@ -12,7 +12,7 @@ from helpers import ROOT, identity
 from drlbench._moved import MOVED, identity_name, real_path
 from drlbench.plan import runs
 from drlbench.plan.registry import CLASS_POLICY_TYPES
-from drlbench.protocol.classes import algorithm_class
+from drlbench.protocol.algorithm_classes import algorithm_class
 
 MOVED_CLASSES = sorted(path for path in CLASS_POLICY_TYPES if path.startswith("drlbench."))
 

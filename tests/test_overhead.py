@@ -1,4 +1,4 @@
-"""drlbench.protocol.overhead and the foreach MpiAdam: the same arithmetic as the per-tensor code
+"""drlbench.protocol.sb3_patches and the foreach MpiAdam: the same arithmetic as the per-tensor code
 they replace, to the bit, and no training job of the thesis's configuration imports torch._dynamo
 (torch.optim's methods would, 5 s of a job's start)."""
 
@@ -10,8 +10,8 @@ import pytest
 import torch
 from stable_baselines3.common import utils as sb3_utils
 
-from drlbench.protocol.overhead import polyak_update
 from drlbench.protocol.sb2.optim import MpiAdam
+from drlbench.protocol.sb3_patches import polyak_update
 
 
 def tensors(seed, shapes=((3, 4), (4,), (2, 3, 2))):

@@ -18,7 +18,7 @@ from helpers import ROOT, TEST_CONFIG, distinct_runs, snakemake, user_entry, wri
 from drlbench.plan import runs
 from drlbench.plan.claims import VERDICTS, load_claims
 from drlbench.plan.config import load_config
-from drlbench.plan.planning import figures_of
+from drlbench.plan.products import figures_of
 from drlbench.plan.studies import plan_of
 from drlbench.report import browser
 from drlbench.stats.hypothesis import holm

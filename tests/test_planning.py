@@ -5,7 +5,7 @@ import pytest
 from helpers import uniform_throughput
 
 from drlbench.plan import runs
-from drlbench.plan.planning import figures_of
+from drlbench.plan.products import figures_of
 from drlbench.plan.studies import labels_of, plan_of, study_steps
 from drlbench.report.plan import plan_text, planned_costs
 from drlbench.report.reference import THESIS_FIGURES
@@ -52,7 +52,7 @@ def test_every_thesis_figure_is_drawn(thesis_config):
 
 def test_every_run_of_the_thesis_plan_is_priced_from_a_measurement(thesis_config):
     """The contenders too: a cluster request is priced from the throughput table, never guessed."""
-    from drlbench.plan.planning import first_labels, run_cost, throughput_rows
+    from drlbench.plan.products import first_labels, run_cost, throughput_rows
     from drlbench.plan.studies import plan_of
 
     plan = plan_of(thesis_config)

@@ -18,7 +18,7 @@ from helpers import ROOT, TEST_CONFIG, identity, snakemake
 from drlbench.plan.config import NOT_HYPERPARAMETERS, ConfigError, check_config, resolve_algorithm
 from drlbench.plan.registry import CLASS_POLICY_TYPES, DEFAULT_POLICY, REFUSED_CLASSES
 from drlbench.plan.studies import plan_of
-from drlbench.protocol.classes import AlgorithmClassError, check_algorithms, entry_errors
+from drlbench.protocol.algorithm_classes import AlgorithmClassError, check_algorithms, entry_errors
 from drlbench.protocol.evaluation import Evaluator, episode_rows, episode_seed, run_episodes
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.policies import RecurrentGreedy, greedy_policy

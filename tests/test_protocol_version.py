@@ -10,11 +10,12 @@ import pytest
 from helpers import identity
 
 from drlbench.analysis.aggregation import aggregate_study
-from drlbench.jobs import golden, outputs
+from drlbench.jobs import golden
 from drlbench.jobs import train as train_job
 from drlbench.plan import runs
 from drlbench.plan.config import deep_merge
 from drlbench.plan.studies import plan_of
+from drlbench.store import outputs
 
 #: The embedded default as it was when versions were introduced (commit 0fb5d48): the values
 #: of config.yaml that entered those runs' identities, since changed to make the default faster.

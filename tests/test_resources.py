@@ -10,7 +10,7 @@ import pytest
 from helpers import uniform_throughput
 
 from drlbench.plan import resources
-from drlbench.plan.planning import first_labels, run_cost
+from drlbench.plan.products import first_labels, run_cost
 from drlbench.plan.resources import JobResources, mem_mb, read_spaces, replay_buffer_bytes
 from drlbench.plan.studies import plan_of
 from drlbench.report.plan import planned_costs, read_throughput
@@ -168,7 +168,7 @@ def test_the_plan_names_a_task_without_measured_spaces(config):
 
 
 def test_tables_measured_here_are_read_after_the_shipped_ones(tmp_path):
-    from drlbench.plan.planning import THROUGHPUT, throughput_rows
+    from drlbench.plan.products import THROUGHPUT, throughput_rows
 
     header = "environment,id,obs_dim,obs_itemsize,act_dim,import_mb,env_mb\n"
     (tmp_path / "spaces.csv").write_text(header + "gym/swimmer,Swimmer-v5,8,8,2,24.0,1.1\ngym/hopper,Hopper-v4,11,8,3,99.0,1.1\n")

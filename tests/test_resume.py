@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from helpers import assert_same_run, outputs, spec_of
 
-from drlbench.jobs import checkpoints, layout, train
-from drlbench.jobs.outputs import read_manifest
+from drlbench.jobs import checkpoint_paths, checkpoints, train
 from drlbench.jobs.resume_check import KILL_DELAY_S, start, wait_for_checkpoint
 from drlbench.plan import runs
+from drlbench.store.outputs import read_manifest
 
 pytestmark = pytest.mark.slow
 
@@ -63,7 +63,7 @@ def killed_and_resumed(spec, tmp_path):
     process.send_signal(signal.SIGKILL)
     assert process.wait() == -signal.SIGKILL
     assert not any(path.exists() for name, path in outputs(killed).items() if name != "snapshots")
-    ((boundary, path),) = layout.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
+    ((boundary, path),) = checkpoint_paths.finished_checkpoints(killed / "checkpoints")  # only the latest is kept
     assert steps_into_episode(path, spec) > 0
 
     train.train(spec, outputs(killed), eval_envs=2, keep_snapshots="all", checkpoint_dir=killed / "checkpoints")
@@ -82,13 +82,13 @@ def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_pat
     assert "TrainingStopped" in process.stderr.read()
     assert not any(path.exists() for path in outputs(stopped).values())  # no declared output, not even a partial one
     directory = stopped / "checkpoints"
-    failure = json.loads(layout.failure_path(directory).read_text())
-    ((boundary, path),) = layout.finished_checkpoints(directory)
+    failure = json.loads(checkpoint_paths.failure_path(directory).read_text())
+    ((boundary, path),) = checkpoint_paths.finished_checkpoints(directory)
     assert failure["signal"] == "SIGTERM" and failure["timesteps"] == boundary
     meta = json.loads((path / "meta.json").read_text())
     # The replay buffer's filled part only: one row per step taken, not the 100000 preallocated.
     assert np.load(path / "replay" / "observations.npy", mmap_mode="r").shape[0] == boundary == meta["timesteps"]
-    assert os.stat(layout.heartbeat_path(directory)).st_mtime < time.time() - layout.HEARTBEAT_STALE_SECONDS
+    assert os.stat(checkpoint_paths.heartbeat_path(directory)).st_mtime < time.time() - checkpoint_paths.HEARTBEAT_STALE_SECONDS
 
     train.train(spec, outputs(stopped), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     plain = outputs(tmp_path / "plain")
@@ -107,7 +107,7 @@ def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     monkeypatch.setattr(checkpoints, "save", save)
-    ((_, path),) = layout.finished_checkpoints(directory)
+    ((_, path),) = checkpoint_paths.finished_checkpoints(directory)
     return path
 
 

@@ -8,7 +8,7 @@ import pytest
 from helpers import uniform_throughput
 
 from drlbench.plan import schedule
-from drlbench.plan.planning import rates_of
+from drlbench.plan.products import rates_of
 from drlbench.plan.schedule import Job
 from drlbench.plan.studies import plan_of
 from drlbench.report.plan import plan_text

@@ -32,12 +32,12 @@ import pandas as pd
 import pytest
 from helpers import ROOT, assert_same_run
 
-from drlbench.jobs import layout, slurm
-from drlbench.jobs.outputs import read_manifest
+from drlbench.jobs import checkpoint_paths, slurm
 from drlbench.jobs.status import run_states
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
 from drlbench.plan.studies import plan_of
+from drlbench.store.outputs import read_manifest
 
 pytestmark = [
     pytest.mark.cluster,
@@ -162,9 +162,9 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
     plan = plan_of(config)
     victim = next(key for key in plan.specs if "/TRPO-" in key)
     log = repo / runs.LOGS_DIR / f"{victim}.log"
-    directory = layout.checkpoint_dir(victim, repo)
+    directory = checkpoint_paths.checkpoint_dir(victim, repo)
     cancelled_key = next(key for key in plan.specs if "/A2C-" in key)
-    cancelled_directory = layout.checkpoint_dir(cancelled_key, repo)
+    cancelled_directory = checkpoint_paths.checkpoint_dir(cancelled_key, repo)
 
     env = os.environ | {"SBATCH_ACCOUNT": cluster["ACCOUNT"], "SBATCH_PARTITION": cluster["PARTITION"]}
     command = [
@@ -194,12 +194,12 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
         killed = cancelled = None
         deadline = time.monotonic() + KILL_WAIT_SECONDS
         while process.poll() is None and time.monotonic() < deadline and not (killed and cancelled):
-            if not killed and layout.finished_checkpoints(directory):  # half-way: its first checkpoint is on disk
-                killed = job_of(victim, layout.heartbeat_path(directory))
+            if not killed and checkpoint_paths.finished_checkpoints(directory):  # half-way: its first checkpoint is on disk
+                killed = job_of(victim, checkpoint_paths.heartbeat_path(directory))
                 if not (killed and kill_training(killed)):
                     killed = None
-            if not cancelled and layout.finished_checkpoints(cancelled_directory):
-                cancelled = job_of(cancelled_key, layout.heartbeat_path(cancelled_directory))
+            if not cancelled and checkpoint_paths.finished_checkpoints(cancelled_directory):
+                cancelled = job_of(cancelled_key, checkpoint_paths.heartbeat_path(cancelled_directory))
                 if cancelled:
                     sh("scancel", cancelled)
             time.sleep(0.2)
@@ -221,7 +221,7 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
         assert (repo / runs.run_outputs(key)["manifest"]).exists(), key
     # The retry resumed from the checkpoint rather than starting again (the trainer's resume code).
     assert "resuming from checkpoint at step" in log.read_text(), log.read_text()[-3000:]
-    assert not (repo / layout.CHECKPOINTS_DIR).exists() or not any((repo / layout.CHECKPOINTS_DIR).rglob("epoch-*"))
+    assert not (repo / checkpoint_paths.CHECKPOINTS_DIR).exists() or not any((repo / checkpoint_paths.CHECKPOINTS_DIR).rglob("epoch-*"))
     assert {state.state for state in run_states(plan, repo).values()} == {"finished"}
     assert "Read in" in sh(python, "workflow/status.py", "--configfile", *CONFIGS[1:], cwd=repo)  # the command, on the same files
 

@@ -9,7 +9,7 @@ import time
 import pytest
 from helpers import ROOT
 
-from drlbench.jobs import layout
+from drlbench.jobs import checkpoint_paths
 from drlbench.jobs.status import core_hours_left, run_states, status_table, status_text
 from drlbench.plan import runs
 from drlbench.plan.studies import plan_of
@@ -34,17 +34,17 @@ def key(plan, algo, seed):
 
 
 def checkpoint(root, run, epochs=(), heartbeat_age=None, failure=None):
-    directory = layout.checkpoint_dir(run, root)
+    directory = checkpoint_paths.checkpoint_dir(run, root)
     directory.mkdir(parents=True)
     for epoch in epochs:
-        layout.checkpoint_at(directory, epoch * EPOCH).mkdir()
+        checkpoint_paths.checkpoint_at(directory, epoch * EPOCH).mkdir()
     (directory / f".epoch-{9 * EPOCH:010d}.tmp").mkdir()  # half-written: never counted
     if heartbeat_age is not None:
-        path = layout.heartbeat_path(directory)
+        path = checkpoint_paths.heartbeat_path(directory)
         path.write_text(json.dumps({"host": "node1", "pid": 1, "slurm_job_id": "42"}))
         os.utime(path, (time.time() - heartbeat_age,) * 2)
     if failure is not None:
-        layout.failure_path(directory).write_text(json.dumps(failure | {"timesteps": 0, "time": "now"}))
+        checkpoint_paths.failure_path(directory).write_text(json.dumps(failure | {"timesteps": 0, "time": "now"}))
 
 
 @pytest.fixture
@@ -127,10 +127,10 @@ def test_a_fresh_heartbeat_of_a_dead_process_on_this_host_is_not_running(tiny, t
     checkpoint(tmp_path, run, epochs=[2], heartbeat_age=0)
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, check=True)
     beat = {"host": socket.gethostname(), "pid": int(dead.stdout), "slurm_job_id": None}
-    layout.heartbeat_path(layout.checkpoint_dir(run, tmp_path)).write_text(json.dumps(beat))
+    checkpoint_paths.heartbeat_path(checkpoint_paths.checkpoint_dir(run, tmp_path)).write_text(json.dumps(beat))
     assert run_states(plan, tmp_path)[run].state == "resumable"
     beat["pid"] = os.getpid()  # alive
-    layout.heartbeat_path(layout.checkpoint_dir(run, tmp_path)).write_text(json.dumps(beat))
+    checkpoint_paths.heartbeat_path(checkpoint_paths.checkpoint_dir(run, tmp_path)).write_text(json.dumps(beat))
     assert run_states(plan, tmp_path)[run].state == "running"
 
 

@@ -6,11 +6,12 @@ import pytest
 import torch
 from helpers import identity
 
-from drlbench.jobs import outputs, snapshots
+from drlbench.jobs import snapshots
 from drlbench.jobs import train as train_job
 from drlbench.plan import runs
 from drlbench.plan.runs import Schedule
-from drlbench.protocol.classes import algorithm_class
+from drlbench.protocol.algorithm_classes import algorithm_class
+from drlbench.store import outputs
 
 pytestmark = pytest.mark.slow
 

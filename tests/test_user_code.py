@@ -12,8 +12,8 @@ import pytest
 from helpers import ROOT, environment_with, install_from_source
 
 from drlbench.plan import runs, software
-from drlbench.protocol import classes
-from drlbench.protocol.classes import AlgorithmClassError
+from drlbench.protocol import algorithm_classes
+from drlbench.protocol.algorithm_classes import AlgorithmClassError
 
 AGENT = "from stable_baselines3 import SAC\n\n\nclass MyAgent(SAC):\n    pass\n"
 #: The docs' own-algorithm entry (docs/studies.md, "Bring your own algorithm"), in the default's general study.
@@ -108,11 +108,11 @@ def test_the_digest_is_the_sha256_of_each_files_relative_path_and_bytes(on_path)
 def test_a_job_refuses_to_train_on_code_other_than_its_runs(on_path):
     recorded = software.package_of("mypackage.agents.MyAgent")
     algorithm = {"class": "mypackage.agents.MyAgent", "package": recorded}
-    classes.check_installed_package(algorithm)  # the same code: trains
+    algorithm_classes.check_installed_package(algorithm)  # the same code: trains
     (on_path / "mypackage" / "agents.py").write_text(textwrap.dedent(AGENT) + "# edited on the node\n")
     software.source_digest.cache_clear()
     with pytest.raises(AlgorithmClassError, match=r"mypackage's source .* but its source on this machine is .* plan again"):
-        classes.check_installed_package(algorithm)
+        algorithm_classes.check_installed_package(algorithm)
 
 
 def test_a_copy_installed_from_a_directory_is_digested_as_installed_and_matches_the_editable_one(tmp_path, on_path):

@@ -22,7 +22,7 @@ from drlbench.jobs import resume_check  # noqa: E402
 from drlbench.plan.config import check_config, load_config, rollout_steps  # noqa: E402
 from drlbench.plan.registry import policy_type  # noqa: E402
 from drlbench.plan.studies import Label, identity_of  # noqa: E402
-from drlbench.protocol.classes import check_algorithms, hyperparameter  # noqa: E402
+from drlbench.protocol.algorithm_classes import check_algorithms, hyperparameter  # noqa: E402
 from drlbench.protocol.models import build_model, make_training_env  # noqa: E402
 
 #: Differences printed at most (a diverged run differs in every parameter).

@@ -22,7 +22,7 @@ import torch
 from drlbench.jobs import checkpoints
 from drlbench.jobs.measure import prefill
 from drlbench.plan.config import ROOT, load_config
-from drlbench.plan.planning import net_of
+from drlbench.plan.products import net_of
 from drlbench.plan.studies import Label, identity_of
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.report.plan import read_throughput

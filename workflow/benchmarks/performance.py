@@ -8,7 +8,7 @@ detail per item) to quote with the machine it ran on.
 Items (the goals are issue 9's; startup's is issue 17's):
   startup     a training job's start (its imports, the embedded default's SB2 SAC built with its three
               optimizers) as it runs, against the same with torch._dynamo imported, as torch.optim's
-              first call would have done before drlbench.protocol.overhead.skip_dynamo_import.
+              first call would have done before drlbench.protocol.sb3_patches.skip_dynamo_import.
   evaluation  one evaluation (16384 steps, 16 environments, the thesis's protocol) on gym/hopper,
               per policy, against stepping the same environments through the same episodes with the
               actions precomputed; and a sequential loop over SB3's `predict` against the same.
@@ -182,7 +182,7 @@ def evaluation_item(repeats: int, policies=EVALUATED) -> list[Row]:
     from drlbench.jobs import snapshots
     from drlbench.jobs.measure import general_label
     from drlbench.plan.studies import identity_of
-    from drlbench.protocol.classes import hyperparameter
+    from drlbench.protocol.algorithm_classes import hyperparameter
     from drlbench.protocol.envs import make_env
     from drlbench.protocol.evaluation import episode_seed, evaluate_snapshot
     from drlbench.protocol.models import build_model, make_training_env
@@ -315,7 +315,7 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
     from drlbench.jobs.measure import general_label
     from drlbench.plan import runs
     from drlbench.plan.config import selected_studies
-    from drlbench.plan.planning import run_cost
+    from drlbench.plan.products import run_cost
     from drlbench.plan.studies import plan_of
     from drlbench.report.plan import read_throughput
 

@@ -95,7 +95,7 @@ def figures_floor(configfiles: list[Path]) -> tuple[float, int]:
     import statistics
 
     from drlbench.plan.config import load_config
-    from drlbench.plan.planning import figures_of
+    from drlbench.plan.products import figures_of
     from drlbench.plan.studies import study_steps
 
     config = load_config(*configfiles)

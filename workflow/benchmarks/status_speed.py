@@ -11,7 +11,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from drlbench.jobs import layout
+from drlbench.jobs import checkpoint_paths
 from drlbench.plan import runs
 from drlbench.plan.config import ROOT, load_config, selected_studies
 from drlbench.plan.studies import plan_of
@@ -24,15 +24,15 @@ def fabricate(root: Path, keys: list[str]) -> None:
             manifest.parent.mkdir(parents=True)
             manifest.write_text("{}")
         elif i % 5 == 1:
-            directory = layout.checkpoint_dir(key, root)
+            directory = checkpoint_paths.checkpoint_dir(key, root)
             (directory / "snapshots").mkdir(parents=True)
-            layout.checkpoint_at(directory, 32768 * (i % 50)).mkdir()
-            beat = layout.heartbeat_path(directory)
+            checkpoint_paths.checkpoint_at(directory, 32768 * (i % 50)).mkdir()
+            beat = checkpoint_paths.heartbeat_path(directory)
             beat.write_text(json.dumps({"host": "node", "pid": i, "slurm_job_id": str(i)}))
             if i % 25 != 1:
                 os.utime(beat, (time.time() - 3600,) * 2)
             if i % 50 == 11:
-                layout.failure_path(directory).write_text(json.dumps({"error": "RuntimeError", "signal": None, "timesteps": 0, "time": ""}))
+                checkpoint_paths.failure_path(directory).write_text(json.dumps({"error": "RuntimeError", "signal": None, "timesteps": 0, "time": ""}))
 
 
 def main() -> None:

@@ -21,13 +21,17 @@ _SB2 = ("ppo", "trpo", "ddpg", "td3", "sac", "init", "optim")
 MOVED = {
     "drlbench.sb2": "drlbench.protocol.sb2",
     **{f"drlbench.sb2.{name}": f"drlbench.protocol.sb2.{name}" for name in _SB2},
-    "drlbench.algorithms": "drlbench.protocol.algorithms",
+    "drlbench.algorithms": "drlbench.protocol.ddpg_two_rates",
     "drlbench.models": "drlbench.protocol.models",
     "drlbench.envs": "drlbench.protocol.envs",
     "drlbench.policies": "drlbench.protocol.policies",
     "drlbench.evaluation": "drlbench.protocol.evaluation",
+    # Renamed since (issue 29), after no run was keyed by it: loads only, the identity keeps the first name.
+    "drlbench.protocol.algorithms": "drlbench.protocol.ddpg_two_rates",
 }
-_OLD = {new: old for old, new in MOVED.items()}
+_OLD: dict[str, str] = {}
+for _old, _new in MOVED.items():
+    _OLD.setdefault(_new, _old)
 
 
 def identity_name(path: str) -> str:

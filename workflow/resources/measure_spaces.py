@@ -28,7 +28,7 @@ import pandas as pd
 
 from drlbench.jobs.measure import resident_mb
 from drlbench.plan.config import ROOT, load_config
-from drlbench.plan.planning import MEASURED_HERE
+from drlbench.plan.products import MEASURED_HERE
 from drlbench.protocol.envs import make_env
 
 FURTHER = 8

@@ -37,7 +37,7 @@ import torch
 from drlbench.jobs import snapshots
 from drlbench.jobs.measure import cpu_name, train_rate
 from drlbench.plan.config import ROOT, load_config
-from drlbench.plan.planning import MEASURED_HERE, net_of
+from drlbench.plan.products import MEASURED_HERE, net_of
 from drlbench.plan.studies import Label, identity_of
 from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.policies import ObservationNormalizer, greedy_policy

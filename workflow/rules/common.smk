@@ -9,7 +9,7 @@ from snakemake.logging import logger
 from drlbench.plan import runs
 from drlbench.plan.claims import CLAIMS_PATH, check_claims, load_claims
 from drlbench.plan.config import check_config, selected_studies
-from drlbench.plan.planning import STATISTICS_TABLES, figures_of
+from drlbench.plan.products import STATISTICS_TABLES, figures_of
 from drlbench.plan.resources import JobResources
 from drlbench.plan.studies import plan_of, study_steps
 
@@ -64,7 +64,7 @@ def before_training():
 
         slurm.on_start(workflow, config, jobs)
     if keys:
-        from drlbench.protocol.classes import check_algorithms
+        from drlbench.protocol.algorithm_classes import check_algorithms
 
         entries = {(label.algo, label.variant): PLAN.specs[key]["identity"]["algorithm"] for label, key in PLAN.labels.items() if key in keys}
         check_algorithms(entries)

@@ -18,7 +18,7 @@ $defs:
       the policy: a name the class accepts (its policy_aliases: MlpPolicy, the default, left out of the run's identity;
       RecurrentPPO's MlpLstmPolicy; not a MultiInputPolicy, which reads dict observations the protocol never gives), or a
       policy class by its module path (package.module.Class), imported, never evaluated; checked against the class before
-      the first job (drlbench.protocol.classes)
+      the first job (drlbench.protocol.algorithm_classes)
     type: string
     pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*$"
   policy_type:

@@ -1,7 +1,7 @@
 from drlbench.analysis.aggregation import aggregate_study
-from drlbench.jobs import outputs
 from drlbench.jobs.logs import job_log
 from drlbench.plan import runs
+from drlbench.store import outputs
 
 with job_log(snakemake.log[0]):
     inputs, output, params = snakemake.input, snakemake.output, snakemake.params

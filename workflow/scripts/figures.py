@@ -1,6 +1,6 @@
-from drlbench.jobs import outputs
 from drlbench.jobs.logs import job_log
 from drlbench.report import figures
+from drlbench.store import outputs
 
 with job_log(snakemake.log[0]) as log:
     inputs, output, params = snakemake.input, snakemake.output, snakemake.params

@@ -1,8 +1,8 @@
 from pathlib import Path
 
-from drlbench.jobs import outputs
 from drlbench.jobs.logs import job_log
 from drlbench.report.browser import find_chromium, print_pdf
+from drlbench.store import outputs
 
 with job_log(snakemake.log[0]) as log:
     html, pdf = Path(snakemake.input[0]), snakemake.output[0]

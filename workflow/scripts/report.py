@@ -1,6 +1,6 @@
-from drlbench.jobs import outputs
 from drlbench.jobs.logs import job_log
 from drlbench.report.document import build_report
+from drlbench.store import outputs
 
 with job_log(snakemake.log[0]):
     inputs, params = snakemake.input, snakemake.params

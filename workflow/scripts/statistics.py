@@ -1,6 +1,6 @@
-from drlbench.analysis.statistics import statistics_tables
-from drlbench.jobs import outputs
+from drlbench.analysis.statistics_tables import statistics_tables
 from drlbench.jobs.logs import job_log
+from drlbench.store import outputs
 
 with job_log(snakemake.log[0]):
     tables = statistics_tables(

@@ -12,10 +12,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from drlbench.jobs import outputs
 from drlbench.plan import runs
 from drlbench.plan.config import LABELS, METRICS, spans
 from drlbench.stats.intervals import t_half_width
+from drlbench.store import outputs
 
 #: DuckDB's settings: one thread, so that each sum runs in the files' row order, the same from one
 #: run to the next (two threads were about 1.3 times faster; the studies' aggregates run side by
@@ -87,7 +87,7 @@ def means(sums: pd.DataFrame, owner: Sequence[str]) -> pd.DataFrame:
     return table.drop(columns=[f"{m}_nan" for m in METRICS]).astype({"episodes": "int64"})
 
 
-def plain(frame: pd.DataFrame) -> pd.DataFrame:
+def decategorized(frame: pd.DataFrame) -> pd.DataFrame:
     """Categorical columns back to strings: the tables the other steps read keep their dtypes.
     Taken by their codes (astype would make a Python string per row: a second per column of a
     study's million rows)."""
@@ -240,8 +240,8 @@ def aggregate_study(
     training = [runs.run_outputs(key)["training"] for key in points["run"].unique()]
     return {
         "index": index,
-        "seeds": plain(seeds),
-        "aggregate": plain(aggregate_seeds(seeds)),
+        "seeds": decategorized(seeds),
+        "aggregate": decategorized(aggregate_seeds(seeds)),
         "timing": study_timing(index[[*LABELS, "run"]], read_timing(training), epoch_steps, epochs),
     }
 
@@ -269,7 +269,7 @@ def study_seeds(index: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
     """The seeds table (SEED_COLUMNS) of a study: its index (labels, run) joined to the runs'
     per-point sums (run_point_sums, with `epoch`), the means taken (`means`, per run), in label
     and epoch order. Labels whose run has no rows are absent."""
-    return plain(categorical_seeds(index, points))
+    return decategorized(categorical_seeds(index, points))
 
 
 def categorical_seeds(index: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
@@ -294,9 +294,9 @@ def seed_means(episodes: pd.DataFrame) -> pd.DataFrame:
 
     keys = [*GROUP, "seed", "timesteps"]
     connection = duckdb.connect(config=DUCKDB)
-    connection.register("episodes", plain(episodes))  # DuckDB reads strings, not categoricals
+    connection.register("episodes", decategorized(episodes))  # DuckDB reads strings, not categoricals
     sums = counted(connection.execute(sums_query("episodes", keys)).df(), connection.execute(nonfinite_query("episodes", keys)).df(), keys)
-    return plain(means(sums, [key for key in keys if key not in ("epoch", "timesteps")])[SEED_COLUMNS].astype({"seed": "int64", "timesteps": "int64"}))
+    return decategorized(means(sums, [key for key in keys if key not in ("epoch", "timesteps")])[SEED_COLUMNS].astype({"seed": "int64", "timesteps": "int64"}))
 
 
 #: The aggregate table's columns.

@@ -113,7 +113,7 @@ def with_seeds_needed(results: list[dict[str, Any]], levels: Sequence[float], po
                 r["seeds_needed"] = float(n)
 
 
-def evaluate(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], seeds: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+def verdicts(claims: Sequence[Mapping[str, Any]], config: Mapping[str, Any], seeds: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """Every claim's verdict on the per-seed tables at hand (seeds: study -> drlbench.analysis.aggregation.seed_means
     table). Columns: CLAIM_COLUMNS; p is the deciding test's p-value before and p_holm after Holm's
     correction within its section's family.
@@ -247,7 +247,7 @@ def window_means_of(
     plans: Sequence[tuple[Any, ...]], seeds: Mapping[str, pd.DataFrame], arms: Mapping[str, StudyArms]
 ) -> dict[tuple[str, tuple[int, ...]], pd.DataFrame]:
     """(study, epochs) -> comparisons.window_means of the study's arms that the claims' tests on
-    those epochs read (plans: `evaluate`'s), each window of a study one groupby."""
+    those epochs read (plans: `verdicts`'s), each window of a study one groupby."""
     readers: dict[str, dict[tuple[int, ...], set[int]]] = {}
     for claim, _, pairs, epochs in plans:
         library, task = claim["environment"].split("/")

@@ -22,9 +22,9 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 
-from drlbench.jobs import outputs
 from drlbench.plan import runs
 from drlbench.plan.config import LABELS, METRICS
+from drlbench.store import outputs
 
 #: The package's own format: its major part changes when a table's columns or meaning do, its
 #: minor part when the descriptor gains a field (1.1: the studies' variants_for, contenders, contrast).

@@ -2,7 +2,7 @@
 state dicts, the tensors SB3's `save` leaves out (RecurrentPPO's LSTM states), every Python-side
 object of the model and its environments, the replay buffer's
 filled part, every random state, and the simulators' state (drlbench.jobs.simulators). Where it
-lives: drlbench.jobs.layout."""
+lives: drlbench.jobs.checkpoint_paths."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ from stable_baselines3.common.save_util import recursive_getattr, recursive_seta
 from stable_baselines3.common.vec_env import VecEnv
 
 from drlbench.jobs import simulators
-from drlbench.jobs.layout import checkpoint_at, finished_checkpoints
+from drlbench.jobs.checkpoint_paths import checkpoint_at, finished_checkpoints
 
 # ---- Writing and reading a checkpoint -------------------------------------------------------
 

@@ -37,11 +37,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from drlbench.jobs import outputs, train
+from drlbench.jobs import train
 from drlbench.plan import runs
 from drlbench.plan.config import WORKFLOW, check_config, deep_merge, load_config
 from drlbench.plan.software import versions
 from drlbench.plan.studies import Label, identity_of
+from drlbench.store import outputs
 
 ROOT = WORKFLOW.parent
 GOLDEN_DIR = ROOT / "tests" / "golden"
@@ -154,7 +155,7 @@ CASES = (
     Case("ppo1-sb3-gym", "gym/hopper", "ppo1", "sb3", "stable_baselines3.PPO (PPO1's sb3 variant)"),
     Case("ppo2-gym", "gym/hopper", "ppo2", "default", "drlbench.protocol.sb2.PPO2, 2 training environments"),
     Case("ddpg-gym", "gym/hopper", "ddpg", "default", "drlbench.protocol.sb2.DDPG with SB2 DDPG's own floored normalizer"),
-    Case("ddpg-sb3-gym", "gym/hopper", "ddpg", "sb3", "drlbench.protocol.algorithms.DDPG with VecNormalize and a random warm-up"),
+    Case("ddpg-sb3-gym", "gym/hopper", "ddpg", "sb3", "drlbench.protocol.ddpg_two_rates.DDPG with VecNormalize and a random warm-up"),
     Case("td3-gym", "gym/hopper", "td3", "default", "drlbench.protocol.sb2.TD3"),
     Case("td3-sb3-gym", "gym/hopper", "td3", "sb3", "stable_baselines3.TD3"),
     Case("sac-gym", "gym/hopper", "sac", "default", "drlbench.protocol.sb2.SAC, entropy of the Gaussian before the tanh (sac_entropy: gaussian)"),

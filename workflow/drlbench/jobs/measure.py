@@ -15,7 +15,7 @@ from typing import Any
 
 from drlbench.plan.registry import policy_type
 from drlbench.plan.studies import Label, labels_of
-from drlbench.protocol.classes import hyperparameter
+from drlbench.protocol.algorithm_classes import hyperparameter
 from drlbench.protocol.models import build_model, make_training_env
 
 

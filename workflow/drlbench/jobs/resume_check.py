@@ -21,10 +21,10 @@ import pandas as pd
 import torch
 from stable_baselines3.common.save_util import recursive_getattr
 
-from drlbench.jobs import layout, snapshots
+from drlbench.jobs import checkpoint_paths, snapshots
 from drlbench.plan import runs
 from drlbench.plan.registry import policy_type
-from drlbench.protocol.classes import algorithm_class
+from drlbench.protocol.algorithm_classes import algorithm_class
 
 #: The tiny run: epochs of at least this many steps (a multiple of the rollout), three of them,
 #: so that the resumed process trains two epochs past the checkpoint it starts from.
@@ -74,7 +74,7 @@ def start(spec: Mapping[str, Any], directory: Path) -> subprocess.Popen:
 def wait_for_checkpoint(process: subprocess.Popen, directory: Path, timeout: float = 1800) -> None:
     """Until the process started in `directory` has finished its first checkpoint."""
     deadline = time.monotonic() + timeout
-    while not layout.finished_checkpoints(directory / "checkpoints"):
+    while not checkpoint_paths.finished_checkpoints(directory / "checkpoints"):
         if process.poll() is not None:
             _finish(process, "interrupted")
             raise RuntimeError("the interrupted run ended before its first checkpoint")

@@ -12,7 +12,8 @@ import threading
 from collections.abc import Iterator
 from pathlib import Path
 
-from drlbench.jobs import layout, outputs
+from drlbench.jobs import checkpoint_paths
+from drlbench.store import outputs
 
 
 class TrainingStopped(RuntimeError):
@@ -43,15 +44,15 @@ def stop_on_signals() -> Iterator[None]:
 
 @contextlib.contextmanager
 def heartbeat(directory: Path, key: str) -> Iterator[None]:
-    """Refresh the run's heartbeat file every layout.HEARTBEAT_SECONDS while the block runs:
+    """Refresh the run's heartbeat file every checkpoint_paths.HEARTBEAT_SECONDS while the block runs:
     how the status command tells a running run from one that died."""
-    path = layout.heartbeat_path(directory)
+    path = checkpoint_paths.heartbeat_path(directory)
     who = {"run": key, "host": socket.gethostname(), "pid": os.getpid(), "slurm_job_id": os.environ.get("SLURM_JOB_ID")}
     outputs.write_text(json.dumps(who), path)
     done = threading.Event()
 
     def beat():
-        while not done.wait(layout.HEARTBEAT_SECONDS):
+        while not done.wait(checkpoint_paths.HEARTBEAT_SECONDS):
             with contextlib.suppress(OSError):
                 os.utime(path)
 

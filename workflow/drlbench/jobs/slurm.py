@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from drlbench.jobs import layout
+from drlbench.jobs import checkpoint_paths
 
 #: Pending reasons that waiting cannot change (SLURM's job reason codes, slurm.schedmd.com/job_reason_codes.html).
 PENDING_FOREVER = frozenset(
@@ -178,12 +178,12 @@ def ended_jobs(name: str, job_ids: Iterable[str], run: Run = command_output) -> 
 
 def record_ending(key: str, job_id: str, end: Ending, root: str | Path = ".") -> None:
     """Leave the ending where the status command finds it (the run's scheduler record)."""
-    from drlbench.jobs import outputs  # here: it imports pandas, which only an ending needs
+    from drlbench.store import outputs  # here: it imports pandas, which only an ending needs
 
-    directory = layout.checkpoint_dir(key, root)
+    directory = checkpoint_paths.checkpoint_dir(key, root)
     directory.mkdir(parents=True, exist_ok=True)
     record = {"slurm_job_id": job_id, "error": f"SLURM job {job_id} {end.reason}", "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
-    outputs.write_text(json.dumps(record), layout.scheduler_path(directory))
+    outputs.write_text(json.dumps(record), checkpoint_paths.scheduler_path(directory))
 
 
 def install(executor_class: Any, run: Run = command_output) -> None:

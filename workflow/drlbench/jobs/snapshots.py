@@ -11,10 +11,10 @@ from typing import Any
 import pandas as pd
 import torch
 
-from drlbench.jobs import outputs
 from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
+from drlbench.store import outputs
 
 
 def snapshot_state(model: Any) -> dict[str, Any]:

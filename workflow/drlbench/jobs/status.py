@@ -1,5 +1,5 @@
 """Where a run stands, read off files alone (manifests, checkpoint directory names, heartbeats,
-failure records; the layout is drlbench.jobs.layout's), so that it is safe beside a live Snakemake
+failure records; the layout is drlbench.jobs.checkpoint_paths's), so that it is safe beside a live Snakemake
 or SLURM run: nothing here takes Snakemake's lock or writes anything.
 
 A run's state, first match wins:
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from drlbench.jobs import layout
+from drlbench.jobs import checkpoint_paths
 from drlbench.plan import runs
 from drlbench.plan.studies import Plan, study_steps
 
@@ -57,7 +57,7 @@ def _failure(path: Path) -> dict[str, Any]:
 
 def _heartbeat(directory: Path) -> dict[str, Any]:
     try:
-        return json.loads(layout.heartbeat_path(directory).read_text())
+        return json.loads(checkpoint_paths.heartbeat_path(directory).read_text())
     except (OSError, ValueError):  # being rewritten: who beats is only a note
         return {}
 
@@ -84,26 +84,26 @@ def run_state(key: str, total_steps: int, root: str | Path = ".", now: float | N
     """The state of one run from its files under `root` (see the module's docstring)."""
     if os.path.exists(Path(root) / runs.run_outputs(key)["manifest"]):
         return RunState(key, "finished", total_steps)
-    directory = layout.checkpoint_dir(key, root)
+    directory = checkpoint_paths.checkpoint_dir(key, root)
     try:
         names = set(os.listdir(directory))
     except FileNotFoundError:
         return RunState(key, "not started")
-    timesteps = max((steps for name in names if (steps := layout.checkpoint_steps(name)) is not None), default=None)
+    timesteps = max((steps for name in names if (steps := checkpoint_paths.checkpoint_steps(name)) is not None), default=None)
     if "heartbeat" in names:
         try:
-            age = (time.time() if now is None else now) - layout.heartbeat_path(directory).stat().st_mtime
+            age = (time.time() if now is None else now) - checkpoint_paths.heartbeat_path(directory).stat().st_mtime
         except FileNotFoundError:  # removed since the listing: the run just finished or stopped
             age = float("inf")
-        if age < layout.HEARTBEAT_STALE_SECONDS:
+        if age < checkpoint_paths.HEARTBEAT_STALE_SECONDS:
             beat = _heartbeat(directory)
             if not _dead_here(beat):
                 return RunState(key, "running", timesteps, _where(beat))
     if "scheduler.json" in names:  # SLURM ended its job after the trainer's last word, if any
-        failure = _failure(layout.scheduler_path(directory))
+        failure = _failure(checkpoint_paths.scheduler_path(directory))
         return RunState(key, "failed", timesteps, str(failure.get("error") or "scheduler.json names no error"))
     if "failure.json" in names:
-        failure = _failure(layout.failure_path(directory))
+        failure = _failure(checkpoint_paths.failure_path(directory))
         message = str(failure.get("error") or "").strip().splitlines()
         if failure.get("signal"):
             return RunState(key, "resumable", timesteps, f"stopped by {failure['signal']}")

@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 import torch
 
-from drlbench.jobs import checkpoints, layout, outputs
+from drlbench.jobs import checkpoint_paths, checkpoints
 from drlbench.jobs.allocation import Allocation, AllocationEnds, continue_in_next
 from drlbench.jobs.callback import EvaluationCallback
 from drlbench.jobs.logs import RunLog
@@ -25,6 +25,7 @@ from drlbench.plan import runs
 from drlbench.plan.software import versions
 from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.models import build_model, make_training_env, resolved_hyperparameters
+from drlbench.store import outputs
 
 log = logging.getLogger(__name__)
 
@@ -42,13 +43,13 @@ def train(
 
     spec: runs.run_spec data. eval_envs, keep_snapshots and allocation are execution settings:
     they change neither the rows nor the identity. checkpoint_dir: where the run's checkpoints live
-    (default layout.checkpoint_dir(key)); it is removed once the outputs are complete.
+    (default checkpoint_paths.checkpoint_dir(key)); it is removed once the outputs are complete.
     allocation: when the job's time runs out and how often to checkpoint inside an epoch (default:
     never, no end); training raises AllocationEnds at a checkpoint before its end."""
-    directory = Path(checkpoint_dir) if checkpoint_dir is not None else layout.checkpoint_dir(spec["key"])
+    directory = Path(checkpoint_dir) if checkpoint_dir is not None else checkpoint_paths.checkpoint_dir(spec["key"])
     directory.mkdir(parents=True, exist_ok=True)
-    layout.failure_path(directory).unlink(missing_ok=True)
-    layout.scheduler_path(directory).unlink(missing_ok=True)
+    checkpoint_paths.failure_path(directory).unlink(missing_ok=True)
+    checkpoint_paths.scheduler_path(directory).unlink(missing_ok=True)
     progress = RunLog(log, {"run": spec["key"]})
     reached = {"timesteps": None}
     try:
@@ -64,7 +65,7 @@ def train(
             "continues": isinstance(error, AllocationEnds) and error.progressed,
         }
         with contextlib.suppress(OSError):
-            outputs.write_text(json.dumps(failure), layout.failure_path(directory))
+            outputs.write_text(json.dumps(failure), checkpoint_paths.failure_path(directory))
         raise
     shutil.rmtree(directory, ignore_errors=True)
 
@@ -84,7 +85,7 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     schedule = runs.Schedule.from_data(spec["schedule"])
     points, total = schedule.points(), schedule.total_steps
     identification = {"run": spec["key"], "spec": runs.spec_digest(spec)}
-    snapshots = layout.snapshots_dir(directory)
+    snapshots = checkpoint_paths.snapshots_dir(directory)
     keep = runs.kept_snapshots(points, keep_snapshots)
 
     def save(timesteps: int, state: Mapping[str, Any], inside_epoch: bool) -> None:

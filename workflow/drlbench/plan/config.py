@@ -202,7 +202,7 @@ def _entries_with_class(config: Mapping[str, Any]) -> Iterator[tuple[str, Mappin
 
 def _class_errors(key: str, entry: Mapping[str, Any]) -> list[str]:
     """A class is named by its module path, found without importing it (the full check, which
-    imports it, runs before the first training job: drlbench.protocol.classes.check_algorithms)."""
+    imports it, runs before the first training job: drlbench.protocol.algorithm_classes.check_algorithms)."""
     errors = []
     name = entry.get("class")
     if name is not None:

@@ -1,6 +1,6 @@
 """Fixed tables that turn config data into objects: policy types, schedules, noise and
 activations. Config values are looked up here, never evaluated; a class is named by its module
-path, which is imported (drlbench.protocol.classes), never evaluated.
+path, which is imported (drlbench.protocol.algorithm_classes), never evaluated.
 
 Snakemake imports this module to plan; numpy, torch and the algorithm libraries are imported
 only where an object is built, so that planning thousands of runs stays fast."""
@@ -16,7 +16,7 @@ from drlbench._moved import real_path
 
 #: The policy types: what the protocol measures of each (drlbench.protocol.policies evaluates each
 #: type; the report's method text prints these). A class belongs to a type by deriving from its
-#: base, checked before any job (drlbench.protocol.classes.check_algorithms).
+#: base, checked before any job (drlbench.protocol.algorithm_classes.check_algorithms).
 @dataclass(frozen=True)
 class PolicyType:
     on_policy: bool  # its rollout is n_steps x n_envs; off-policy: train_freq x n_envs
@@ -96,7 +96,7 @@ CLASS_POLICY_TYPES = {
     "drlbench.protocol.sb2.TRPO": "on_policy",
     "stable_baselines3.DDPG": "deterministic_actor",
     "stable_baselines3.TD3": "deterministic_actor",
-    "drlbench.protocol.algorithms.DDPG": "deterministic_actor",
+    "drlbench.protocol.ddpg_two_rates.DDPG": "deterministic_actor",
     "drlbench.protocol.sb2.DDPG": "deterministic_actor",
     "drlbench.protocol.sb2.TD3": "deterministic_actor",
     "stable_baselines3.SAC": "sac",

@@ -2,8 +2,8 @@
 
 - threads: the run's torch threads (its identity's `threads`).
 - runtime (minutes): the planner's per-run estimate of its wall-clock on its threads
-  (planning.run_cost, from the measured throughput table at that thread count, or priced
-  conservatively: planning.rates_of), times RUNTIME_SAFETY, times the attempt, so that a job
+  (products.run_cost, from the measured throughput table at that thread count, or priced
+  conservatively: products.rates_of), times RUNTIME_SAFETY, times the attempt, so that a job
   killed by its time limit asks for more on its retry; never under MIN_RUNTIME_MINUTES, and never
   over `cluster.max_runtime`, on any attempt: a run that needs longer is trained over several
   allocations (drlbench.jobs.allocation).
@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from drlbench.plan.config import WORKFLOW
-from drlbench.plan.planning import MEASURED_HERE, RATES, first_labels, hours_of, run_cost, throughput_rows
+from drlbench.plan.products import MEASURED_HERE, RATES, first_labels, hours_of, run_cost, throughput_rows
 
 #: Measured spaces per configured environment (workflow/resources/measure_spaces.py).
 SPACES = WORKFLOW / "resources" / "spaces.csv"
@@ -58,7 +58,7 @@ SCALAR_FIELDS_BYTES = 3 * 4
 def read_spaces(path: Path = SPACES, here: Path | None = MEASURED_HERE / "spaces.csv") -> dict[str, dict[str, float]]:
     """{environment name: {obs_dim, obs_itemsize, act_dim (int), import_mb, env_mb}} from the
     measured table, and the one measured here where it exists (`here`, whose rows replace the
-    shipped ones: planning.MEASURED_HERE)."""
+    shipped ones: products.MEASURED_HERE)."""
     spaces = {}
     for table in (path, here):
         if table is None or not table.exists():
@@ -97,9 +97,9 @@ def mem_mb(algorithm: Mapping[str, Any], space: Mapping[str, float], eval_envs: 
 
 
 def wall_hours(cost: Mapping[str, Any], rows: Mapping[tuple[str, str, str, int], Mapping[str, Any]]) -> float:
-    """planning.run_cost's wall_hours; for a run the table has not measured (a task or algorithm
+    """products.run_cost's wall_hours; for a run the table has not measured (a task or algorithm
     added since), the slowest one-thread rates measured for its algorithm and network, else the
-    slowest of all. rows: planning.throughput_rows."""
+    slowest of all. rows: products.throughput_rows."""
     if cost["measured"]:
         return float(cost["wall_hours"])
     one_thread = [row for (_, _, _, threads), row in rows.items() if threads == 1]

@@ -1,5 +1,5 @@
 """When a plan ends on a given cluster: allocations per run and the makespan of the whole plan
-under a stated model, from the planner's per-run estimates (drlbench.plan.planning.run_cost).
+under a stated model, from the planner's per-run estimates (drlbench.plan.products.run_cost).
 
 The model (what `snakemake plan` prints):
 
@@ -87,7 +87,7 @@ def lower_bound(jobs: Sequence[Job], cores: int) -> float:
 
 
 def plan_jobs(costs: Sequence[Mapping], limit_minutes: float, stop_before_minutes: float) -> list[Job]:
-    """The schedule's jobs from planning.run_cost rows (`wall_hours`, `threads`), with their
+    """The schedule's jobs from products.run_cost rows (`wall_hours`, `threads`), with their
     requeue waits; unmeasured runs (NaN hours) are left out."""
     return [
         Job(with_requeues(cost["wall_hours"], limit_minutes, stop_before_minutes), int(cost["threads"]))

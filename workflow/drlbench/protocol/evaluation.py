@@ -24,7 +24,7 @@ import gymnasium as gym
 import numpy as np
 import pandas as pd
 
-from drlbench.protocol.classes import hyperparameter
+from drlbench.protocol.algorithm_classes import hyperparameter
 from drlbench.protocol.envs import make_env
 from drlbench.stats.episodes import discounted_return, episodes_within_budget
 

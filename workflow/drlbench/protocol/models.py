@@ -17,9 +17,9 @@ from stable_baselines3.common.utils import LinearSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecNormalize
 
 from drlbench.plan.registry import ACTIVATIONS, OPTIMIZERS, SCHEDULED
-from drlbench.protocol.classes import algorithm_class, check_installed_package, policy_of
+from drlbench.protocol.algorithm_classes import algorithm_class, check_installed_package, policy_of
 from drlbench.protocol.envs import make_env
-from drlbench.protocol.overhead import skip_dynamo_import
+from drlbench.protocol.sb3_patches import skip_dynamo_import
 
 
 class TimeLimitAsTerminal(VecEnvWrapper):

@@ -17,8 +17,6 @@ import jinja2
 import pandas as pd
 from PIL import Image
 
-from drlbench.jobs import outputs
-from drlbench.jobs.outputs import read_manifest
 from drlbench.plan.claims import TESTED, VERDICTS
 from drlbench.plan.config import METRICS, epoch_steps_of, last_k_of, seeds_of
 from drlbench.plan.software import versions as software_versions
@@ -27,6 +25,8 @@ from drlbench.report import tables
 from drlbench.report.labels import METRIC_LABELS
 from drlbench.report.reference import DIFFERENCES, KNOWN_DIFFERENCES, MAPPING, THESIS_FIGURES, stack_text
 from drlbench.stats.hypothesis import MOST_SEEDS
+from drlbench.store import outputs
+from drlbench.store.outputs import read_manifest
 
 TEMPLATE = "template.html.j2"
 #: A table of more rows than this shows its first SHOWN_ROWS; the rest are folded (still in the
@@ -595,7 +595,7 @@ def build_report(
     analysis: Sequence[Mapping[str, Any]],
 ) -> str:
     """Every argument is a path or data the pipeline produced (indexes, aggregates, timings:
-    {study: path}); figures: planning.Figure data with
+    {study: path}); figures: products.Figure data with
     their `file`; statistics: table name -> path (the statistics rule's outputs); analysis: the
     analysis figures as {study, task (None across tasks), kind, file}."""
     studies = list(config["studies"])

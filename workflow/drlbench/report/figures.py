@@ -36,12 +36,12 @@ from PIL import Image
 
 from drlbench.analysis.comparisons import arm_names
 from drlbench.analysis.scores import ALL_LIBRARIES
-from drlbench.jobs.outputs import atomic_path
 from drlbench.plan.config import LIBRARY_ORDER, spans
 from drlbench.plan.thesis import THESIS_ALGORITHMS
 from drlbench.report.labels import AXIS_LABELS, METRIC_LABELS, arm_rank
 from drlbench.stats.intervals import t_half_width
 from drlbench.stats.scoring import AGGREGATES
+from drlbench.store.outputs import atomic_path
 
 LINE_STYLES = ["-", "--", ":", "-."]
 EMPTY = "no finished runs yet"
@@ -426,7 +426,7 @@ def study_figure(
     aggregate: drlbench.analysis.aggregation.aggregate's table (study, library, task, algo, variant, epoch, timesteps,
     metric, n, mean, std, ci_low, ci_high, nonfinite_seeds, nonfinite_episodes). index: the
     study's index (study, library, task, algo, variant, seed, run, epochs_done, finished; every
-    label, finished or not). figure: drlbench.plan.planning.Figure as data (task, metrics, algorithms).
+    label, finished or not). figure: drlbench.plan.products.Figure as data (task, metrics, algorithms).
     algorithms: the registry's order, which fixes the colors. fixed_horizon: per 'library/task',
     whether its episodes all have one length (then the length panel says so). epoch_steps: the
     training steps per epoch, for the x axis.

@@ -1,5 +1,5 @@
 """The planner's printout and its table of costs per run (the plan rule and the status command):
-the plan's numbers (drlbench.plan.planning) as tables."""
+the plan's numbers (drlbench.plan.products) as tables."""
 
 from __future__ import annotations
 
@@ -11,13 +11,13 @@ import pandas as pd
 
 from drlbench.plan import schedule
 from drlbench.plan.config import seeds_of
-from drlbench.plan.planning import EPISODES_PER_EVALUATION, MEASURED_HERE, THROUGHPUT, first_labels, hours_of, rates_of, run_cost, throughput_rows
+from drlbench.plan.products import EPISODES_PER_EVALUATION, MEASURED_HERE, THROUGHPUT, first_labels, hours_of, rates_of, run_cost, throughput_rows
 from drlbench.plan.resources import read_spaces, unmeasured_space
 from drlbench.plan.studies import Plan, labels_of, study_steps
 
 
 def read_throughput(path: Path = THROUGHPUT) -> pd.DataFrame:
-    """The measured throughput table (planning.throughput_rows), indexed by (environment, algo, net, threads)."""
+    """The measured throughput table (products.throughput_rows), indexed by (environment, algo, net, threads)."""
     rows = throughput_rows(path)
     return pd.DataFrame(list(rows.values()), index=pd.MultiIndex.from_tuples(list(rows), names=["environment", "algo", "net", "threads"]))
 
@@ -201,6 +201,6 @@ def makespan_lines(config: Mapping[str, Any], costs: pd.DataFrame, throughput) -
 
 
 def wall_at(cost: Mapping[str, Any], rows: Mapping[tuple, Mapping[str, Any]], threads: int) -> float:
-    """A priced run's wall-clock hours had it `threads` torch threads (planning.rates_of's prices)."""
+    """A priced run's wall-clock hours had it `threads` torch threads (products.rates_of's prices)."""
     rates, _ = rates_of(rows, cost["environment"], cost["algo"], cost["net"], threads)
     return hours_of(cost["train_steps"], cost["eval_steps"], rates)

@@ -80,7 +80,7 @@ MAPPING = [
     ),
     (
         "DDPG",
-        "batch 64, actor learning rate 1e-4 and critic 1e-3 (drlbench.protocol.algorithms.DDPG adds the second "
+        "batch 64, actor learning rate 1e-4 and critic 1e-3 (drlbench.protocol.ddpg_two_rates.DDPG adds the second "
         "optimizer rate SB3 lacks), tau 0.001, replay buffer 500000, Gaussian action noise sigma 0.2, Stable "
         "Baselines 2 DDPG's own observation normalization (normalize_observations). Stable Baselines' DDPG trained "
         "50 gradient steps after every 100 environment steps (nb_train_steps, nb_rollout_steps); this is mapped to "
@@ -225,7 +225,7 @@ DIFFERENCES = [
         "The action is concatenated at the critic's input; PyTorch's default initialization; the critic is "
         "updated before the actor's loss is computed (stable_baselines3/td3/td3.py:195-208).",
         "drlbench.protocol.sb2.DDPG.",
-        "drlbench.protocol.algorithms.DDPG (SB3's DDPG with a critic learning rate)",
+        "drlbench.protocol.ddpg_two_rates.DDPG (SB3's DDPG with a critic learning rate)",
     ),
     (
         "DDPG: observations",

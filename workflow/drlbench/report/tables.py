@@ -18,7 +18,7 @@ from drlbench.plan.config import deep_merge, epoch_steps_of, resolve_algorithm, 
 from drlbench.plan.registry import POLICY_TYPES, policy_type, policy_type_name
 from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_ALGORITHMS, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
-from drlbench.protocol.classes import algorithm_class, constructor_parameters, hyperparameter, policy_of
+from drlbench.protocol.algorithm_classes import algorithm_class, constructor_parameters, hyperparameter, policy_of
 from drlbench.report.labels import METRIC_LABELS, arm_rank
 from drlbench.report.reference import CONTENDER_DEVIATIONS, CONTENDER_SOURCES, NOT_READ, stack_text
 from drlbench.stats.hypothesis import MOST_SEEDS

@@ -45,10 +45,10 @@ from stable_baselines3.td3.policies import Actor, TD3Policy
 from torch import nn
 from torch.nn import functional as F
 
-from drlbench.protocol import algorithms
-from drlbench.protocol.overhead import ModeOnce, polyak_update
+from drlbench.protocol import ddpg_two_rates
 from drlbench.protocol.sb2.init import tf_dense_init, uniform_output_init
 from drlbench.protocol.sb2.optim import MpiAdam
+from drlbench.protocol.sb3_patches import ModeOnce, polyak_update
 
 
 class SB2QNetwork(nn.Module):
@@ -125,7 +125,7 @@ class SB2DDPGPolicy(ModeOnce, TD3Policy):
         return SB2Critic(**critic_kwargs).to(self.device)
 
 
-class DDPG(algorithms.DDPG):
+class DDPG(ddpg_two_rates.DDPG):
     """drlbench's DDPG (SB3 with a critic learning rate) with SB2 2.10's networks and update."""
 
     policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": SB2DDPGPolicy}

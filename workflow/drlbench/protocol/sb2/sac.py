@@ -42,8 +42,8 @@ from stable_baselines3.common.torch_layers import create_mlp
 from stable_baselines3.sac.policies import SACPolicy
 from torch import nn
 
-from drlbench.protocol.overhead import ModeOnce, polyak_update
 from drlbench.protocol.sb2.init import tf_dense_init
+from drlbench.protocol.sb3_patches import ModeOnce, polyak_update
 
 EPS = 1e-6  # SB2's sac/policies.py:8
 

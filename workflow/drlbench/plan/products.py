@@ -22,7 +22,7 @@ THROUGHPUT = WORKFLOW / "resources" / "throughput.csv"
 #: output, under the working directory's results/, never a tracked file): their rows are read after
 #: the shipped table's and replace them where both have one.
 MEASURED_HERE = Path("results") / "resources"
-#: The statistics rule's tables, by name (drlbench.analysis.statistics builds exactly these).
+#: The statistics rule's tables, by name (drlbench.analysis.statistics_tables builds exactly these).
 STATISTICS_TABLES = ("comparisons", "claims", "scores", "score_intervals", "profiles", "improvement", "rankings", "published")
 #: Assumed for the tables' disk estimate: episodes per evaluation and bytes per Parquet row.
 EPISODES_PER_EVALUATION = 64
@@ -161,7 +161,7 @@ def run_cost(key: str, spec: Mapping[str, Any], label: Any, rows: Mapping[tuple,
     """One run's steps, estimated wall-clock hours on its torch threads and core-hours (wall x
     threads; NaN where the table has no row for its environment, algorithm and network, `rates`
     says how they were found: rates_of) and disk: the planner's row, and the basis of a job's
-    runtime. rows: planning.throughput_rows, read once, since a pandas .loc per run was most of
+    runtime. rows: products.throughput_rows, read once, since a pandas .loc per run was most of
     the cost of pricing thousands."""
     schedule = runs.Schedule.from_data(spec["schedule"])
     points = schedule.points()

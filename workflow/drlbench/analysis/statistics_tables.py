@@ -9,20 +9,20 @@ from typing import Any
 import pandas as pd
 
 from drlbench.analysis.aggregation import AGGREGATE_COLUMNS
-from drlbench.analysis.claims import evaluate
+from drlbench.analysis.claims import verdicts
 from drlbench.analysis.comparisons import COMPARISON_COLUMNS, comparisons
 from drlbench.analysis.published import load_published, published_table
 from drlbench.analysis.scores import improvement, normalized_scores, profiles, rankings, score_intervals
-from drlbench.jobs import outputs
 from drlbench.plan.claims import load_claims
 from drlbench.plan.config import epoch_steps_of, last_k_of, seeds_of
-from drlbench.plan.planning import STATISTICS_TABLES
+from drlbench.plan.products import STATISTICS_TABLES
+from drlbench.store import outputs
 
 
 def statistics_tables(
     config: Mapping[str, Any], seeds: Mapping[str, str], aggregates: Mapping[str, str], claims: str, published: str
 ) -> dict[str, pd.DataFrame]:
-    """Every table of the statistics rule (planning.STATISTICS_TABLES), from the studies' per-seed
+    """Every table of the statistics rule (products.STATISTICS_TABLES), from the studies' per-seed
     and aggregate tables ({study: path}), the claims file and the published numbers."""
     options = config["statistics"]
     alpha, power = options["alpha"], options["power"]
@@ -50,7 +50,7 @@ def statistics_tables(
 
     tables = {
         "comparisons": pd.concat(compared, ignore_index=True) if compared else pd.DataFrame(columns=COMPARISON_COLUMNS),
-        "claims": evaluate(load_claims(claims), config, per_seed),
+        "claims": verdicts(load_claims(claims), config, per_seed),
         "scores": scores,
         "score_intervals": each(score_intervals, resamples, seed),
         "profiles": each(profiles, resamples, seed),
@@ -70,5 +70,5 @@ def statistics_tables(
         our_versions={name: entry["id"] for name, entry in config["environments"].items()},
     )
     if tuple(tables) != STATISTICS_TABLES:
-        raise RuntimeError(f"the statistics tables {list(tables)} are not planning.STATISTICS_TABLES {list(STATISTICS_TABLES)}")
+        raise RuntimeError(f"the statistics tables {list(tables)} are not products.STATISTICS_TABLES {list(STATISTICS_TABLES)}")
     return tables
