@@ -14,8 +14,8 @@ from scipy import stats
 
 from drlbench.analysis import claims as claims_module
 from drlbench.analysis.claims import claim_epochs, decide, verdicts
-from drlbench.plan.claims import VERDICTS, check_claims, load_claims
 from drlbench.plan.config import METRICS, ConfigError, check_config, last_k_of, load_config
+from drlbench.plan.thesis_claims import VERDICTS, check_claims, load_claims
 from drlbench.stats import hypothesis
 
 ROOT = Path(__file__).resolve().parent.parent

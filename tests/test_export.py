@@ -20,7 +20,7 @@ from drlbench.analysis.aggregation import aggregate_study
 from drlbench.analysis.export import read_package, score_matrices, write_package
 from drlbench.analysis.statistics_tables import statistics_tables
 from drlbench.plan import runs
-from drlbench.plan.claims import CLAIMS_PATH
+from drlbench.plan.thesis_claims import CLAIMS_PATH
 from drlbench.store import outputs
 
 EPOCH = 100

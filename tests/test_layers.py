@@ -18,7 +18,7 @@ def test_the_import_contracts_are_kept():
 
 def test_the_plan_imports_without_torch_numpy_or_pandas():
     code = (
-        "import sys, drlbench.plan.studies, drlbench.plan.products, drlbench.plan.resources, drlbench.plan.claims; "
+        "import sys, drlbench.plan.studies, drlbench.plan.products, drlbench.plan.resources, drlbench.plan.thesis_claims; "
         "print(sorted(m for m in ('torch', 'numpy', 'pandas') if m in sys.modules))"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -16,10 +16,10 @@ from browser_checks import check_report, chromium_or_skip
 from helpers import ROOT, TEST_CONFIG, distinct_runs, snakemake, user_entry, write_user_package
 
 from drlbench.plan import runs
-from drlbench.plan.claims import VERDICTS, load_claims
 from drlbench.plan.config import load_config
 from drlbench.plan.products import figures_of
 from drlbench.plan.studies import plan_of
+from drlbench.plan.thesis_claims import VERDICTS, load_claims
 from drlbench.report import browser
 from drlbench.stats.hypothesis import holm
 

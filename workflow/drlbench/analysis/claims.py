@@ -24,9 +24,9 @@ import numpy as np
 import pandas as pd
 
 from drlbench.analysis.comparisons import ARM, ENV, Summary, arm_summaries, arm_table, means_by_window, welch_columns
-from drlbench.plan.claims import ARMS
 from drlbench.plan.config import last_k_epochs, last_k_of, variants_of
 from drlbench.plan.thesis import THESIS_STUDIES
+from drlbench.plan.thesis_claims import ARMS
 from drlbench.stats import hypothesis
 
 CLAIM_COLUMNS = [

@@ -13,9 +13,9 @@ from drlbench.analysis.claims import verdicts
 from drlbench.analysis.comparisons import COMPARISON_COLUMNS, comparisons
 from drlbench.analysis.published import load_published, published_table
 from drlbench.analysis.scores import improvement, normalized_scores, profiles, rankings, score_intervals
-from drlbench.plan.claims import load_claims
 from drlbench.plan.config import epoch_steps_of, last_k_of, seeds_of
 from drlbench.plan.products import STATISTICS_TABLES
+from drlbench.plan.thesis_claims import load_claims
 from drlbench.store import outputs
 
 
