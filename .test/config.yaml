@@ -1,5 +1,5 @@
-# The test configuration (the snakemake-workflows convention): all three studies in a few
-# minutes, merged over config.yaml. CI runs it through tests/test_pipeline.py; to run it by hand:
+# The test configuration (the snakemake-workflows convention): every study of config.yaml, with
+# fewer runs and steps than the embedded default, merged over config.yaml. CI runs it through tests/test_pipeline.py; to run it by hand:
 #   snakemake --cores 2 --configfile config.yaml .test/config.yaml --directory .test
 protocol: {epoch_steps: 128, eval_steps: 1000, eval_envs: 4}
 studies:

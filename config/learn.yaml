@@ -1,5 +1,6 @@
-# See it learn: one task, the thesis's hyperparameters and networks (no scaling), three seeds,
-# about 35 minutes of `snakemake --cores 2` on a 2-core machine (docs/performance.md). Over config.yaml:
+# See it learn: one task, the thesis's hyperparameters and networks (no scaling), SAC at three
+# seeds and PPO2 at five; how long `snakemake --cores 2` takes, per machine and date, is in
+# docs/performance.md. Over config.yaml:
 #   snakemake --cores 2 --configfile config.yaml config/learn.yaml
 # Its results go to results/ beside the embedded default's; the runs are keyed by what they
 # are, so neither overwrites the other.
@@ -7,12 +8,12 @@
 # The protocol of Section 3.1 with smaller numbers: epochs of 4096 training steps (thesis:
 # 32768), after each the greedy policy evaluated over 4096 steps (thesis: 16384; a longer budget
 # than the thesis's half epoch, so that several episodes count once the policy stays up).
-# The algorithms, steps and seeds were chosen by measurement here (docs/performance.md, "See it
-# learn"): SAC with the thesis's (400, 300) networks, 24576 steps, 3 seeds; PPO2 with its
-# (32, 32), 65536 steps, 5 seeds (its untrained policies' returns vary so much between seeds
-# that 3 seeds left its clear gain (155 -> 319) short of significance). TD3 and TRPO learned
-# too, but not clearly enough at 3 seeds within the hour (TD3: 23 -> 262, p = 0.058; TRPO:
-# 155 -> 216, p = 0.32).
+# The algorithms, steps and seeds were chosen by measurement on the 2-core Intel Xeon,
+# 17 December 2026 (docs/performance.md, its table and history of that day): SAC with the
+# thesis's (400, 300) networks, 24576 steps, 3 seeds; PPO2 with its (32, 32), 65536 steps,
+# 5 seeds (its untrained policies' returns vary so much between seeds that 3 seeds left its
+# clear gain short of significance). TD3 and TRPO learned too, but not significantly at 3 seeds
+# in that first run.
 protocol:
   epoch_steps: 4096
   eval_steps: 4096

@@ -2,13 +2,14 @@
 # config.yaml, whose registry already holds Table 3.1 and whose general study already holds the
 # captions' normalization choices. This restores the protocol's numbers (Section 3.1: epochs of
 # 32768 steps, 16384 evaluation steps, 25 seeds), runs the three studies of Chapter 4 at full
-# size with the port study beside them, and turns the miniature's scaling off. `snakemake --cores 1 plan --configfile
-# config/thesis.yaml` prints the runs, steps, core-hours and disk this takes.
+# size with the port and contenders studies beside them, and turns the miniature's scaling off.
+# `snakemake --cores 1 plan --configfile config/thesis.yaml` prints the runs, steps, core-hours
+# and disk this takes (docs/cluster.md holds a copy, checked against the planner).
 protocol:
   epoch_steps: 32768
   eval_steps: 16384
   eval_envs: 16
-  snapshots: {every: 10}   # every 10th evaluation point and the last: 22 GB (all of them: 202 GB, says the planner)
+  snapshots: {every: 10}   # every 10th evaluation point and the last (their disk, and all of them: `snakemake plan`)
 studies:
   general:                 # Section 4.1, Figures 4.1-4.19
     environments: &all_twelve
@@ -30,9 +31,9 @@ studies:
     epochs: 100
   contenders:              # beyond the thesis: TQC and CrossQ against the seven (the general study's runs, seeds 0-9)
     environments: *all_twelve
-    # 10 seeds, not 25: on one CPU thread CrossQ trains at about 5 steps/s and TQC at 22 (the
-    # throughput table), so their 240 runs cost about 26,600 core-hours (the plan), twice all the
-    # rest of the plan (13,400); at 25 seeds, 66,400.
+    # 10 seeds, not 25: on one CPU thread CrossQ and TQC train far fewer steps per second than
+    # the seven (the throughput table), so even at 10 seeds their runs cost more core-hours than
+    # all the rest of the plan together (`snakemake plan`; tests/test_docs_numbers.py checks it).
     seeds: 10
     epochs: 100
   port:                    # beyond the thesis: Stable Baselines 2.10 against Stable-Baselines3

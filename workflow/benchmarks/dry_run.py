@@ -1,4 +1,4 @@
-"""How long `snakemake -n` takes on a configuration (default: the thesis's three studies), with
+"""How long `snakemake -n` takes on a configuration (default: the thesis, config/thesis.yaml), with
 no results on disk and with a share of the runs finished, beside a bare Snakefile with the same
 number of train jobs and outputs (Snakemake's own cost per job). Prints the median of a few
 repeats and the ratio to the bare Snakefile.
