@@ -18,7 +18,10 @@ from drlbench.plan.config import deep_merge, load_config
 from drlbench.plan.registry import POLICY_TYPES
 from drlbench.protocol.models import build_model, make_training_env
 from drlbench.protocol.policies import greedy_policy
-from drlbench.report import document, tables
+from drlbench.report.blocks import blocks_of
+from drlbench.report.chapters import contenders, method
+from drlbench.report.deviations import deviation_markdown, deviation_table
+from drlbench.report.inputs import Inputs
 from drlbench.report.reference import CONTENDER_DEVIATIONS, CONTENDER_SOURCES, NOT_READ
 
 
@@ -35,7 +38,7 @@ def test_improvement_is_turned_to_the_contenders_side_with_its_interval():
             "tasks": 1,
         }
     )
-    table = tables.contender_improvement(rows, ["tqc", "crossq"], ["sac", "a2c", "tqc", "crossq"])
+    table = contenders.contender_improvement(rows, ["tqc", "crossq"], ["sac", "a2c", "tqc", "crossq"])
     # neither two contenders nor two others; in the study's order of algorithms
     assert table[["contender", "against"]].values.tolist() == [["tqc", "sac"], ["tqc", "a2c"]]
     assert table["P(contender > against) [95% CI]"].tolist() == ["0.7 [0.55, 0.85]", "0.75 [0.6, 0.9]"]
@@ -74,7 +77,7 @@ def test_contender_tests_mark_the_holm_corrected_verdicts():
             "p_holm": [0.001, 0.02, 0.5, 0.01],
         }
     )
-    table = tables.contender_tests(comparisons, "return", ["sac", "a2c", "crossq", "tqc"])
+    table = contenders.contender_tests(comparisons, "return", ["sac", "a2c", "crossq", "tqc"])
     assert table.to_dict("records") == [  # rows and columns in the study's order of algorithms
         {"contender": "crossq", "environment": "gym/hopper", "sac": "", "a2c": "· 0.5"},
         {"contender": "tqc", "environment": "gym/hopper", "sac": "▼ 0.02", "a2c": "▲ 0.001"},
@@ -93,12 +96,12 @@ def test_iqm_table_orders_by_the_last_scope():
             "high": 1.0,
         }
     )
-    table = tables.iqm_table(intervals)
+    table = contenders.iqm_table(intervals)
     assert table["algorithm"].tolist() == ["tqc", "a2c"] and list(table.columns) == ["algorithm", "gym", "all libraries"]
 
 
 def test_the_method_text_lists_each_studied_policy_type_once(default_config):
-    rows = tables.policy_type_rows(default_config)
+    rows = method.policy_type_rows(default_config)
     names = [name for name, _, _ in rows]
     assert names == [name for name in POLICY_TYPES if name in names]  # each once, in the registry's order
     assert {"on_policy", "deterministic_actor", "sac", "tqc", "crossq"} <= set(names)  # the types the embedded default studies
@@ -118,7 +121,7 @@ def test_contender_ranks_keep_only_the_studys_environments():
             "mean rank: all": [1.0, 2.5, 2.5],
         }
     )
-    table = tables.contender_ranks(rankings, ["tqc", "crossq"])
+    table = contenders.contender_ranks(rankings, ["tqc", "crossq"])
     assert table.to_dict("records") == [
         {"contender": "tqc", "gym/hopper": "1 of 3", "mean rank: gym": "1", "mean rank: all": "1"},
         {"contender": "crossq", "gym/hopper": "2.5 of 3", "mean rank: gym": "2.5", "mean rank: all": "2.5"},
@@ -139,9 +142,9 @@ def test_the_contenders_head_to_head_is_their_own_pairs_only():
         ("contender", "tqc", "sac", 2.0, True, 0.001),  # a contender against one of the seven: its own table
         ("algorithms", "a2c", "sac", 1.0, True, 0.02),  # two of the seven: their own studies compare them
     )
-    pairs = tables.contender_pairs(comparisons, ["tqc", "crossq"])
+    pairs = contenders.contender_pairs(comparisons, ["tqc", "crossq"])
     assert pairs[["environment", "a", "b", "a against b", "p (Holm)"]].values.tolist() == [["gym/hopper", "tqc", "crossq", "▲", "0.01"]]
-    quiet = tables.contender_pairs(comparison_rows(("algorithms", "crossq", "tqc", -0.5, False, 0.4)), ["tqc", "crossq"])
+    quiet = contenders.contender_pairs(comparison_rows(("algorithms", "crossq", "tqc", -0.5, False, 0.4)), ["tqc", "crossq"])
     assert quiet["a against b"].tolist() == ["·"] and quiet["a − b [95% CI]"].tolist() == ["-0.5 [-1, 2]"]
 
 
@@ -155,15 +158,15 @@ def empty_stats(comparisons):
 
 
 def captions(chapter):
-    return [block["caption"] for block in document.blocks_of(chapter) if block["kind"] == "table"]
+    return [block["caption"] for block in blocks_of(chapter) if block["kind"] == "table"]
 
 
 def test_the_chapter_shows_the_contenders_against_each_other(default_config):
     """The head-to-head is computed (kind 'algorithms' within a contenders study); the chapter
     prints it, not only each contender against the seven."""
     stats = empty_stats(comparison_rows(("algorithms", "tqc", "crossq", 0.5, True, 0.01), ("contender", "tqc", "sac", 2.0, True, 0.001)))
-    chapter = document.contenders_chapter(default_config, stats, [])
-    [head_to_head] = [b for b in document.blocks_of(chapter) if b["kind"] == "table" and "contenders against each other" in b["caption"]]
+    [chapter] = contenders.chapters(Inputs(default_config, stats=stats))
+    [head_to_head] = [b for b in blocks_of(chapter) if b["kind"] == "table" and "contenders against each other" in b["caption"]]
     assert "crossq" in head_to_head["html"] and "tqc" in head_to_head["html"] and "▲" in head_to_head["html"]
 
 
@@ -172,9 +175,9 @@ ENVIRONMENT_COLUMNS = ["environment", "id", "kwargs", "obs_dim", "act_dim", "epi
 
 def test_the_chapter_and_the_method_show_each_contenders_deviations(default_config):
     stats = empty_stats(comparison_rows(("algorithms", "tqc", "crossq", 0.5, True, 0.01)))
-    for chapter in (
-        document.contenders_chapter(default_config, stats, []),
-        document.method_chapter(default_config, pd.DataFrame(columns=ENVIRONMENT_COLUMNS), pd.DataFrame(), pd.DataFrame(), None),
+    for [chapter] in (
+        contenders.chapters(Inputs(default_config, stats=stats)),
+        method.chapters(Inputs(default_config, stats=stats, environments=pd.DataFrame(columns=ENVIRONMENT_COLUMNS))),
     ):
         shown = [c for c in captions(chapter) if "against its paper" in c]
         assert len(shown) == 2 and any("tqc (sb3_contrib.TQC)" in c and "SamsungLabs/tqc_pytorch" in c for c in shown)
@@ -182,18 +185,18 @@ def test_the_chapter_and_the_method_show_each_contenders_deviations(default_conf
 
 
 def test_here_is_read_off_what_ran_never_typed_in(default_config, thesis_config):
-    frame = tables.deviation_table(thesis_config, "tqc").set_index("value")
+    frame = deviation_table(thesis_config, "tqc").set_index("value")
     assert frame.loc["critics (n_critics)", "here"] == "2" and frame.loc["critics (n_critics)", "authors' code"] == "5"
     assert frame.loc["critic hidden layers", "here"] == "[256, 256]" and frame.loc["critic hidden layers", "authors' code"] == "[512, 512, 512]"
     changed = deep_merge(thesis_config, {"algorithms": {"tqc": {"hyperparameters": {"policy_kwargs": {"n_critics": 5}}}}})
-    assert tables.deviation_table(changed, "tqc").set_index("value").loc["critics (n_critics)", "here"] == "5"
+    assert deviation_table(changed, "tqc").set_index("value").loc["critics (n_critics)", "here"] == "5"
     # the miniature says what it scaled; a finished run's model is read first
-    mini = tables.deviation_table(default_config, "crossq").set_index("value")
+    mini = deviation_table(default_config, "crossq").set_index("value")
     assert mini.loc["critic hidden layers", "here"] == "[256, 256] (scaled here; the entry: [1024, 1024])"
     assert mini.loc["batch renormalization warm-up (training-mode passes on batch statistics)", "here"] == "100000"  # CrossQPolicy's signature
     assert mini.loc["batch renormalization warm-up (training-mode passes on batch statistics)", "here, read off"] == "the class's signature"
     model = {"critic.optimizer_kwargs": {"betas": [0.5, 0.999], "eps": 1e-8}, "learning_starts": 100, "policy.net_arch": {"pi": [64, 64], "qf": [256, 256]}}
-    ran = tables.deviation_table(default_config, "crossq", [model, model | {"learning_starts": 32}]).set_index("value")
+    ran = deviation_table(default_config, "crossq", [model, model | {"learning_starts": 32}]).set_index("value")
     assert ran.loc["Adam betas", "here"] == "[0.5, 0.999]" and ran.loc["Adam betas", "here, read off"] == "the runs' models"
     assert ran.loc["warm-up (learning_starts)", "here"] == "100 and 32" and ran.loc["warm-up (learning_starts)", "authors' code"] == "5000"
 
@@ -210,7 +213,7 @@ def test_every_value_has_its_source_and_no_paper_value_is_guessed():
 
 def test_docs_print_the_deviations_the_code_prints(thesis_config):
     studies = (ROOT / "docs" / "studies.md").read_text()
-    assert tables.deviation_markdown(thesis_config) in studies
+    assert deviation_markdown(thesis_config) in studies
     assert "the paper it comes from" not in studies
 
 

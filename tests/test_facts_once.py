@@ -14,7 +14,9 @@ from drlbench.analysis.claims import claim_epochs
 from drlbench.analysis.comparisons import arm_names, windows
 from drlbench.plan.config import LIBRARY_ORDER, epoch_steps_of, load_config, seeds_of
 from drlbench.plan.thesis import THESIS_ALGORITHMS, THESIS_ENVIRONMENTS, THESIS_LIBRARIES, THESIS_STUDIES, THESIS_TASKS
-from drlbench.report import reference, tables
+from drlbench.report import reference
+from drlbench.report.chapters import method, study
+from drlbench.report.chapters.summary import best_table
 
 
 @pytest.fixture(scope="module")
@@ -87,11 +89,11 @@ def _aggregate(arms):
 def test_every_table_of_a_study_names_an_arm_as_the_figures_and_comparisons_do(arms):
     aggregate = _aggregate(arms)
     names = arm_names(aggregate)
-    summary = tables.summary_table(aggregate, "return")
+    summary = study.summary_table(aggregate, "return")
     assert sorted(summary["algorithm"]) == sorted(set(names.values()))
-    assert set(tables.nonfinite_table(aggregate)["algorithm"]) == set(names.values())
+    assert set(study.nonfinite_table(aggregate)["algorithm"]) == set(names.values())
     comparisons = pd.DataFrame(columns=["library", "task", "metric", "window", "a", "b", "significant"])
-    assert set(tables.best_table(aggregate, comparisons)["best"]) <= set(names.values())
+    assert set(best_table(aggregate, comparisons)["best"]) <= set(names.values())
     index = aggregate[["library", "task", "algo", "variant"]].assign(run=[f"run{i}" for i in range(len(aggregate))])
     manifests = {
         run: {
@@ -100,7 +102,7 @@ def test_every_table_of_a_study_names_an_arm_as_the_figures_and_comparisons_do(a
         }
         for run in index["run"]
     }
-    assert set(tables.hyperparameter_table(manifests, index).columns[1:]) == set(names.values())
+    assert set(method.hyperparameter_table(manifests, index).columns[1:]) == set(names.values())
 
 
 def _section(text, title):

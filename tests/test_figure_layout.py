@@ -1,4 +1,4 @@
-"""The figures' fixed layout (figures._fit, in place of constrained layout) clips nothing: for each
+"""The figures' fixed layout (figures.layout.finish, in place of constrained layout) clips nothing: for each
 kind of figure, every text it draws (titles, axis and tick labels, legend, notes in the panels)
 lies inside the image, no two texts overlap, and no panel's texts or the legend overlap another
 panel. Measured with matplotlib's renderer on the texts a draw actually draws, on the small tables
@@ -10,7 +10,9 @@ from helpers import ALGORITHMS, EPOCH_STEPS, FIGURE, episodes, index, profiles, 
 from matplotlib.text import Text
 
 from drlbench.analysis.aggregation import aggregate, seed_means
-from drlbench.report.figures import bias_figure, cost_figure, profile_figure, score_interval_figure, study_figure
+from drlbench.report.figures.cost import cost_figure
+from drlbench.report.figures.curves import bias_figure, study_figure
+from drlbench.report.figures.normalized_scores import profile_figure, score_interval_figure
 
 METRICS = ["discounted_return", "return", "length", "value_estimate", "entropy"]
 LONG = {"sac": "sac (sb2 port, normalized, big network)", "td3": "td3 (sb3, unnormalized)"}

@@ -14,15 +14,15 @@ from matplotlib.colors import to_rgba
 from PIL import Image
 
 from drlbench.analysis.aggregation import aggregate, seed_means
-from drlbench.report import figures
+from drlbench.report.figures import layout, png, pool
 
 FIGURES = [FIGURE | {"name": "return"}, FIGURE | {"name": "returns", "metrics": ["discounted_return", "return", "length"]}]
 
 
-def drawings(out: Path) -> list[figures.Drawing]:
+def drawings(out: Path) -> list[pool.Drawing]:
     rows = episodes(nonfinite=("gym", "td3", 1, 1))
     tables = {"aggregate": aggregate(rows), "index": index(), "seeds": seed_means(rows), "timing": timing()}
-    return figures.study_drawings(
+    return pool.study_drawings(
         tables,
         {"figures": out / "figures", "bias": out / "bias", "cost": out / "cost"},
         figures=FIGURES,
@@ -45,13 +45,13 @@ def test_the_study_drawings_are_its_figures_bias_and_cost(tmp_path):
 
 
 def test_two_processes_write_the_same_files_as_one(tmp_path):
-    figures.draw(drawings(tmp_path / "one"), processes=1)
-    figures.draw(drawings(tmp_path / "two"), processes=2)
+    pool.draw(drawings(tmp_path / "one"), processes=1)
+    pool.draw(drawings(tmp_path / "two"), processes=2)
     one, two = written(tmp_path / "one"), written(tmp_path / "two")
     assert sorted(one) == ["bias/hopper.png", "cost/hopper.png", "figures/hopper/return.png", "figures/hopper/returns.png"]
     assert sorted(two) == sorted(one)
     assert [name for name in one if one[name] != two[name]] == []  # byte for byte
-    assert figures._DRAWINGS == []  # the tables are not held after the pool
+    assert pool._DRAWINGS == []  # the tables are not held after the pool
 
 
 def failing() -> plt.Figure:
@@ -62,7 +62,7 @@ def failing() -> plt.Figure:
 def test_a_failing_figure_fails_the_drawing_and_leaves_no_file(tmp_path, processes):
     good = drawings(tmp_path)[2]
     with pytest.raises(RuntimeError, match="this figure fails"):
-        figures.draw([(tmp_path / "figures" / "bad.png", failing), good], processes=processes)
+        pool.draw([(tmp_path / "figures" / "bad.png", failing), good], processes=processes)
     assert not (tmp_path / "figures" / "bad.png").exists()
 
 
@@ -80,7 +80,7 @@ def test_save_is_atomic(tmp_path, monkeypatch):
 
     monkeypatch.setattr(Image.Image, "save", broken)
     with pytest.raises(OSError, match="disk full"):
-        figures.save(fig, path)
+        png.save(fig, path)
     assert [p.name for p in path.parent.iterdir()] == ["return.png"] and path.read_bytes() == b"the earlier figure"
     assert not plt.fignum_exists(fig.number)  # freed all the same
 
@@ -88,10 +88,10 @@ def test_save_is_atomic(tmp_path, monkeypatch):
 def test_a_figure_is_saved_as_a_palette_png_close_to_its_rendering(tmp_path):
     path, make = drawings(tmp_path)[3]
     fig = make()
-    fig.set_dpi(figures.DPI)
+    fig.set_dpi(png.DPI)
     fig.canvas.draw()
     rendered = np.asarray(fig.canvas.buffer_rgba(), dtype=int)
-    figures.save(fig, path)
+    png.save(fig, path)
     saved = Image.open(path)
     assert saved.mode == "P" and saved.size == (rendered.shape[1], rendered.shape[0])
     difference = np.abs(np.asarray(saved.convert("RGBA"), dtype=int) - rendered)
@@ -115,6 +115,6 @@ def test_the_theme_is_seaborns_whitegrid_notebook():
         theirs = settings()
     with matplotlib.rc_context():
         matplotlib.rcdefaults()
-        plt.style.use(figures.THEME)
+        plt.style.use(layout.THEME)
         ours = settings()
     assert {k: (theirs[k], ours[k]) for k in theirs if theirs[k] != ours[k]} == {}

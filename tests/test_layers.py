@@ -25,7 +25,9 @@ def test_the_plan_imports_without_torch_numpy_or_pandas():
     assert result.stdout.strip() == "[]"
 
 
-@pytest.mark.parametrize("module", ["drlbench.analysis.aggregation", "drlbench.report.figures", "drlbench.report.document"])
+@pytest.mark.parametrize(
+    "module", ["drlbench.analysis.aggregation", "drlbench.report.figures.pool", "drlbench.report.figures.normalized_scores", "drlbench.report.document"]
+)
 def test_the_reporting_jobs_import_no_scipy_stats_seaborn_or_torch(module):
     """The aggregate, figure and report jobs' modules leave out what takes seconds to import and
     they do not use (scipy.stats about 1.5 s, seaborn's 2 s with it, torch 3 s): each job pays its

@@ -267,7 +267,7 @@ def test_aggregate_of_many_groups_equals_t_interval_per_group():
 def test_report_numbers_say_what_an_infinity_is():
     """An infinite t (two different constants) prints as inf; only seeds needed beyond the search
     print as '> 10000'."""
-    from drlbench.report.tables import number, seeds
+    from drlbench.report.format import number, seeds
     from drlbench.stats.hypothesis import MOST_SEEDS
 
     assert (number(float("inf")), number(float("-inf")), number(float("nan")), number(2.34567)) == ("inf", "-inf", "–", "2.35")

@@ -7,7 +7,7 @@ from helpers import uniform_throughput
 from drlbench.plan import runs
 from drlbench.plan.products import figures_of
 from drlbench.plan.studies import labels_of, plan_of, study_steps
-from drlbench.report.plan import plan_text, planned_costs
+from drlbench.report.plan_tables import plan_text, planned_costs
 from drlbench.report.reference import THESIS_FIGURES
 
 

@@ -10,7 +10,11 @@ import pytest
 from helpers import ALGORITHMS, EPOCH_STEPS, FIGURE, episodes, index, profiles, score_intervals, timing
 
 from drlbench.analysis.aggregation import aggregate, seed_means
-from drlbench.report.figures import bias_figure, cost_figure, profile_figure, run_band, score_interval_figure, study_figure
+from drlbench.report.figures.cost import cost_figure
+from drlbench.report.figures.curves import bias_figure, run_band, study_figure
+from drlbench.report.figures.lines import seed_interval
+from drlbench.report.figures.normalized_scores import profile_figure, score_interval_figure
+from drlbench.stats.intervals import t_interval
 
 
 def study(bands=("confidence", "runs"), nonfinite=None):
@@ -55,6 +59,17 @@ def test_study_figure_draws_the_mean_its_confidence_band_and_the_runs_percentile
     assert legend == ["td3", "sac", "band: 95% CI of the mean", "dotted: 10th-90th\npercentile of runs"]
     assert texts(fig) == []
     assert saved(fig, tmp_path, "study")
+
+
+def test_a_band_is_the_student_t_interval_of_its_seeds():
+    """seed_interval (the bias and cost figures' bands) is t_interval of each group, to the bit: a
+    non-finite seed leaves a non-finite mean and no band, one seed no band either."""
+    frame = pd.DataFrame({"group": [*"aaa", *"bb", "c"], "value": [1.0, 2.0, 4.0, 1.0, np.inf, 3.0]})
+    rows = seed_interval(frame, "value", ["group"]).set_index("group")
+    for group, values in frame.groupby("group")["value"]:
+        n, mean, _, low, high = t_interval(values.to_numpy())
+        assert rows.loc[group, "n"] == n
+        np.testing.assert_array_equal(rows.loc[group, ["mean", "low", "high"]].to_numpy(float), [mean, low, high])
 
 
 def test_run_band_is_the_percentiles_over_seeds():

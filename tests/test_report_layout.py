@@ -15,7 +15,7 @@ import pytest
 from browser_checks import chromium_or_skip
 from PIL import Image, ImageDraw
 
-from drlbench.report import browser, document
+from drlbench.report import blocks, browser, document
 
 TASKS, STUDIES, FIGURES_PER_TASK, LONGEST = 12, 4, 5, 1000
 
@@ -38,27 +38,27 @@ def png(tmp_path_factory):
 
 
 def thesis_size_chapters(png) -> list[dict]:
-    summary = document.chapter(
+    summary = blocks.chapter(
         "summary",
         "Summary: what was found",
-        [document.text("189 comparative claims of the thesis's Chapter 4 were tested on these results.")],
-        [document.section("The thesis's claims", document.table(frame(10), "Claims per verdict."), document.table(frame(25), "The claims decided."))]
-        + [document.section(f"Study {s}", document.table(frame(TASKS), "The best arm per environment.")) for s in range(STUDIES)],
+        [blocks.text("189 comparative claims of the thesis's Chapter 4 were tested on these results.")],
+        [blocks.section("The thesis's claims", blocks.table(frame(10), "Claims per verdict."), blocks.table(frame(25), "The claims decided."))]
+        + [blocks.section(f"Study {s}", blocks.table(frame(TASKS), "The best arm per environment.")) for s in range(STUDIES)],
     )
     titled = [f"Study {s}: a title as long as the port study's (beyond the thesis)" for s in range(STUDIES)]
     studies = [
-        document.chapter(
+        blocks.chapter(
             f"study-{s}",
             titled[s],
-            [document.text("What ran.")],
+            [blocks.text("What ran.")],
             [
-                document.section(
+                blocks.section(
                     f"Task {t}",
-                    document.fold(f"Task {t}: {FIGURES_PER_TASK} figures", *[document.figure(png, f"figure {f}") for f in range(FIGURES_PER_TASK)]),
+                    blocks.fold(f"Task {t}: {FIGURES_PER_TASK} figures", *[blocks.figure(png, f"figure {f}") for f in range(FIGURES_PER_TASK)]),
                 )
                 for t in range(TASKS)
             ]
-            + [document.section("Comparisons", document.table(frame(LONGEST), "Every pair of algorithms."))],
+            + [blocks.section("Comparisons", blocks.table(frame(LONGEST), "Every pair of algorithms."))],
         )
         for s in range(STUDIES)
     ]
@@ -73,8 +73,8 @@ def thesis_size_chapters(png) -> list[dict]:
             ["Software", "Environments", "Protocol (Section 3.1)", "Scale", "Table 3.1 in this code base: the mapping", "Where they differ", "Hyperparameters"],
         ),
     ]
-    rest = [document.chapter(key, key.capitalize(), [], [document.section(title, document.text("Text.")) for title in sections]) for key, sections in others]
-    return document.numbered([summary, *studies, *rest])
+    rest = [blocks.chapter(key, key.capitalize(), [], [blocks.section(title, blocks.text("Text.")) for title in sections]) for key, sections in others]
+    return blocks.numbered([summary, *studies, *rest])
 
 
 @pytest.fixture(scope="module")
@@ -96,21 +96,21 @@ def bodies(html: str) -> list[tuple[str, list[str]]]:
 
 
 def test_a_long_table_shows_its_first_rows_and_folds_the_rest():
-    block = document.table(frame(LONGEST), "Every pair.")
+    block = blocks.table(frame(LONGEST), "Every pair.")
     (shown_tag, shown), (more_tag, more) = bodies(block["html"])
     assert shown_tag == "<tbody>" and more_tag == '<tbody class="more" hidden>'
-    assert len(shown) == document.SHOWN_ROWS and block["shown"] == document.SHOWN_ROWS
+    assert len(shown) == blocks.SHOWN_ROWS and block["shown"] == blocks.SHOWN_ROWS
     assert shown + more == [str(v) for v in range(LONGEST - 1, -1, -1)]  # every row, in order
 
 
 def test_a_short_or_collapsed_table_is_not_cut():
-    for block in (document.table(frame(document.LONG_TABLE), "Short."), document.table(frame(LONGEST), "Few need it.", collapsed=True)):
+    for block in (blocks.table(frame(blocks.LONG_TABLE), "Short."), blocks.table(frame(LONGEST), "Few need it.", collapsed=True)):
         ((tag, rows),) = bodies(block["html"])
         assert tag == "<tbody>" and len(rows) == block["rows"] and block["shown"] is None
 
 
 def test_a_figure_is_embedded_as_its_file_of_its_size(png):
-    block = document.figure(png, "A figure.")
+    block = blocks.figure(png, "A figure.")
     assert block["src"] == "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode()
     assert (block["width"], block["height"]) == Image.open(png).size
 
@@ -166,8 +166,8 @@ def test_folded_rows_unfold_and_sort_with_the_shown_ones(page_file):
     result = pd.read_json(io.StringIO(browser.evaluate(page_file, UNFOLD_AND_SORT)), typ="series")
     assert result["before"] and result["unfolded"]
     rows = 25  # the first long table: the summary's claims decided
-    assert list(result["shown"]) == list(range(document.SHOWN_ROWS))
-    assert list(result["more"]) == list(range(document.SHOWN_ROWS, rows))
+    assert list(result["shown"]) == list(range(blocks.SHOWN_ROWS))
+    assert list(result["more"]) == list(range(blocks.SHOWN_ROWS, rows))
 
 
 #: The rows and images not shown, and the fold lines shown (checkVisibility: not in a display:none

@@ -13,7 +13,7 @@ from drlbench.plan import resources
 from drlbench.plan.products import first_labels, run_cost
 from drlbench.plan.resources import JobResources, mem_mb, read_spaces, replay_buffer_bytes
 from drlbench.plan.studies import plan_of
-from drlbench.report.plan import planned_costs, read_throughput
+from drlbench.report.plan_tables import planned_costs, read_throughput
 
 
 def key_of(plan, environment, algo):
@@ -142,7 +142,7 @@ def test_the_spaces_table_is_every_configured_environment_as_built(default_confi
 
 
 def test_an_environment_without_measured_spaces_asks_for_the_largest_measured_tasks_memory(config):
-    config["environments"]["gym/swimmer"] = {"id": "Swimmer-v5", "fixed_horizon": True}
+    config["environments"]["gym/swimmer"] = {"id": "Swimmer-v5", "fixed_horizon": True, "kwargs": {}, "wrappers": []}
     config["studies"]["general"]["environments"] = ["gym/swimmer", "gym/hopper"]
     plan = plan_of(config)
     jobs = JobResources(config, plan)
@@ -157,9 +157,9 @@ def test_an_environment_without_measured_spaces_asks_for_the_largest_measured_ta
 
 
 def test_the_plan_names_a_task_without_measured_spaces(config):
-    from drlbench.report.plan import planned_costs, read_throughput, unmeasured_lines
+    from drlbench.report.plan_tables import planned_costs, read_throughput, unmeasured_lines
 
-    config["environments"]["gym/swimmer"] = {"id": "Swimmer-v5", "fixed_horizon": True}
+    config["environments"]["gym/swimmer"] = {"id": "Swimmer-v5", "fixed_horizon": True, "kwargs": {}, "wrappers": []}
     config["studies"]["general"]["environments"] = ["gym/swimmer"]
     plan = plan_of(config)
     lines = unmeasured_lines(planned_costs(config, plan, read_throughput()))

@@ -11,7 +11,7 @@ from drlbench.plan import schedule
 from drlbench.plan.products import rates_of
 from drlbench.plan.schedule import Job
 from drlbench.plan.studies import plan_of
-from drlbench.report.plan import plan_text
+from drlbench.report.plan_tables import plan_text
 
 
 def test_allocations_count_the_stop_before_each_end():

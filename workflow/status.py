@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parent.parent
 from drlbench.jobs.status import run_states, status_text  # noqa: E402
 from drlbench.plan.config import check_config, load_config, selected_studies  # noqa: E402
 from drlbench.plan.studies import plan_of  # noqa: E402
-from drlbench.report.plan import planned_costs, read_throughput  # noqa: E402
+from drlbench.report.plan_tables import planned_costs, read_throughput  # noqa: E402
 
 
 def main(argv=None) -> None:

@@ -25,7 +25,7 @@ from drlbench.plan.config import ROOT, load_config
 from drlbench.plan.products import net_of
 from drlbench.plan.studies import Label, identity_of
 from drlbench.protocol.models import build_model, make_training_env
-from drlbench.report.plan import read_throughput
+from drlbench.report.plan_tables import read_throughput
 
 
 def model_at_a_boundary(identity):

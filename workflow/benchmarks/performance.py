@@ -317,7 +317,7 @@ def job_item(epochs: int, epoch_steps: int) -> list[Row]:
     from drlbench.plan.config import selected_studies
     from drlbench.plan.products import run_cost
     from drlbench.plan.studies import plan_of
-    from drlbench.report.plan import read_throughput
+    from drlbench.report.plan_tables import read_throughput
 
     rows = []
     thesis = plan_of(load_config(*THESIS))

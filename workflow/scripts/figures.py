@@ -1,11 +1,11 @@
 from drlbench.jobs.logs import job_log
-from drlbench.report import figures
+from drlbench.report.figures import pool
 from drlbench.store import outputs
 
 with job_log(snakemake.log[0]) as log:
     inputs, output, params = snakemake.input, snakemake.output, snakemake.params
     tables = {name: outputs.read_table(inputs[name]) for name in ("aggregate", "index", "seeds", "timing")}
-    drawings = figures.study_drawings(
+    drawings = pool.study_drawings(
         tables,
         {name: output[name] for name in ("figures", "bias", "cost")},
         figures=params.figures,
@@ -18,4 +18,4 @@ with job_log(snakemake.log[0]) as log:
     )
     # Forked after the tables are read, so that every process shares them.
     log.info("%d figures in %d processes", len(drawings), min(snakemake.threads, len(drawings)))
-    figures.draw(drawings, processes=snakemake.threads)
+    pool.draw(drawings, processes=snakemake.threads)

@@ -1,1 +1,4 @@
-"""Tables to figures and the HTML report: figures, metric labels, tables and captions, the planner's printout, the thesis's reference data, the template, headless Chromium."""
+"""Tables to figures and the HTML report: document (the page, its chapters in order), chapters (one
+module each), blocks, format, scale and deviations (what chapters share), inputs, figures (a
+package), labels, reference (the thesis's data), plan_tables (the planner's printout), the
+template, headless Chromium (browser)."""

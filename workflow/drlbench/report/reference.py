@@ -342,7 +342,7 @@ class Deviation:
     """One value of a contender: as it ran here, in its paper and in its authors' code, each with
     its source (a file of the authors' repository, at ContenderSources.commit, with its lines).
 
-    The value as run is never written here: it is read (drlbench.report.tables.deviation_table)
+    The value as run is never written here: it is read (drlbench.report.deviations.deviation_table)
     off the finished runs' models, their manifests' `model` key (`part`: a key inside that value),
     else off the resolved config entry at `entry` (default: hyperparameters.policy_kwargs.NAME for
     policy.NAME, hyperparameters.NAME for NAME), else off the class's signature."""

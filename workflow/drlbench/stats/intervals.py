@@ -56,6 +56,19 @@ def t_half_width(s, n, confidence: float = 0.95):
     return t_quantile(0.5 + confidence / 2, n - 1) * s / np.sqrt(n)
 
 
+def t_intervals(mean, s, n, finite, confidence: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`t_interval` of k samples at once, from each one's statistics: (s, low, high), each (k,),
+    low and high = mean -/+ t_{n-1} s / sqrt(n) (t_half_width).
+
+    mean, s, n, finite: (k,) each (or scalars): a sample's mean, its sample standard deviation
+    (ddof=1), its size, and whether every value in it is finite. s, low and high are NaN where
+    n < 2 or a value is not finite: the mean keeps such a value, the interval has none."""
+    defined = (np.asarray(n) >= 2) & np.asarray(finite)
+    s = np.where(defined, s, np.nan)
+    half = t_half_width(s, np.maximum(n, 2), confidence)
+    return s, mean - half, mean + half
+
+
 def welch_interval(n_a: int, mean_a: float, s_a: float, n_b: int, mean_b: float, s_b: float, confidence: float = 0.95) -> tuple[float, float, float, float]:
     """(d, low, high, df): Welch's Student-t interval for the difference of two independent means,
     d = mean_a - mean_b -/+ t_df sqrt(s_a^2 / n_a + s_b^2 / n_b), with the Welch-Satterthwaite
