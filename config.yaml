@@ -6,36 +6,25 @@
 # thesis's, and what each study leaves out, is listed in the report's scaling table. Learning
 # itself takes longer: config/learn.yaml (about an hour). The thesis's scale: config/thesis.yaml.
 #
-# Every detail that changes results lives here (the registry below), not in code defaults.
+# Two parts:
+#   WHAT RUNS, first: the studies (environments x algorithms x variants x seeds, for so many
+#     epochs), the protocol's numbers, the statistics and the cluster. This is what you edit, or
+#     override in an overlay: `snakemake --cores 2 --configfile config.yaml my.yaml`.
+#   WHAT EXISTS, below it: the registry of environments, algorithms and variants, which the studies
+#     name, and the miniature's scaling. Add a task or an algorithm there, or in an overlay
+#     (docs/studies.md).
+# A key left out takes its default from workflow/schemas/config.schema.yaml.
 
-# Section 3.1: an epoch is `epoch_steps` training steps (a study may set its own); before training
-# and after every epoch the frozen greedy policy is evaluated over `eval_steps` environment steps,
-# counting only the episodes that complete within that budget. Thesis: 32768 and 16384.
-protocol:
-  epoch_steps: 256
-  eval_steps: 1000        # at least one DeepMind Control episode (1000 steps) must fit
-  eval_envs: 4            # environments stepped side by side in evaluation; the counted episodes do not depend on it
-  sac_entropy: gaussian   # SAC's entropy: of the Gaussian before the tanh, which Stable Baselines 2's SAC policy exposes; squashed: after it
-  entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy (sac_entropy: squashed)
-  entropy_seed: 0         # seed of those samples (the same samples for every state)
-  threads: 1              # torch threads per training job (an algorithm entry's `threads` overrides it); more than one changes the rows of big networks
-  snapshots: all          # evaluation points that keep a policy snapshot: all, final, or {every: k}
+# ==============================================================================================
+# WHAT RUNS
+# ==============================================================================================
 
-# Execution on a cluster (docs/cluster.md): none of it enters a run's identity, key or the train
-# rule's params, so changing it retrains nothing. A train job asks SLURM for at most max_runtime
-# minutes on every attempt (checked against the partition's and the QOS's maximum before the first
-# submission); a run that needs longer stops itself before its allocation ends and is requeued, as
-# often as it needs, resuming exactly from its checkpoint.
-cluster:
-  max_runtime: 1440       # minutes per allocation: 24 hours, a common partition limit; 48 hours: 2880
-  checkpoint_every: 10    # minutes between checkpoints inside an epoch: what a crash can lose at most
-  stop_before: 5          # minutes before the allocation's end that training stops, checkpoints and requeues
-  cores: 200              # cores at once, and
-  jobs: 200               # jobs at once (as profiles/slurm's `jobs:`): what `snakemake plan`'s makespan assumes
+# select_studies: [general]   # only these studies (default: all below); or --config select_studies=[general]
 
-# Which runs to make, as three studies (Chapter 4) in miniature. A study is environments x
-# algorithms x variants x seeds for `epochs` epochs; `variants_for` names other variants per
-# environment and algorithm. A run that several studies need is trained once (drlbench.plan.runs).
+# Which runs to make: the three studies of Chapter 4 in miniature, and two beyond the thesis (port,
+# contenders). A study is environments x algorithms x variants x seeds for `epochs` epochs;
+# `variants_for` names other variants per environment and algorithm. A run that several studies
+# need is trained once (drlbench.plan.runs).
 studies:
   general:
     title: General benchmark (Section 4.1)
@@ -132,6 +121,19 @@ studies:
     seeds: 2
     epochs: 2
 
+# Section 3.1: an epoch is `epoch_steps` training steps (a study may set its own); before training
+# and after every epoch the frozen greedy policy is evaluated over `eval_steps` environment steps,
+# counting only the episodes that complete within that budget. Thesis: 32768 and 16384.
+protocol:
+  epoch_steps: 256
+  eval_steps: 1000        # at least one DeepMind Control episode (1000 steps) must fit
+  eval_envs: 4            # environments stepped side by side in evaluation; the counted episodes do not depend on it
+  sac_entropy: gaussian   # SAC's entropy: of the Gaussian before the tanh, which Stable Baselines 2's SAC policy exposes; squashed: after it
+  entropy_samples: 64     # Monte-Carlo samples per state for SAC's squashed-Gaussian entropy (sac_entropy: squashed)
+  entropy_seed: 0         # seed of those samples (the same samples for every state)
+  threads: 1              # torch threads per training job (an algorithm entry's `threads` overrides it); more than one changes the rows of big networks
+  snapshots: all          # evaluation points that keep a policy snapshot: all, final, or {every: k}
+
 # Beyond the thesis's intervals (drlbench.analysis, drlbench.analysis.claims): the report's comparisons,
 # the thesis's claims tested, and the aggregates across tasks. Every comparison is Welch's
 # two-sided t-test over the per-seed values, Holm-corrected within a stated family.
@@ -163,6 +165,22 @@ statistics:
     dmc/walker: {score: 1000.0, source: "DMC maximum return"}
     dmc/cheetah: {score: 1000.0, source: "DMC maximum return"}
     dmc/ant: {score: 1000.0, source: "DMC maximum return"}
+
+# Execution on a cluster (docs/cluster.md): none of it enters a run's identity, key or the train
+# rule's params, so changing it retrains nothing. A train job asks SLURM for at most max_runtime
+# minutes on every attempt (checked against the partition's and the QOS's maximum before the first
+# submission); a run that needs longer stops itself before its allocation ends and is requeued, as
+# often as it needs, resuming exactly from its checkpoint.
+cluster:
+  max_runtime: 1440       # minutes per allocation: 24 hours, a common partition limit; 48 hours: 2880
+  checkpoint_every: 10    # minutes between checkpoints inside an epoch: what a crash can lose at most
+  stop_before: 5          # minutes before the allocation's end that training stops, checkpoints and requeues
+  cores: 200              # cores at once, and
+  jobs: 200               # jobs at once (as profiles/slurm's `jobs:`): what `snakemake plan`'s makespan assumes
+
+# ==============================================================================================
+# WHAT EXISTS: the registry. Every detail that changes results lives here, not in code defaults.
+# ==============================================================================================
 
 # Table 2.1. `id` is any registered Gymnasium id; `wrappers` come from a fixed list
 # (flatten_observation, clip_action, time_limit: {max_episode_steps: N}).

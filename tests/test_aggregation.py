@@ -10,7 +10,7 @@ import pytest
 
 from drlbench.analysis.aggregation import aggregate_study, seed_means
 from drlbench.plan import runs
-from drlbench.report.tables import completeness_table
+from drlbench.report.chapters.study import completeness_table
 from drlbench.store import outputs
 
 EPOCH = 100
@@ -83,8 +83,8 @@ def test_complete_runs_pass(tmp_path, monkeypatch):
 
 def test_nonfinite_values_go_through_aggregate_plot_and_report(tmp_path, monkeypatch):
     """Seed 0's returns at epoch 1 are inf and 12; seed 1's at epoch 2 are NaN and 23."""
-    from drlbench.report.figures import study_figure
-    from drlbench.report.tables import nonfinite_table, summary_table
+    from drlbench.report.chapters.study import nonfinite_table, summary_table
+    from drlbench.report.figures.curves import study_figure
 
     monkeypatch.chdir(tmp_path)
     files = [write_run(0, [0, 1, 2], returns={(1, 0): float("inf")}), write_run(1, [0, 1, 2], returns={(2, 0): float("nan")})]

@@ -14,7 +14,7 @@ from scipy import stats
 
 from drlbench.analysis import claims as claims_module
 from drlbench.analysis.claims import claim_epochs, decide, verdicts
-from drlbench.plan.config import METRICS, ConfigError, check_config, last_k_of, load_config
+from drlbench.plan.config import METRICS, ConfigError, check_config, fill_defaults, last_k_of, load_config
 from drlbench.plan.thesis_claims import VERDICTS, check_claims, load_claims
 from drlbench.stats import hypothesis
 
@@ -226,7 +226,7 @@ def toy_config(default_config):
             "epochs": EPOCHS,
         }
     }
-    return config
+    return fill_defaults(config)  # a study written by hand: its defaults, as loading fills them
 
 
 BETTER = claim(id="sac-better-td3")

@@ -1,8 +1,29 @@
-"""A bad config fails before any work, with a message naming the key and the allowed values."""
+"""A bad config fails before any work, with a message naming the key and the allowed values; the
+schema's defaults are filled when a config is loaded or checked."""
+
+import copy
+import os
+import shutil
+import subprocess
+import sys
 
 import pytest
+import yaml
+from helpers import ROOT
 
-from drlbench.plan.config import ConfigError, check_config, resolve_algorithm
+from drlbench.plan.config import (
+    METRICS,
+    SCHEMA_PATH,
+    ConfigError,
+    RepositoryError,
+    check_config,
+    check_repository,
+    fill_defaults,
+    load_config,
+    resolve_algorithm,
+    with_defaults,
+)
+from drlbench.plan.studies import plan_of
 
 
 def expect_error(config, *fragments):
@@ -171,3 +192,89 @@ def test_an_algorithms_own_variant_is_merged_last_and_leaves_no_trace(config):
     assert faithful["class"] == "drlbench.protocol.sb2.PPO1" and "variants" not in faithful
     config["algorithms"]["ppo1"]["variants"]["sb3"]["hyperparameters"]["batch_size"] = 16
     assert resolve_algorithm(config, "ppo1", "default") == faithful  # the default run's identity is untouched
+
+
+def test_a_study_names_two_variants_to_contrast_or_none(config):
+    config["studies"]["port"]["contrast"] = ["default"]
+    expect_error(config, "config key 'studies.port.contrast'", "name two of the study's variants (first - second), or none")
+    config["studies"]["port"]["contrast"] = []
+    check_config(config)
+
+
+def test_loading_fills_the_schemas_defaults_and_keeps_what_is_written(default_config):
+    port, general = default_config["studies"]["port"], default_config["studies"]["general"]
+    assert port["variants_for"] == {} and port["contenders"] == [] and default_config["studies"]["network"]["note"] == ""
+    assert general["variants_for"]["dmc/ant"] == {algo: ["normalized"] for algo in ("a2c", "trpo", "ppo1", "ppo2")}  # as written
+    assert general["figures"] == {"one_per_metric": True, "metrics": list(METRICS)}  # one_per_metric as written, metrics filled
+    assert default_config["studies"]["normalization"]["figures"]["one_per_metric"] is False
+    assert default_config["studies"]["contenders"]["figures"] == {"metrics": list(METRICS), "one_per_metric": True}
+    hopper = default_config["environments"]["gym/hopper"]
+    assert (hopper["id"], hopper["kwargs"], hopper["wrappers"]) == ("Hopper-v4", {}, [])
+    assert default_config["environments"]["gym/ant"]["kwargs"] == {"use_contact_forces": False}
+    assert default_config["algorithms"]["tqc"]["variants"] == {} and default_config["partial"] is False
+    assert "select_studies" not in default_config and "epoch_steps" not in general and "groups" not in general["figures"]
+
+
+def test_the_metrics_default_is_every_metric():
+    schema = yaml.safe_load(SCHEMA_PATH.read_text())
+    study = schema["properties"]["studies"]["additionalProperties"]["properties"]
+    assert tuple(study["figures"]["properties"]["metrics"]["default"]) == METRICS
+
+
+def test_a_study_without_a_title_is_titled_by_its_name(tmp_path):
+    overlay = tmp_path / "overlay.yaml"
+    overlay.write_text("studies: {mine: {environments: [gym/hopper], algorithms: [sac], variants: [default], seeds: 1, epochs: 1}}\n")
+    config = load_config(ROOT / "config.yaml", overlay)
+    assert config["studies"]["mine"]["title"] == "mine" and config["studies"]["general"]["title"] == "General benchmark (Section 4.1)"
+
+
+def test_an_overlay_read_alone_is_as_written():
+    """Its defaults, merged over a config, would replace what that config sets (the contenders study's contenders)."""
+    overlay = load_config(ROOT / "config" / "thesis.yaml")
+    assert "contenders" not in overlay["studies"]["contenders"] and "title" not in overlay["studies"]["general"]
+    assert load_config(ROOT / "config.yaml", ROOT / "config" / "thesis.yaml")["studies"]["contenders"]["contenders"] == ["tqc", "crossq"]
+
+
+def test_checking_fills_what_was_added_after_loading(config):
+    config["studies"]["mine"] = {"environments": ["gym/hopper"], "algorithms": ["sac"], "variants": ["default"], "seeds": 1, "epochs": 1}
+    config["environments"]["gym/swimmer"] = {"id": "Swimmer-v5", "fixed_horizon": False}
+    check_config(config)
+    assert config["studies"]["mine"]["variants_for"] == {} and config["studies"]["mine"]["title"] == "mine"
+    assert config["environments"]["gym/swimmer"]["wrappers"] == [] and config["environments"]["gym/swimmer"]["kwargs"] == {}
+
+
+def test_filling_is_idempotent_and_changes_no_run(default_config, thesis_config):
+    for filled in (default_config, thesis_config):
+        assert fill_defaults(copy.deepcopy(filled)) == filled
+    unfilled = yaml.safe_load((ROOT / "config.yaml").read_text())
+    plan = plan_of(default_config)
+    assert plan.specs and plan.labels == plan_of(with_defaults(unfilled)).labels
+
+
+def test_a_rules_params_filled_by_its_script_are_the_filled_config(default_config):
+    """The rules' params hold sections of the config as written (workflow/rules/common.smk's
+    config_read_by); their scripts fill them (with_defaults) and read what the Snakefile reads."""
+    written = yaml.safe_load((ROOT / "config.yaml").read_text())
+    sections = ("statistics", "studies", "environments", "algorithms", "variants", "scaling")
+    assert written["studies"]["port"].keys() < default_config["studies"]["port"].keys()  # something was filled
+    filled = with_defaults({section: written[section] for section in sections})
+    assert {section: filled[section] for section in sections} == {section: default_config[section] for section in sections}
+    assert "variants_for" not in written["studies"]["port"]  # with_defaults filled a copy
+
+
+def test_the_package_away_from_its_repository_says_how_to_install_it(tmp_path):
+    """A copy of the package outside the repository (as a wheel or `pip install .` would leave it)
+    stops at its first import, naming the missing schema and the install in place."""
+    shutil.copytree(ROOT / "workflow" / "drlbench", tmp_path / "site" / "drlbench", ignore=shutil.ignore_patterns("__pycache__"))
+    env = os.environ | {"PYTHONPATH": str(tmp_path / "site")}
+    done = subprocess.run([sys.executable, "-c", "import drlbench.plan.config"], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert done.returncode != 0
+    assert "RepositoryError" in done.stderr and str(tmp_path / "site" / "schemas" / "config.schema.yaml") in done.stderr, done.stderr
+    assert "`pip install -e .` in the repository's root" in done.stderr and str(tmp_path / "site" / "drlbench") in done.stderr
+    assert str(ROOT) not in done.stderr  # it did not import the repository's own package
+
+
+def test_the_repository_check_names_what_is_missing(tmp_path):
+    check_repository([SCHEMA_PATH, ROOT / "workflow" / "resources"])  # here, in place: nothing missing
+    with pytest.raises(RepositoryError, match="missing.yaml is not there"):
+        check_repository([SCHEMA_PATH, tmp_path / "missing.yaml"])

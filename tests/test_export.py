@@ -20,6 +20,7 @@ from drlbench.analysis.aggregation import aggregate_study
 from drlbench.analysis.export import read_package, score_matrices, write_package
 from drlbench.analysis.statistics_tables import statistics_tables
 from drlbench.plan import runs
+from drlbench.plan.config import with_defaults
 from drlbench.plan.thesis_claims import CLAIMS_PATH
 from drlbench.store import outputs
 
@@ -83,7 +84,8 @@ def tiny_package(default_config):
         outputs.write_table(tables["index"], indexes[study])
         outputs.write_table(tables["seeds"], seeds[study])
     published = ROOT / "workflow" / "resources" / "published.yaml"
-    scores = statistics_tables(config, seeds, {}, str(CLAIMS_PATH), str(published))["scores"]
+    # As the pipeline runs them: the statistics script fills the defaults, the export reads the studies as written.
+    scores = statistics_tables(with_defaults(config), seeds, {}, str(CLAIMS_PATH), str(published))["scores"]
     outputs.write_table(scores, "scores.parquet")
     return config, write_package("export", config, indexes, seeds, "scores.parquet")
 

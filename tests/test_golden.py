@@ -1,13 +1,16 @@
-"""The golden rows (tests/golden/, drlbench.jobs.golden): tiny runs through the real training and
-evaluation give the rows they gave when the golden rows were made, and those were made with
-this code's protocol version. A change that changes rows must move
-drlbench.plan.runs.PROTOCOL_VERSION (every run key changes with it) and regenerate them:
-`python -m drlbench.jobs.golden --write`. About a minute in all."""
+"""The golden rows (tests/golden/, made by workflow/golden.py from the table tests/golden/cases.yaml):
+tiny runs through the real training and evaluation give the rows they gave when the golden rows
+were made, and those were made with this code's protocol version. A change that changes rows must
+move drlbench.plan.runs.PROTOCOL_VERSION (every run key changes with it) and regenerate them:
+`python workflow/golden.py --write`. About a minute in all."""
 
+import re
+
+import golden  # workflow/golden.py (pyproject.toml's pythonpath)
 import pytest
+import yaml
 
 from drlbench._moved import identity_name
-from drlbench.jobs import golden
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, resolve_algorithm
 from drlbench.plan.registry import policy_type
@@ -25,10 +28,48 @@ def test_the_golden_rows_are_of_this_protocol_version(made):
 
 
 def test_every_case_has_golden_rows(made):
-    assert sorted(made["cases"]) == sorted(case.name for case in golden.CASES), "the cases changed: python -m drlbench.jobs.golden --write"
+    assert sorted(made["cases"]) == sorted(case.name for case in golden.CASES), "the cases changed: python workflow/golden.py --write --case NAME"
     for case in golden.CASES:
         for table in golden.TABLES:
-            assert golden.table_path(case.name, table).exists(), f"{case.name}: no {table}; python -m drlbench.jobs.golden --write"
+            assert golden.table_path(case.name, table).exists(), f"{case.name}: no {table}; python workflow/golden.py --write --case {case.name}"
+
+
+def test_golden_json_records_each_case_as_the_table_states_it(made):
+    """A row of tests/golden/cases.yaml edited without regenerating its case would leave golden.json
+    describing another run than the table."""
+    for case in golden.CASES:
+        stored = {field: made["cases"][case.name][field] for field in golden.recorded(case)}
+        assert stored == golden.recorded(case), f"{case.name}: golden.json differs from the table; python workflow/golden.py --write --case {case.name}"
+
+
+def test_everything_per_case_derives_from_the_table():
+    """The golden study runs every case's environment and algorithm, each environment a case names
+    is cut at the table's limit, and every algorithm of a case has its tiny numbers."""
+    config = golden.golden_config(golden.CASES[0])
+    study = config["studies"]["golden"]
+    assert set(study["environments"]) == {case.environment for case in golden.CASES}
+    assert set(study["algorithms"]) == {case.algo for case in golden.CASES} == set(golden.TABLE["algorithms"])
+    for env in study["environments"]:
+        assert config["environments"][env]["wrappers"][-1] == {"time_limit": {"max_episode_steps": golden.LIMIT}}
+    assert {case.name for case in golden.CASES if case.flips} == {b for _, b in golden.SWITCHES.values()}
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda table: table["cases"]["a2c-gym"].update(algorithm="a2c"), "case a2c-gym: unknown ['algorithm']"),
+        (lambda table: table["cases"]["a2c-gym"].pop("what"), "case a2c-gym: missing ['what']"),
+        (lambda table: table["algorithms"].pop("tqc"), "case tqc-gym: algorithm 'tqc' has no row under `algorithms`"),
+        (lambda table: table["cases"]["sac-dmc"].update(flips={"switch": "x", "of": "sac-pybullet"}), "flips 'x' of 'sac-pybullet', which is no case"),
+    ],
+)
+def test_a_table_row_that_cannot_make_a_case_is_refused(tmp_path, edit, message):
+    table = yaml.safe_load(golden.CASES_TABLE.read_text())
+    edit(table)
+    path = tmp_path / "cases.yaml"
+    path.write_text(yaml.safe_dump(table))
+    with pytest.raises(ValueError, match=re.escape(message)):
+        golden.read_table(path)
 
 
 def test_every_golden_table_belongs_to_a_case():
@@ -44,7 +85,7 @@ def test_the_cases_cover_every_class_library_and_switch(made):
     classes = {  # as a run's identity spells them
         identity_name(resolve_algorithm(config, algo, variant)["class"])
         for algo, entry in config["algorithms"].items()
-        for variant in ["default", *entry.get("variants", {})]
+        for variant in ["default", *entry["variants"]]
     }
     used = {case["spec"]["identity"]["algorithm"]["class"]: case["environment"] for case in made["cases"].values()}
     assert classes <= set(used), f"no golden case runs {sorted(classes - set(used))}"

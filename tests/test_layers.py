@@ -69,3 +69,18 @@ def _importable(module, name):
         return hasattr(module, name) or bool(importlib.import_module(f"{module.__name__}.{name}"))
     except ModuleNotFoundError:
         return False
+
+
+def test_layout_md_states_the_contracts_layers_and_every_folder_of_the_package():
+    """docs/layout.md's layer line is the contract's layers, and its folder lines are the
+    package's folders, each once: a new layer or folder fails here until the page says what it holds."""
+    import re
+    import tomllib
+
+    page = (ROOT / "docs" / "layout.md").read_text()
+    contract = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"][0]
+    stated = [layer.replace("drlbench.", "") for layer in contract["layers"]]
+    assert f"\n{' -> '.join(stated)}\n" in page, stated
+    listed = re.findall(r"^(workflow/drlbench/\S+/) ", page, re.M)
+    folders = sorted(f"{path.parent.relative_to(ROOT).as_posix()}/" for path in (ROOT / "workflow" / "drlbench").rglob("__init__.py"))
+    assert sorted(listed) == [folder for folder in folders if folder != "workflow/drlbench/"], (listed, folders)

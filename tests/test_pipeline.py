@@ -1,5 +1,5 @@
-"""The whole pipeline through Snakemake on the test configuration (.test/config.yaml, all three
-studies): one train job per distinct run, a report with a chapter per study, exact reruns,
+"""The whole pipeline through Snakemake on the test configuration (.test/config.yaml, every
+study): one train job per distinct run, a report with a chapter per study, exact reruns,
 deleted outputs rebuilt, an edited hyperparameter reruns exactly its runs, a partial report
 trains nothing, a bad config stops before any job, lint is clean."""
 

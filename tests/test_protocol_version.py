@@ -5,12 +5,12 @@ manifest records it; the aggregate puts no two versions in one table."""
 import json
 from pathlib import Path
 
+import golden  # workflow/golden.py (pyproject.toml's pythonpath)
 import pandas as pd
 import pytest
 from helpers import identity
 
 from drlbench.analysis.aggregation import aggregate_study
-from drlbench.jobs import golden
 from drlbench.jobs import train as train_job
 from drlbench.plan import runs
 from drlbench.plan.config import deep_merge

@@ -12,6 +12,7 @@ from helpers import ROOT
 from drlbench.jobs import checkpoint_paths
 from drlbench.jobs.status import core_hours_left, run_states, status_table, status_text
 from drlbench.plan import runs
+from drlbench.plan.config import fill_defaults
 from drlbench.plan.studies import plan_of
 
 EPOCH = 1024
@@ -26,6 +27,7 @@ def tiny(config):
         "long": base | {"algorithms": ["a2c", "td3"], "epochs": 4},
         "short": base | {"algorithms": ["td3"], "epochs": 2},
     }
+    fill_defaults(config)  # studies written by hand: their defaults, as loading fills them
     return config, plan_of(config)
 
 

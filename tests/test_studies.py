@@ -1,4 +1,4 @@
-"""Studies are indexes over runs: the thesis's three studies, what they share, and how a study
+"""Studies are indexes over runs: the thesis configuration's studies, what they share, and how a study
 reads its epochs off a run."""
 
 import copy

@@ -4,7 +4,7 @@ rule environments:
     output:
         "results/environments.parquet",
     params:
-        environments=config["environments"],
+        environments=WRITTEN["environments"],  # as written: the script fills the defaults
     log:
         "results/logs/environments.log",
     conda:

@@ -1,3 +1,4 @@
+import copy
 import functools
 import os
 import re
@@ -7,16 +8,22 @@ from snakemake.common import get_function_params, overwrite_function_params
 from snakemake.logging import logger
 
 from drlbench.plan import runs
-from drlbench.plan.claims import CLAIMS_PATH, check_claims, load_claims
+from drlbench.plan.thesis_claims import CLAIMS_PATH, check_claims, load_claims
 from drlbench.plan.config import check_config, selected_studies
 from drlbench.plan.products import STATISTICS_TABLES, figures_of
 from drlbench.plan.resources import JobResources
 from drlbench.plan.studies import plan_of, study_steps
 
-# Fails before any job starts, naming every bad key and its allowed values.
+# The config as the files and --config wrote it, before its defaults are filled: what the rules'
+# params hold of it (config_read_by), so that a default the schema fills, or a new one, reruns no
+# finished job; their scripts fill the defaults again (drlbench.plan.config.with_defaults).
+WRITTEN = copy.deepcopy(config)
+# Fails before any job starts, naming every bad key and its allowed values; fills the schema's
+# defaults, so that whatever reads `config` reads a key directly.
 check_config(config)
 # `--config select_studies=[normalization]` runs one study alone; from here on, the others are gone.
 config["studies"] = selected_studies(config)
+WRITTEN["studies"] = {name: WRITTEN["studies"][name] for name in config["studies"]}
 # The thesis's claims, which the statistics step tests, checked against the registry before any job.
 CLAIMS = str(CLAIMS_PATH)
 check_claims(load_claims(CLAIMS), config)
@@ -27,7 +34,7 @@ ENVS = "../../envs/benchmark.yaml"
 PLAN = plan_of(config)
 # `--config partial=True`: aggregates, figures and report of the finished runs only, under
 # results/partial/; the train rule is not even defined, so nothing can be trained.
-PARTIAL = bool(config.get("partial", False))
+PARTIAL = config["partial"]
 OUT = "results/partial" if PARTIAL else "results"
 # Per-run cluster requests; the tables they need are read on first use, not to plan.
 JOB_RESOURCES = JobResources(config, PLAN)
@@ -201,7 +208,8 @@ def study_tables(name):
 def config_read_by(*sections):
     """The sections of the config a rule reads, and of the protocol only the numbers its tables
     depend on (the epoch and the evaluation budget), as its params: editing anything else
-    (protocol.eval_envs, say) reruns nothing finished."""
-    part = {section: config[section] for section in sections}
-    part["protocol"] = {key: config["protocol"][key] for key in ("epoch_steps", "eval_steps")}
+    (protocol.eval_envs, say) reruns nothing finished. As written (WRITTEN), without the filled
+    defaults: the rule's script fills them (drlbench.plan.config.with_defaults)."""
+    part = {section: WRITTEN[section] for section in sections}
+    part["protocol"] = {key: WRITTEN["protocol"][key] for key in ("epoch_steps", "eval_steps")}
     return part

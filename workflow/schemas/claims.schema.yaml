@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   The thesis's comparative claims (Chapter 4), one entry per claim, evaluated by
   drlbench.analysis.claims on the results at hand. Cross-references (study, environment, algorithms that
-  the study runs there) are checked against the configuration by drlbench.plan.claims.check_claims.
+  the study runs there) are checked against the configuration by drlbench.plan.thesis_claims.check_claims.
 type: object
 additionalProperties: false
 required: [claims]

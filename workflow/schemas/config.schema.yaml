@@ -1,7 +1,12 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   The benchmark's configuration. Cross-references (a study naming an environment, algorithm or
-  variant) and step-count divisibility are checked by drlbench.plan.config.check_config.
+  variant) and step-count divisibility are checked by drlbench.plan.config.check_config. Every
+  `default:` here is filled in where the key is absent when the config is loaded
+  (drlbench.plan.config.fill_defaults, as Snakemake's validate(config, schema, set_default=True)
+  does), so that its readers read the key; a study's title defaults to its name. A default never
+  depends on another key (a study's epoch_steps, an entry's threads and figures.groups do: their
+  readers say so), so that an overlay merged after loading still takes effect.
 type: object
 additionalProperties: false
 required: [protocol, cluster, studies, environments, algorithms, variants, scaling, statistics]
@@ -58,6 +63,7 @@ $defs:
       variants:
         description: "this algorithm's own overrides for named variants, merged after the variant's"
         type: object
+        default: {}
         propertyNames: {$ref: "#/$defs/name"}
         additionalProperties: {$ref: "#/$defs/algorithm_override"}
   algorithm_override:
@@ -125,6 +131,7 @@ properties:
   partial:
     description: "build aggregates, figures and report from the finished runs only, under results/partial/, training nothing"
     type: boolean
+    default: false
   statistics:
     description: "the report's tests and aggregates beyond the thesis's intervals (drlbench.analysis)"
     type: object
@@ -223,42 +230,49 @@ properties:
       additionalProperties: false
       required: [environments, algorithms, variants, seeds, epochs]
       properties:
-        title: {type: string}
-        note: {type: string}
+        title: {type: string, description: "the report's name of the study (default: the study's name, filled by drlbench.plan.config.fill_defaults)"}
+        note: {type: string, default: ""}
         environments: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         algorithms: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         variants: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         variants_for:
           description: "per environment and algorithm, the variants to run instead of `variants`"
           type: object
+          default: {}
           additionalProperties:
             type: object
             additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
         epoch_steps: {$ref: "#/$defs/positive_int"}
         contenders:
-          description: "some of the study's algorithms, each set against all the others (Welch per contender, environment, metric and window, Holm within it) in the report's contenders chapter"
+          description: >-
+            some of the study's algorithms, each set against all the others (Welch per contender, environment, metric and window,
+            Holm within it) in the report's contenders chapter; none (the default): no contenders chapter
           type: array
-          minItems: 1
           uniqueItems: true
           items: {type: string}
+          default: []
         contrast:
-          description: "two of the study's variants: the report tabulates their final-epoch difference (first - second) with Welch's 95% interval"
+          description: >-
+            none (the default), or two of the study's variants: the report tabulates their final-epoch difference (first - second)
+            with Welch's 95% interval (one variant alone is refused by drlbench.plan.config.check_config)
           type: array
-          minItems: 2
           maxItems: 2
           uniqueItems: true
           items: {type: string}
+          default: []
         figures:
           type: object
           additionalProperties: false
+          default: {}
           properties:
-            metrics: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/metric"}}
+            metrics: {type: array, minItems: 1, uniqueItems: true, items: {$ref: "#/$defs/metric"}, default: [discounted_return, return, length, value_estimate, entropy]}
             groups:
+              description: "a figure per group of algorithms (default: one group, `all`, of the study's algorithms: drlbench.plan.products.figures_of)"
               type: object
               minProperties: 1
               propertyNames: {$ref: "#/$defs/name"}
               additionalProperties: {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
-            one_per_metric: {type: boolean}
+            one_per_metric: {type: boolean, default: true}
         seeds:
           oneOf:
             - {$ref: "#/$defs/positive_int"}
@@ -278,8 +292,10 @@ properties:
           description: "keyword arguments of gymnasium.make (plain values)"
           type: object
           additionalProperties: {type: [boolean, number, string]}
+          default: {}
         wrappers:
           type: array
+          default: []
           items:
             oneOf:
               - {type: string, enum: [flatten_observation, clip_action]}
@@ -321,6 +337,8 @@ properties:
       algorithms:
         type: object
         additionalProperties: {$ref: "#/$defs/algorithm_override"}
+        default: {}
       variants:
         type: object
         additionalProperties: {$ref: "#/$defs/algorithm_override"}
+        default: {}

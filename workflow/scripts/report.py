@@ -1,11 +1,12 @@
 from drlbench.jobs.logs import job_log
+from drlbench.plan.config import with_defaults
 from drlbench.report.document import build_report
 from drlbench.store import outputs
 
 with job_log(snakemake.log[0]):
     inputs, params = snakemake.input, snakemake.params
     html = build_report(
-        params.config,
+        with_defaults(params.config),  # the params hold the config as written
         environments=inputs.environments,
         indexes=params.indexes,
         aggregates=params.aggregates,

@@ -14,7 +14,7 @@ import pandas as pd
 
 from drlbench.plan import runs
 from drlbench.plan.config import LABELS, METRICS, spans
-from drlbench.stats.intervals import t_half_width
+from drlbench.stats.intervals import t_intervals
 from drlbench.store import outputs
 
 #: DuckDB's settings: one thread, so that each sum runs in the files' row order, the same from one
@@ -336,10 +336,7 @@ def aggregate_seeds(per_seed: pd.DataFrame, confidence: float = 0.95) -> pd.Data
         )
         with np.errstate(invalid="ignore"):  # inf - inf is NaN, as it should be
             table["mean"] = table["mean"].mask(table["nans"] > 0)
-        defined = (table["n"] >= 2) & (table["nonfinite_seeds"] == 0)
-        table["std"] = table["std"].where(defined)
-        half = t_half_width(table["std"], table["n"].clip(lower=2), confidence)  # std is NaN where n < 2
-        table["ci_low"], table["ci_high"] = table["mean"] - half, table["mean"] + half
+        table["std"], table["ci_low"], table["ci_high"] = t_intervals(table["mean"], table["std"], table["n"], table["nonfinite_seeds"] == 0, confidence)
         table["metric"], table["order"] = metric, order
         frames.append(table.join(timesteps).reset_index())
     table = pd.concat(frames, ignore_index=True).sort_values([*GROUP, "order"], kind="stable")

@@ -62,7 +62,8 @@ COLUMNS = {
     "score": "(return - r0) / (r1 - r0), of the run's return at the study's final epoch on the environment",
 }
 #: What a study's record in the descriptor keeps of its configuration: what makes its labels and
-#: its comparisons (its title, note and figures are the report's).
+#: its comparisons (its title, note and figures are the report's), those of them it states: the
+#: export rule's params hold the config as written, before its defaults are filled (common.smk).
 STUDY_KEYS = ("environments", "algorithms", "variants", "variants_for", "seeds", "epochs", "contenders", "contrast")
 _TYPES = {"int": "integer", "uint": "integer", "double": "number", "float": "number", "bool": "boolean", "string": "string", "large_string": "string"}
 

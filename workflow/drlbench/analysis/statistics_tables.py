@@ -31,11 +31,11 @@ def statistics_tables(
     compared = [
         comparisons(
             table,
-            config["studies"][name].get("contrast"),
+            config["studies"][name]["contrast"],
             alpha,
             power,
             last_k_of(config, config["studies"][name]),
-            config["studies"][name].get("contenders", ()),
+            config["studies"][name]["contenders"],
         )
         for name, table in per_seed.items()
         if len(table)

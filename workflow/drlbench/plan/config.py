@@ -10,6 +10,7 @@ evaluated, and accepted only as a subclass of its policy type's Stable-Baselines
 from __future__ import annotations
 
 import copy
+import functools
 import importlib.util
 import math
 from collections.abc import Iterator, Mapping, Sequence
@@ -24,11 +25,35 @@ from drlbench.plan import software
 from drlbench.plan.registry import CLASS_POLICY_TYPES, DEFAULT_POLICY, POLICY_TYPES, REFUSED_CLASSES, STACK_MODULES, class_policy_type, policy_type
 from drlbench.plan.thesis import THESIS_LIBRARIES
 
-#: workflow/: the schemas and resources beside the package (an editable install: `pip install -e .`).
+#: workflow/: the schemas and resources beside the package. The package reads them from its
+#: repository, so it runs only installed from a clone in place (`pip install -e .`): check_repository.
 WORKFLOW = Path(__file__).resolve().parents[2]
 #: The repository: config.yaml, config/ and the Snakefile (what the measuring scripts run).
 ROOT = WORKFLOW.parent
 SCHEMA_PATH = WORKFLOW / "schemas" / "config.schema.yaml"
+#: What the package reads from its repository, beside it: without them nothing can run.
+REPOSITORY_FILES = (SCHEMA_PATH, WORKFLOW / "resources")
+
+
+class RepositoryError(ImportError):
+    """The package is not in its repository: the files it reads beside it are missing."""
+
+
+def check_repository(files: Sequence[Path] = REPOSITORY_FILES) -> None:
+    """Raise RepositoryError, naming the missing file and the install that fixes it, where the
+    package was installed away from its repository (a wheel, or `pip install .`): it reads
+    workflow/schemas/ and workflow/resources/ beside workflow/drlbench/, where only an install in
+    place (`pip install -e .`, as the README and envs/benchmark.yaml do) leaves them."""
+    missing = [path for path in files if not path.exists()]
+    if missing:
+        raise RepositoryError(
+            f"drlbench reads its repository's files beside the package, and {missing[0]} is not there: the package at "
+            f"{Path(__file__).resolve().parents[1]} is not in its repository. Install it in place from a clone of the "
+            "repository: `pip install -e .` in the repository's root (README, install)."
+        )
+
+
+check_repository()
 #: libyaml's safe loader where PyYAML was built with it: the same data, parsed about 10x faster
 #: (every dry run reads the claims file and the schemas).
 YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -57,12 +82,64 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str
 
 
 def load_config(*paths: str | Path) -> dict[str, Any]:
-    """Read YAML files and deep-merge them in order, as `snakemake --configfile` does."""
+    """Read YAML files and deep-merge them in order, as `snakemake --configfile` does, then fill
+    the schema's defaults (fill_defaults) where they make a whole config (every section the
+    schema requires). An overlay read alone is returned as written: its filled defaults would
+    replace the values of the config it is merged over (an empty `contenders`, say)."""
     config: dict[str, Any] = {}
     for path in paths:
         with open(path) as handle:
             config = deep_merge(config, yaml.load(handle, Loader=YAML_LOADER) or {})
+    return fill_defaults(config) if set(_validator().schema["required"]) <= set(config) else config
+
+
+@functools.cache
+def _validator() -> jsonschema.protocols.Validator:
+    """The schema's validator that fills defaults as it validates: its `properties` first sets each
+    absent property that has a `default:` to a copy of it, then validates them (python-jsonschema's
+    FAQ recipe, which Snakemake's validate(config, schema, set_default=True) runs)."""
+    with open(SCHEMA_PATH) as handle:
+        schema = yaml.load(handle, Loader=YAML_LOADER)
+    properties = jsonschema.Draft202012Validator.VALIDATORS["properties"]
+
+    def set_defaults(validator, subschemas, instance, schema):
+        if validator.is_type(instance, "object"):
+            for name, subschema in subschemas.items():
+                if "default" in subschema and name not in instance:
+                    instance[name] = copy.deepcopy(subschema["default"])
+        yield from properties(validator, subschemas, instance, schema)
+
+    return jsonschema.validators.extend(jsonschema.Draft202012Validator, {"properties": set_defaults})(schema)
+
+
+def _fill_study_titles(config: Mapping[str, Any]) -> None:
+    """The one default that is not the schema's: a study's title is its name."""
+    studies = config.get("studies")
+    if isinstance(studies, dict):
+        for name, study in studies.items():
+            if isinstance(study, dict):
+                study.setdefault("title", name)
+
+
+def fill_defaults(config: dict[str, Any]) -> dict[str, Any]:
+    """Fill in, in place and where the key is absent, every default the schema states (its
+    `default:` keys: an environment's kwargs and wrappers, a study's variants_for, contenders,
+    contrast, note and figures, an algorithm's variants, scaling's overrides, `partial`) and a
+    study's title (its name); return the config. Any part of a config may be filled (a rule's
+    params hold a few sections), and an invalid one as far as it goes: check_config reports what
+    is wrong. Idempotent. What depends on another key is never filled (an overlay merged after
+    loading would not reach it): a study's epoch_steps (epoch_steps_of), an entry's threads,
+    scale_like and policy, figures.groups, select_studies."""
+    for _ in _validator().iter_errors(config):
+        pass
+    _fill_study_titles(config)
     return config
+
+
+def with_defaults(config: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of (part of) a config with its defaults filled: what a rule's script reads, whose
+    params hold the config as written (workflow/rules/common.smk, config_read_by)."""
+    return fill_defaults(copy.deepcopy(dict(config)))
 
 
 def _key(path: Iterator[Any]) -> str:
@@ -105,12 +182,12 @@ def _misplaced_errors(config: Mapping[str, Any]) -> list[str]:
     ]
 
 
-def _schema_errors(config: Mapping[str, Any]) -> list[str]:
-    with open(SCHEMA_PATH) as handle:
-        schema = yaml.load(handle, Loader=YAML_LOADER)
-    validator = jsonschema.Draft202012Validator(schema)
+def _schema_errors(config: dict[str, Any]) -> list[str]:
+    """What the schema refuses, each naming its key; fills the defaults as it validates."""
+    errors = list(_validator().iter_errors(config))
+    _fill_study_titles(config)
     messages = []
-    for error in sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path))):
+    for error in sorted(errors, key=lambda e: list(map(str, e.absolute_path))):
         key = _key(error.absolute_path)
         message = error.message
         if error.validator == "enum":
@@ -134,7 +211,8 @@ def seeds_of(study: Mapping[str, Any]) -> list[int]:
 
 
 def epoch_steps_of(config: Mapping[str, Any], study: Mapping[str, Any]) -> int:
-    """A study's epoch length: its own `epoch_steps`, else the protocol's."""
+    """A study's epoch length: its own `epoch_steps`, else the protocol's (never filled in: an
+    overlay that changes protocol.epoch_steps changes every study that states none)."""
     return study.get("epoch_steps", config["protocol"]["epoch_steps"])
 
 
@@ -155,7 +233,7 @@ def last_k_epochs(epoch: int, last_k: int) -> list[int]:
 def variants_of(study: Mapping[str, Any], environment: str, algo: str) -> list[str]:
     """The variants a study runs for one environment and algorithm: `variants_for` where it
     names them, else the study's `variants`."""
-    return study.get("variants_for", {}).get(environment, {}).get(algo, study["variants"])
+    return study["variants_for"].get(environment, {}).get(algo, study["variants"])
 
 
 def resolve_algorithm(config: Mapping[str, Any], algo: str, variant: str) -> dict[str, Any]:
@@ -163,14 +241,14 @@ def resolve_algorithm(config: Mapping[str, Any], algo: str, variant: str) -> dic
     overrides for that variant merged in. An entry's `scale_like: other` takes other's scaling
     overrides instead of its own; it says how to scale, not what runs, so it leaves the entry."""
     entry = dict(config["algorithms"][algo])
-    own = entry.pop("variants", {}).get(variant, {})
+    own = entry.pop("variants").get(variant, {})
     scaled_as = entry.pop("scale_like", algo)
     scaling = config["scaling"]
     if scaling["enabled"]:
-        entry = deep_merge(entry, scaling.get("algorithms", {}).get(scaled_as, {}))
+        entry = deep_merge(entry, scaling["algorithms"].get(scaled_as, {}))
     entry = deep_merge(deep_merge(entry, config["variants"][variant]), own)
     if scaling["enabled"]:
-        entry = deep_merge(entry, scaling.get("variants", {}).get(variant, {}))
+        entry = deep_merge(entry, scaling["variants"].get(variant, {}))
     return entry
 
 
@@ -184,7 +262,8 @@ def rollout_steps(algorithm: Mapping[str, Any]) -> int | None:
 
 def selected_studies(config: Mapping[str, Any]) -> dict[str, Any]:
     """The studies to run: those `select_studies` names (a config overlay cannot delete a study,
-    so selecting is how one runs alone), else all."""
+    so selecting is how one runs alone), else all (a default of every study there is when asked,
+    never filled: an overlay may add studies)."""
     names = config.get("select_studies", list(config["studies"]))
     return {name: config["studies"][name] for name in names}
 
@@ -193,11 +272,11 @@ def _entries_with_class(config: Mapping[str, Any]) -> Iterator[tuple[str, Mappin
     """(key, entry) for every algorithm entry and override, each of which may name a class."""
     for name, algorithm in config["algorithms"].items():
         yield f"algorithms.{name}", algorithm
-        for variant, override in algorithm.get("variants", {}).items():
+        for variant, override in algorithm["variants"].items():
             yield f"algorithms.{name}.variants.{variant}", override
     yield from ((f"variants.{name}", override) for name, override in config["variants"].items())
     for field in ("algorithms", "variants"):
-        yield from ((f"scaling.{field}.{name}", override) for name, override in config["scaling"].get(field, {}).items())
+        yield from ((f"scaling.{field}.{name}", override) for name, override in config["scaling"][field].items())
 
 
 def _class_errors(key: str, entry: Mapping[str, Any]) -> list[str]:
@@ -242,7 +321,7 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
     for key, entry in _entries_with_class(config):
         errors.extend(_class_errors(key, entry))
     for name, algorithm in config["algorithms"].items():
-        for variant in algorithm.get("variants", {}):
+        for variant in algorithm["variants"]:
             if variant not in config["variants"]:
                 errors.append(_unknown(f"algorithms.{name}.variants.{variant}", variant, config["variants"]))
         like = algorithm.get("scale_like")
@@ -250,7 +329,7 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
             allowed = [other for other in config["algorithms"] if other != name]
             errors.append(_unknown(f"algorithms.{name}.scale_like", like, allowed) + " (another algorithm, whose scaling.algorithms overrides it takes)")
     for field, registry in (("algorithms", config["algorithms"]), ("variants", config["variants"])):
-        for name in config["scaling"].get(field, {}):
+        for name in config["scaling"][field]:
             if name not in registry:
                 errors.append(_unknown(f"scaling.{field}.{name}", name, registry))
     libraries = {name.split("/")[0] for name in config["environments"]}
@@ -266,13 +345,15 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
             for index, name in enumerate(study[field]):
                 if name not in registry:
                     errors.append(_unknown(f"{prefix}.{field}[{index}]", name, registry))
-        for index, algo in enumerate(study.get("contenders", [])):
+        for index, algo in enumerate(study["contenders"]):
             if algo not in study["algorithms"]:
                 errors.append(_unknown(f"{prefix}.contenders[{index}]", algo, study["algorithms"]))
-        for index, variant in enumerate(study.get("contrast", [])):
+        if len(study["contrast"]) == 1:
+            errors.append(f"config key '{prefix}.contrast': {study['contrast']}: name two of the study's variants (first - second), or none")
+        for index, variant in enumerate(study["contrast"]):
             if variant not in study["variants"]:
                 errors.append(_unknown(f"{prefix}.contrast[{index}]", variant, study["variants"]))
-        for env, by_algo in study.get("variants_for", {}).items():
+        for env, by_algo in study["variants_for"].items():
             if env not in config["environments"]:  # registered but not studied: unused
                 errors.append(_unknown(f"{prefix}.variants_for.{env}", env, config["environments"]))
             for algo, variants in by_algo.items():
@@ -288,7 +369,7 @@ def _names_errors(config: Mapping[str, Any]) -> list[str]:
                     "normalizes to 1 in the aggregates across tasks; add one: statistics: {reference_scores: "
                     f"{{{env}: {{score: <a published return on this task>, source: <where it is published>}}}}}}"
                 )
-        for group, algos in study.get("figures", {}).get("groups", {}).items():
+        for group, algos in study["figures"].get("groups", {}).items():
             for index, algo in enumerate(algos):
                 if algo not in config["algorithms"]:  # registered but not studied: left out of the figure
                     errors.append(_unknown(f"{prefix}.figures.groups.{group}[{index}]", algo, config["algorithms"]))
@@ -343,9 +424,11 @@ def _cluster_errors(cluster: Mapping[str, Any]) -> list[str]:
     return []
 
 
-def check_config(config: Mapping[str, Any]) -> None:
+def check_config(config: dict[str, Any]) -> None:
     """Raise ConfigError naming every bad key (schema first, then cross-references, then step
-    counts)."""
+    counts). Fills the defaults in place as it validates (fill_defaults), as Snakemake's
+    validate(config, schema, set_default=True) does: a config built or merged after loading is
+    complete once checked."""
     errors = _schema_errors(config) or _names_errors(config) or _divisibility_errors(config) or _cluster_errors(config["cluster"])
     if errors:
         raise ConfigError("invalid configuration:\n  " + "\n  ".join(errors))

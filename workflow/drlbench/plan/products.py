@@ -1,7 +1,7 @@
 """Planning: what the studies produce (figures, known from the config before any job) and what
 they cost (runs, training and evaluation steps, core-hours, disk), from the table of measured
 throughput that workflow/resources/measure_throughput.py writes. Snakemake imports this module to plan:
-no pandas here (drlbench.report.plan prints the plan as tables)."""
+no pandas here (drlbench.report.plan_tables prints the plan as tables)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from drlbench.plan import runs
-from drlbench.plan.config import METRICS, WORKFLOW
+from drlbench.plan.config import WORKFLOW
 from drlbench.plan.registry import policy_type
 from drlbench.plan.studies import Plan
 
@@ -73,16 +73,16 @@ def metrics_of(config: Mapping[str, Any], study: str, task: str, algorithms: tup
 
 def figures_of(config: Mapping[str, Any], study: str) -> list[Figure]:
     spec = config["studies"][study]
-    figures = spec.get("figures", {})
-    groups = figures.get("groups", {"all": spec["algorithms"]})
+    figures = spec["figures"]
+    groups = figures.get("groups", {"all": spec["algorithms"]})  # never filled: it follows the study's algorithms
     groups = {name: [a for a in algos if a in spec["algorithms"]] for name, algos in groups.items()}
     groups = {name: algos for name, algos in groups.items() if algos}  # algorithms the study does not run are left out
-    wanted = tuple(figures.get("metrics", METRICS))
+    wanted = tuple(figures["metrics"])
     result = []
     for task in tasks_of(config, study):
         for group, algorithms in groups.items():
             metrics = metrics_of(config, study, task, tuple(algorithms), wanted)
-            if figures.get("one_per_metric", True):
+            if figures["one_per_metric"]:
                 for metric in metrics:
                     name = metric if len(groups) == 1 else f"{group}_{metric}"
                     result.append(Figure(study, task, name, group, (metric,), tuple(algorithms)))

@@ -68,8 +68,8 @@ KEY_PATTERN = r"[A-Za-z0-9_.\-]+/[A-Za-z0-9_]+-[0-9a-f]{10}/[0-9]+"
 #: stale: `python workflow/runs.py stale --remove`). Version 1, the rows made before versions
 #: existed, is left out of the identity: those runs keep their keys.
 #:
-#: Moving it means regenerating the golden rows with it (`python -m drlbench.jobs.golden
-#: --write`, which records the version in tests/golden/golden.json): tests/test_golden.py fails
+#: Moving it means regenerating the golden rows with it (`python workflow/golden.py --write`,
+#: which records the version in tests/golden/golden.json): tests/test_golden.py fails
 #: when rows change without it moving, and when it moves without new golden rows.
 PROTOCOL_VERSION = 1
 

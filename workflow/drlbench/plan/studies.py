@@ -77,7 +77,7 @@ def identity_of(config: Mapping[str, Any], label: Label) -> dict[str, Any]:
         if protocol["sac_entropy"] == "squashed":
             evaluation |= {"entropy_samples": protocol["entropy_samples"], "entropy_seed": protocol["entropy_seed"]}
     identity = {
-        "environment": {"id": entry["id"], "kwargs": entry.get("kwargs", {}), "wrappers": entry.get("wrappers", [])},
+        "environment": {"id": entry["id"], "kwargs": entry["kwargs"], "wrappers": entry["wrappers"]},
         "algorithm": algorithm,
         "evaluation": evaluation,
         "threads": threads,

@@ -44,8 +44,8 @@ def make_env(entry: Mapping[str, Any]) -> gym.Env:
     with warnings.catch_warnings():
         # The v4 MuJoCo tasks are chosen on purpose (config.yaml says why); Gymnasium warns on each build.
         warnings.filterwarnings("ignore", message=".*is out of date. You should consider upgrading")
-        env = gym.make(entry["id"], **entry.get("kwargs", {}))
-    for wrapper in entry.get("wrappers", []):
+        env = gym.make(entry["id"], **entry["kwargs"])
+    for wrapper in entry["wrappers"]:
         if isinstance(wrapper, str):
             env = WRAPPERS[wrapper](env)
         else:
@@ -102,7 +102,7 @@ def environment_table(environments: Mapping[str, Mapping[str, Any]]) -> pd.DataF
                 "library": library,
                 "task": task,
                 "id": entry["id"],
-                "kwargs": ", ".join(f"{k}={v}" for k, v in entry.get("kwargs", {}).items()) or None,
+                "kwargs": ", ".join(f"{k}={v}" for k, v in entry["kwargs"].items()) or None,
                 "obs_dim": int(np.prod(env.observation_space.shape)),
                 "act_dim": int(np.prod(env.action_space.shape)),
                 "episode_limit": episode_limit(env),

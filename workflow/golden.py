@@ -1,25 +1,29 @@
 """Golden rows: tiny runs through the real training and evaluation, kept in tests/golden/, that
 tests/test_golden.py reruns and compares, so that a change of a row is never silent.
 
-Each case is one label of a `golden` study over the embedded default (config.yaml) with tiny
-numbers (the OVERLAY): (8, 8) networks, one thread, TOTAL training steps evaluated every EVERY,
-EVAL_STEPS evaluation steps. Its run spec comes from drlbench.plan.studies and drlbench.plan.runs
-as a study's would, and drlbench.jobs.train.train runs it; the evaluation and training-episode
-tables are the golden rows. The cases cover every algorithm class on at least one library, every
-library with an on-policy and an off-policy class, and each switch that changes rows once:
-input normalization (VecNormalize, and SB2 DDPG's own), time limits (terminal against
-bootstrap; every task is cut at LIMIT steps, so that training episodes are truncated), SAC's
-entropy (gaussian and squashed) and the 'linear' schedules (A2C's learning rate, PPO1's learning
-rate and clip range).
+    python workflow/golden.py --list                  # the cases
+    python workflow/golden.py --write                 # regenerate all (after moving PROTOCOL_VERSION)
+    python workflow/golden.py --write --case NAME     # one case (a new one, or one whose row changed)
+    python workflow/golden.py --check                 # rerun and compare, with the largest differences
+    python workflow/golden.py --check --case sac-squashed-gym
+
+The cases are one table, tests/golden/cases.yaml: per case an environment, an algorithm, a variant
+and what it shows; per algorithm its tiny numbers. Each case is one label of a `golden` study over
+the embedded default (config.yaml) with those numbers (golden_config): its run spec comes from
+drlbench.plan.studies and drlbench.plan.runs as a study's would, and drlbench.jobs.train.train
+runs it; the evaluation and training-episode tables are the golden rows. The cases cover every
+algorithm class on at least one library, every library with an on-policy and an off-policy
+class, and each switch that changes rows once: input normalization (VecNormalize, and SB2 DDPG's
+own), time limits (terminal against bootstrap; every task is cut at the table's limit, so that
+training episodes are truncated), SAC's entropy (gaussian and squashed) and the 'linear'
+schedules (A2C's learning rate, PPO1's learning rate and clip range).
 
 tests/golden/golden.json records the protocol version the rows were made with
 (drlbench.plan.runs.PROTOCOL_VERSION), the package versions, and per case what it is, its run key
 and its spec (identity and schedule): the test reruns the stored spec, so that editing
 config.yaml does not touch the golden rows; only the code that turns an identity into rows does.
-
-    python -m drlbench.jobs.golden --write            # regenerate all (after moving PROTOCOL_VERSION)
-    python -m drlbench.jobs.golden --check            # rerun and compare, with the largest differences
-    python -m drlbench.jobs.golden --check --case sac-squashed-gym
+A developer's command beside workflow/check_resume.py, not part of the drlbench package; the
+tests import it as `golden` (pyproject.toml's pythonpath holds workflow/).
 """
 
 from __future__ import annotations
@@ -36,17 +40,22 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import yaml
 
 from drlbench.jobs import train
 from drlbench.plan import runs
-from drlbench.plan.config import WORKFLOW, check_config, deep_merge, load_config
+from drlbench.plan.config import check_config, deep_merge, load_config
 from drlbench.plan.software import versions
 from drlbench.plan.studies import Label, identity_of
 from drlbench.store import outputs
 
-ROOT = WORKFLOW.parent
+ROOT = Path(__file__).resolve().parent.parent
 GOLDEN_DIR = ROOT / "tests" / "golden"
 GOLDEN_JSON = GOLDEN_DIR / "golden.json"
+#: The one table of the cases (and of the algorithms' tiny numbers) everything here derives from.
+CASES_TABLE = GOLDEN_DIR / "cases.yaml"
+#: The command, as messages name it.
+COMMAND = "python workflow/golden.py"
 #: The tables kept per case, by runs.OUTPUTS name.
 TABLES = ("evaluation", "training_episodes")
 #: Compared exactly: counts, indices, seeds and lengths (every integer column too).
@@ -64,141 +73,80 @@ ATOL = 1e-5
 #: How many tolerances a switch must move the rows by at least (tests/test_golden.py).
 SWITCH_MARGIN = 10
 
-#: Training steps, evaluation interval and evaluation budget of every case.
-TOTAL, EVERY, EVAL_STEPS = 256, 128, 300
-#: Every case's episodes end after at most this many steps (a time_limit wrapper): several
-#: evaluation episodes count within the budget, and training episodes are truncated.
-LIMIT = 50
-ON_POLICY_NETS = {"net_arch": {"pi": [8, 8], "vf": [8, 8]}}
-OFF_POLICY_NETS = {"net_arch": {"pi": [8, 8], "qf": [8, 8]}}
-OFF_POLICY = {"buffer_size": 2048, "batch_size": 32, "learning_starts": 64, "train_freq": 64, "gradient_steps": 16}
-#: Ten times the registry's learning rates: so few steps at the thesis's rates move the policy so
-#: little that a switch of the training (time limits, a schedule) changes the rows by less than
-#: the tolerance; at these it changes them by far more (tests/test_golden.py checks each switch).
-#: TRPO's cg_damping is 0.1 (sb3-contrib's default, Stable Baselines 2's is 0.01): at 0.01 its
-#: conjugate gradient amplified another CPU code path's rounding to 4e-4 of the returns.
-RATES = {
-    "a2c": {"learning_rate": {"schedule": "linear", "initial": 0.01}},
-    "trpo": {"learning_rate": 0.0025},
-    "ppo1": {"learning_rate": {"schedule": "linear", "initial": 0.003}},
-    "ppo2": {"learning_rate": 0.003},
-    "ddpg": {"learning_rate": 0.001, "critic_learning_rate": 0.01},
-    "td3": {"learning_rate": 0.01},
-    "sac": {"learning_rate": 0.003},
-    "tqc": {"learning_rate": 0.003},
-    "crossq": {"learning_rate": 0.01},
-    "recurrent_ppo": {"learning_rate": 0.003},
-}
-
-#: Over config.yaml: the tiny numbers (as scaling overrides, so that the variants apply on top),
-#: episodes of at most LIMIT steps, the `bootstrap` variant and the `golden` study.
-OVERLAY: dict[str, Any] = {
-    "protocol": {"eval_steps": EVAL_STEPS, "threads": 1, "entropy_samples": 16, "entropy_seed": 0, "sac_entropy": "gaussian"},
-    "environments": {
-        "gym/hopper": {"wrappers": [{"time_limit": {"max_episode_steps": LIMIT}}]},
-        "pybullet/hopper": {"wrappers": [{"time_limit": {"max_episode_steps": LIMIT}}]},
-        "dmc/cheetah": {"wrappers": ["flatten_observation", {"time_limit": {"max_episode_steps": LIMIT}}]},
-    },
-    "variants": {"bootstrap": {"time_limits": "bootstrap"}, "constant": {"hyperparameters": {"learning_rate": RATES["a2c"]["learning_rate"]["initial"]}}},
-    "scaling": {
-        "enabled": True,
-        "algorithms": {
-            "a2c": {"hyperparameters": RATES["a2c"] | {"n_steps": 32, "policy_kwargs": ON_POLICY_NETS}},
-            "trpo": {"hyperparameters": RATES["trpo"] | {"n_steps": 128, "cg_damping": 0.1, "policy_kwargs": ON_POLICY_NETS}},
-            "ppo1": {"hyperparameters": RATES["ppo1"] | {"n_steps": 128, "batch_size": 32, "n_epochs": 2, "policy_kwargs": ON_POLICY_NETS}},
-            "ppo2": {"n_envs": 2, "hyperparameters": RATES["ppo2"] | {"n_steps": 64, "batch_size": 32, "n_epochs": 2, "policy_kwargs": ON_POLICY_NETS}},
-            "ddpg": {"hyperparameters": RATES["ddpg"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
-            "td3": {"hyperparameters": RATES["td3"] | OFF_POLICY | {"policy_kwargs": OFF_POLICY_NETS}},
-            "sac": {"hyperparameters": RATES["sac"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
-            "tqc": {
-                "hyperparameters": RATES["tqc"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": {"net_arch": [8, 8], "n_quantiles": 5}}
-            },
-            "crossq": {"hyperparameters": RATES["crossq"] | OFF_POLICY | {"train_freq": 1, "gradient_steps": 1, "policy_kwargs": OFF_POLICY_NETS}},
-            "recurrent_ppo": {
-                "hyperparameters": RATES["recurrent_ppo"]
-                | {"n_steps": 32, "batch_size": 32, "n_epochs": 2, "policy_kwargs": ON_POLICY_NETS | {"lstm_hidden_size": 8}}
-            },
-        },
-        "variants": {},
-    },
-    "studies": {
-        "golden": {
-            "title": "Golden rows (drlbench.jobs.golden)",
-            "environments": ["gym/hopper", "pybullet/hopper", "dmc/cheetah"],
-            "algorithms": ["a2c", "trpo", "ppo1", "ppo2", "ddpg", "td3", "sac", "tqc", "crossq", "recurrent_ppo"],
-            "variants": ["default"],
-            "epoch_steps": EVERY,
-            "epochs": TOTAL // EVERY,
-            "seeds": [0],
-        }
-    },
-}
-
 
 @dataclass(frozen=True)
 class Case:
+    """A row of the table's `cases`."""
+
     name: str
     environment: str
     algo: str
     variant: str
     what: str
     protocol: Mapping[str, Any] = field(default_factory=dict)  # protocol overrides of this case
+    flips: Mapping[str, str] | None = None  # {switch, of}: differs from case `of` by that switch alone
 
 
-CASES = (
-    Case("a2c-gym", "gym/hopper", "a2c", "default", "stable_baselines3.A2C, TensorFlow's RMSProp, 'linear' learning rate, time limits terminal"),
-    Case("a2c-normalized-gym", "gym/hopper", "a2c", "normalized", "A2C with observation normalization (VecNormalize, clip 10)"),
-    Case("a2c-constant-gym", "gym/hopper", "a2c", "constant", "A2C with a constant learning rate: the 'linear' schedule's switch"),
-    Case("trpo-gym", "gym/hopper", "trpo", "default", "drlbench.protocol.sb2.TRPO"),
-    Case("trpo-sb3-gym", "gym/hopper", "trpo", "sb3", "sb3_contrib.TRPO, time limits bootstrapped"),
-    Case("ppo1-gym", "gym/hopper", "ppo1", "default", "drlbench.protocol.sb2.PPO1, 'linear' learning rate and clip range"),
-    Case("ppo1-sb3-gym", "gym/hopper", "ppo1", "sb3", "stable_baselines3.PPO (PPO1's sb3 variant)"),
-    Case("ppo2-gym", "gym/hopper", "ppo2", "default", "drlbench.protocol.sb2.PPO2, 2 training environments"),
-    Case("ddpg-gym", "gym/hopper", "ddpg", "default", "drlbench.protocol.sb2.DDPG with SB2 DDPG's own floored normalizer"),
-    Case("ddpg-sb3-gym", "gym/hopper", "ddpg", "sb3", "drlbench.protocol.ddpg_two_rates.DDPG with VecNormalize and a random warm-up"),
-    Case("td3-gym", "gym/hopper", "td3", "default", "drlbench.protocol.sb2.TD3"),
-    Case("td3-sb3-gym", "gym/hopper", "td3", "sb3", "stable_baselines3.TD3"),
-    Case("sac-gym", "gym/hopper", "sac", "default", "drlbench.protocol.sb2.SAC, entropy of the Gaussian before the tanh (sac_entropy: gaussian)"),
-    Case(
-        "sac-squashed-gym",
-        "gym/hopper",
-        "sac",
-        "default",
-        "drlbench.protocol.sb2.SAC, Monte-Carlo entropy after the tanh (sac_entropy: squashed)",
-        {"sac_entropy": "squashed"},
-    ),
-    Case("sac-sb3-gym", "gym/hopper", "sac", "sb3", "stable_baselines3.SAC"),
-    Case("tqc-gym", "gym/hopper", "tqc", "default", "sb3_contrib.TQC: the kept quantiles' mean as the value"),
-    Case("crossq-gym", "gym/hopper", "crossq", "default", "sb3_contrib.CrossQ: batch renormalization, evaluated in evaluation mode"),
-    Case(
-        "recurrent_ppo-gym",
-        "gym/hopper",
-        "recurrent_ppo",
-        "default",
-        "sb3_contrib.RecurrentPPO (MlpLstmPolicy): the actor's LSTM state carried through the evaluation, V(s0) from a zero state",
-    ),
-    Case("ppo2-pybullet", "pybullet/hopper", "ppo2", "default", "drlbench.protocol.sb2.PPO2 on PyBullet"),
-    Case("td3-pybullet", "pybullet/hopper", "td3", "default", "drlbench.protocol.sb2.TD3 on PyBullet"),
-    Case("a2c-dmc", "dmc/cheetah", "a2c", "default", "A2C on DeepMind Cheetah, time limits terminal (SB2)"),
-    Case("a2c-bootstrap-dmc", "dmc/cheetah", "a2c", "bootstrap", "the same with time limits bootstrapped (SB3): the time-limit switch"),
-    Case("sac-dmc", "dmc/cheetah", "sac", "default", "drlbench.protocol.sb2.SAC on DeepMind Cheetah, time limits terminal"),
-    Case("sac-bootstrap-dmc", "dmc/cheetah", "sac", "bootstrap", "the same with time limits bootstrapped (the replay buffer's timeouts)"),
-)
+#: Fields a case's row may hold (besides its name, the key).
+CASE_FIELDS = ("environment", "algo", "variant", "what", "protocol", "flips")
+
+
+def read_table(path: Path = CASES_TABLE) -> dict[str, Any]:
+    """The table, its cases as Case, checked: every case names a known field, an algorithm with
+    tiny numbers, and (when it flips a switch) another case."""
+    table = yaml.safe_load(path.read_text())
+    cases = []
+    for name, row in table["cases"].items():
+        unknown = sorted(set(row) - set(CASE_FIELDS))
+        missing = sorted({"environment", "algo", "variant", "what"} - set(row))
+        if unknown or missing:
+            raise ValueError(f"{path}: case {name}: " + "; ".join([f"unknown {unknown}"] * bool(unknown) + [f"missing {missing}"] * bool(missing)))
+        if row["algo"] not in table["algorithms"]:
+            raise ValueError(f"{path}: case {name}: algorithm {row['algo']!r} has no row under `algorithms` (its tiny numbers)")
+        if "flips" in row and row["flips"]["of"] not in table["cases"]:
+            raise ValueError(f"{path}: case {name} flips {row['flips']['switch']!r} of {row['flips']['of']!r}, which is no case")
+        cases.append(Case(name, **row))
+    return table | {"cases": tuple(cases)}
+
+
+TABLE = read_table()
+CASES: tuple[Case, ...] = TABLE["cases"]
 BY_NAME = {case.name: case for case in CASES}
+#: Training steps, evaluation interval and evaluation budget of every case; episodes end after at most LIMIT steps.
+TOTAL, EVERY, EVAL_STEPS, LIMIT = (TABLE["steps"][key] for key in ("total", "every", "eval_steps", "limit"))
 #: Each switch that changes rows, as two cases that differ by it alone: their rows differ by far
 #: more than the tolerance (tests/test_golden.py), so that the comparison sees such a change.
-SWITCHES = {
-    "input normalization": ("a2c-gym", "a2c-normalized-gym"),
-    "time limits, on-policy rollout": ("a2c-dmc", "a2c-bootstrap-dmc"),
-    "time limits, replay buffer": ("sac-dmc", "sac-bootstrap-dmc"),
-    "SAC's entropy": ("sac-gym", "sac-squashed-gym"),
-    "the 'linear' schedule": ("a2c-gym", "a2c-constant-gym"),
-}
+SWITCHES = {case.flips["switch"]: (case.flips["of"], case.name) for case in CASES if case.flips}
+
+
+def overlay(registry: Mapping[str, Any]) -> dict[str, Any]:
+    """Over config.yaml (`registry`): the table's protocol and variants, its algorithms' tiny numbers
+    as scaling overrides (merged over config.yaml's), every case's environment cut at LIMIT steps
+    after its registry wrappers, and the `golden` study of every case's environment and algorithm."""
+    environments = list(dict.fromkeys(case.environment for case in CASES))
+    return {
+        "protocol": TABLE["protocol"] | {"eval_steps": EVAL_STEPS},
+        "environments": {env: {"wrappers": [*registry["environments"][env]["wrappers"], {"time_limit": {"max_episode_steps": LIMIT}}]} for env in environments},
+        "variants": TABLE["variants"],
+        "scaling": {"enabled": True, "algorithms": TABLE["algorithms"]},
+        "studies": {
+            "golden": {
+                "title": f"Golden rows ({COMMAND})",
+                "environments": environments,
+                "algorithms": list(dict.fromkeys(case.algo for case in CASES)),
+                "variants": ["default"],
+                "epoch_steps": EVERY,
+                "epochs": TOTAL // EVERY,
+                "seeds": [0],
+            }
+        },
+    }
 
 
 def golden_config(case: Case) -> dict[str, Any]:
-    """config.yaml with the OVERLAY and the case's protocol overrides: a valid config."""
-    config = deep_merge(load_config(ROOT / "config.yaml"), OVERLAY)
+    """config.yaml with the table's overlay and the case's protocol overrides: a valid config."""
+    registry = load_config(ROOT / "config.yaml")
+    config = deep_merge(registry, overlay(registry))
     config["protocol"] = deep_merge(config["protocol"], case.protocol)
     check_config(config)
     return config
@@ -233,6 +181,11 @@ def read_tables(name: str) -> dict[str, pd.DataFrame]:
     return {table: pd.read_parquet(table_path(name, table)) for table in TABLES}
 
 
+def recorded(case: Case) -> dict[str, Any]:
+    """What golden.json records of a case's row in the table (besides its key, rows and spec)."""
+    return {"what": case.what, "environment": case.environment, "algo": case.algo, "variant": case.variant, "protocol": dict(case.protocol)}
+
+
 def version_problem(golden: Mapping[str, Any]) -> str | None:
     """Why the golden rows cannot be compared with this code's: they were made by another
     protocol version (PROTOCOL_VERSION moved without new golden rows, or they were made by newer code)."""
@@ -242,7 +195,7 @@ def version_problem(golden: Mapping[str, Any]) -> str | None:
     return (
         f"the golden rows in {GOLDEN_JSON.relative_to(ROOT)} were made with protocol version {made}, and "
         f"drlbench.plan.runs.PROTOCOL_VERSION is {runs.PROTOCOL_VERSION}: regenerate them with the new version "
-        "(python -m drlbench.jobs.golden --write) and commit them with the change"
+        f"({COMMAND} --write) and commit them with the change"
     )
 
 
@@ -262,25 +215,23 @@ def write(names: Sequence[str] | None = None, log=print) -> dict[str, Any]:
         tables = run(spec)
         for table, frame in tables.items():
             outputs.write_table(frame, table_path(case.name, table))
-        golden["cases"][case.name] = {
-            "what": case.what,
-            "environment": case.environment,
-            "algo": case.algo,
-            "variant": case.variant,
-            "protocol": dict(case.protocol),
-            "key": spec["key"],
-            "rows": {table: len(frame) for table, frame in tables.items()},
-            "spec": spec,
-        }
+        golden["cases"][case.name] = recorded(case) | {"key": spec["key"], "rows": {table: len(frame) for table, frame in tables.items()}, "spec": spec}
         log(
             f"{case.name}: {len(tables['evaluation'])} evaluation rows, {len(tables['training_episodes'])} training episodes, {time.perf_counter() - started:.1f} s"
         )
     golden["cases"] = {case.name: golden["cases"][case.name] for case in CASES if case.name in golden["cases"]}
     golden["made_with"] = versions()
-    golden["tolerance"] = {"rtol": RTOL, "atol": ATOL, "exact": list(EXACT) + ["every integer column"]}
-    golden["steps"] = {"total": TOTAL, "every": EVERY, "eval_steps": EVAL_STEPS}
-    outputs.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n", GOLDEN_JSON)
+    outputs.write_text(golden_text(golden), GOLDEN_JSON)
     return golden
+
+
+def golden_text(golden: Mapping[str, Any]) -> str:
+    """golden.json's text: the cases and versions of `golden`, with the tolerance and steps of this table."""
+    golden = dict(golden) | {
+        "tolerance": {"rtol": RTOL, "atol": ATOL, "exact": list(EXACT) + ["every integer column"]},
+        "steps": {"total": TOTAL, "every": EVERY, "eval_steps": EVAL_STEPS},
+    }
+    return json.dumps(golden, indent=1, sort_keys=True) + "\n"
 
 
 @dataclass
@@ -362,7 +313,7 @@ def failure_message(problems: Iterable[str]) -> str:
         + "\n  ".join(problems)
         + "\nA change that changes rows must move drlbench.plan.runs.PROTOCOL_VERSION (every run key then changes, so that no "
         "finished run of the old code is read beside the new ones) and regenerate the golden rows with it: "
-        "python -m drlbench.jobs.golden --write. If no row should have changed, the change is a bug."
+        f"{COMMAND} --write. If no row should have changed, the change is a bug."
     )
 
 
@@ -376,7 +327,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.list:
         for case in CASES:
-            print(f"{case.name:20} {case.environment:16} {case.algo:5} {case.variant:10} {case.what}")
+            print(f"{case.name:20} {case.environment:16} {case.algo:13} {case.variant:10} {case.what}")
         return 0
     started = time.perf_counter()
     if args.write:
