@@ -57,7 +57,7 @@ def identity(config, environment, algo, variant="default", seed=0, study="genera
 
 
 def independent_key(config, label, total_steps):
-    """A run's identity spelled from the config by hand (not through drlbench.runs): what it
+    """A run's identity spelled from the config by hand (not through drlbench.plan.runs): what it
     trains on, with which resolved algorithm entry, and its length where a 'linear' schedule
     makes it matter."""
     algorithm = resolve_algorithm(config, label.algo, label.variant)

@@ -84,3 +84,9 @@ def test_layout_md_states_the_contracts_layers_and_every_folder_of_the_package()
     listed = re.findall(r"^(workflow/drlbench/\S+/) ", page, re.M)
     folders = sorted(f"{path.parent.relative_to(ROOT).as_posix()}/" for path in (ROOT / "workflow" / "drlbench").rglob("__init__.py"))
     assert sorted(listed) == [folder for folder in folders if folder != "workflow/drlbench/"], (listed, folders)
+    tests = sorted(f"{path.relative_to(ROOT).as_posix()}/" for path in (ROOT / "tests").rglob("*") if path.is_dir() and "__pycache__" not in path.parts)
+    stated = re.findall(r"^(tests/\S+/) ", page, re.M)
+    assert sorted(stated) == [folder for folder in tests if not (folder.startswith("tests/data/") and folder != "tests/data/")], (stated, tests)
+    for folder in stated:
+        if "mirrors" in page.split(folder, 1)[1].split("\n", 1)[0]:
+            assert (ROOT / "workflow" / "drlbench" / folder.removeprefix("tests/")).is_dir(), folder

@@ -54,6 +54,9 @@ ALLOWED = {
         for name in ("drlbench.sb2", "drlbench.algorithms", "drlbench.models", "drlbench.sb2.SAC")
     },
     "workflow/drlbench/report/browser.py:drlbench.browser": "a logger's name, not a module",
+    "tests/plan/test_config.py:drlbench.protocol.sb2.SAC3": "a class that does not exist, refused",
+    "tests/protocol/test_before_layers.py": "loads files written before the move, by their old paths",
+    "tests/test_layers.py": "checks that an old path is the module itself",
 }
 
 
@@ -62,6 +65,7 @@ def mentioning_files():
     files = [*ROOT.glob("docs/*.md"), ROOT / "README.md", *workflow.glob("schemas/*.yaml"), ROOT / "config.yaml", *ROOT.glob("config/*.yaml")]
     files += [ROOT / ".test" / "config.yaml", workflow / "Snakefile", *workflow.rglob("*.smk")]
     files += [path for path in workflow.rglob("*.py") if "egg-info" not in str(path)]
+    files += [path for path in (ROOT / "tests").rglob("*.py") if path.name != "test_names.py"]  # its own names are the aliases under test
     return sorted(path for path in files if path.exists())
 
 

@@ -312,7 +312,7 @@ def test_lint_is_clean(tmp_path):
 
 
 def user_overlay(tmp_path, **entry):
-    """A tiny study of a user's own class (tests/test_algorithm_classes.py's package), alone."""
+    """A tiny study of a user's own class (tests/protocol/test_algorithm_classes.py's package), alone."""
     site = write_user_package(tmp_path / "site")
     algorithm = user_entry() | entry
     overlay = {

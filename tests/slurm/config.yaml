@@ -1,4 +1,4 @@
-# The SLURM test's configuration (tests/test_slurm.py), merged over config.yaml and
+# The SLURM test's configuration (tests/jobs/test_slurm_cluster.py), merged over config.yaml and
 # .test/config.yaml: the general study alone, a2c and trpo on gym/hopper, one seed, 30 epochs of
 # 128 steps (seconds each), long enough that trpo's run can be cancelled half-way and retried.
 select_studies: [general]

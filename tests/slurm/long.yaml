@@ -1,4 +1,4 @@
-# The SLURM test's run over several allocations (tests/test_slurm.py), merged over config.yaml:
+# The SLURM test's run over several allocations (tests/jobs/test_slurm_cluster.py), merged over config.yaml:
 # one a2c run on gym/hopper, four long epochs, in the `short` partition of tests/slurm/cluster.sh
 # (MaxTime 1 minute), so that training stops itself inside an epoch before each allocation ends
 # and its job requeues itself. The test sets epoch_steps from this machine's measured speed, so

@@ -8,7 +8,7 @@ with its Table Schema, and the protocol in the descriptor.
     matrices, tasks = score_matrices(package, "general")   # {algorithm: (runs, tasks) array} for rliable, and the tasks in column order
 
 `snakemake export` writes it; `frictionless validate results/export/datapackage.json` checks it,
-with what docs/statistics.md says to install (tests/test_export.py installs exactly that)."""
+with what docs/statistics.md says to install (tests/analysis/test_export.py installs exactly that)."""
 
 from __future__ import annotations
 

@@ -144,8 +144,8 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         "identity": identity,
         "schedule": spec["schedule"],
         # resumed_at: the checkpoints (steps) the run went on from after a kill or an allocation's
-        # end; its rows are those of an uninterrupted run all the same (tests/test_resume.py,
-        # tests/test_allocations.py). allocations: each training process's SLURM job, host and first step.
+        # end; its rows are those of an uninterrupted run all the same (tests/jobs/test_resume.py,
+        # tests/jobs/test_allocation.py). allocations: each training process's SLURM job, host and first step.
         "execution": {
             "eval_envs": eval_envs,
             "keep_snapshots": keep_snapshots,

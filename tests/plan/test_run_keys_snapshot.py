@@ -1,7 +1,7 @@
 """Finished runs stay finished: every run key and every train job's params (its spec) of the
 default, `.test` and thesis configurations, byte for byte against the snapshot taken before the
 cluster work (issue 26) began. A change here retrains the thesis; if one is meant, rewrite the
-snapshot with `DRLBENCH_WRITE_RUN_SNAPSHOT=1 python -m pytest tests/test_run_keys_snapshot.py`
+snapshot with `DRLBENCH_WRITE_RUN_SNAPSHOT=1 python -m pytest tests/plan/test_run_keys_snapshot.py`
 and say why in the commit."""
 
 import gzip

@@ -1,7 +1,7 @@
-"""Checks of a rendered page, through headless Chromium (drlbench.browser): that a screenshot of
+"""Checks of a rendered page, through headless Chromium (drlbench.report.browser): that a screenshot of
 it is not blank, and that its DOM, once its script ran, says the page is complete.
 
-The page's script (the report's, and tests/test_browser.py's pages) runs after load, adds the
+The page's script (the report's, and tests/report/test_browser.py's pages) runs after load, adds the
 class `broken` to every <img> whose naturalWidth is 0, then sets `document.body.dataset.ready =
 "true"`; without that script, or when it throws, the body lacks data-ready="true".
 

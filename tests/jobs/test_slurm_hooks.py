@@ -2,7 +2,7 @@
 partition's and a QOS's (an error naming both), the jobs the executor plugin would wait on for
 ever recognized from squeue's and sacct's words and ended (reported as errors, cancelled where
 they still sit in the queue, recorded for the status command), and a job's allocation end read
-from squeue. tests/test_slurm.py does the same through a real cluster."""
+from squeue. tests/jobs/test_slurm_cluster.py does the same through a real cluster."""
 
 import asyncio
 import json

@@ -1,4 +1,4 @@
-"""drlbench.browser and the page checks of tests/browser_checks.py on small hand-written pages:
+"""drlbench.report.browser and the page checks of tests/report/browser_checks.py on small hand-written pages:
 a screenshot of a page with a heading, a table and an embedded PNG is not blank and a blank
 page's is; the DOM names a broken image, a page whose script did not run, missing images and a
 missing table of contents; the PDF has pages; the seconds until a page is ready, and a

@@ -1,15 +1,15 @@
-"""drlbench.claims: the thesis's claims file against its schema and the thesis configuration, and
+"""drlbench.analysis.claims and drlbench.plan.thesis_claims: the thesis's claims file against its schema and the thesis configuration, and
 verdicts on toy per-seed tables built so that the answer is known (confirmed, contradicted, not
 significant, not reached yet, not run here), with Holm's correction over a section's family; the
 mapping of the thesis's epoch windows and the per-study k of "the later epochs"."""
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from helpers import ROOT
 from scipy import stats
 
 from drlbench.analysis import claims as claims_module
@@ -17,8 +17,6 @@ from drlbench.analysis.claims import claim_epochs, decide, verdicts
 from drlbench.plan.config import METRICS, ConfigError, check_config, fill_defaults, last_k_of, load_config
 from drlbench.plan.thesis_claims import VERDICTS, check_claims, load_claims
 from drlbench.stats import hypothesis
-
-ROOT = Path(__file__).resolve().parent.parent
 
 # --- the claims file -------------------------------------------------------------------------
 

@@ -6,10 +6,9 @@ import json
 from pathlib import Path
 
 import pytest
+from helpers import ROOT
 
 from drlbench.plan import runs
-
-ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module")

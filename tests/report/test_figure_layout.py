@@ -2,7 +2,7 @@
 kind of figure, every text it draws (titles, axis and tick labels, legend, notes in the panels)
 lies inside the image, no two texts overlap, and no panel's texts or the legend overlap another
 panel. Measured with matplotlib's renderer on the texts a draw actually draws, on the small tables
-of test_plots and on wider ones: long labels, large numbers, several rows."""
+of test_figure_kinds and on wider ones: long labels, large numbers, several rows."""
 
 import matplotlib.pyplot as plt
 import pytest

@@ -1,4 +1,4 @@
-"""drlbench.statistics against scipy and hand-worked numbers: Welch's and the one-sample t-test,
+"""drlbench.stats against scipy and hand-worked numbers: Welch's and the one-sample t-test,
 Holm's correction, effect size, power and seeds needed (Cohen 1988), IQM and the other score
 aggregates, the stratified bootstrap, probability of improvement and performance profiles."""
 

@@ -1,13 +1,12 @@
 import re
-from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
+from helpers import ROOT
 
 from drlbench.analysis.published import TABLE_COLUMNS, load_published, nearest_epoch, published_table
 
-ROOT = Path(__file__).resolve().parent.parent
 PUBLISHED = ROOT / "workflow" / "resources" / "published.yaml"
 
 # The reference notes' tables ("published-results.md", sections "PyBullet (thesis libraries)",

@@ -5,11 +5,11 @@ which drlbench._moved maps onto the new ones."""
 
 import json
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import ROOT
 from stable_baselines3.common.vec_env import VecNormalize
 
 from drlbench.jobs.train import train
@@ -19,7 +19,7 @@ from drlbench.protocol.models import make_training_env
 from drlbench.protocol.sb2.ddpg import DDPG
 from drlbench.store.outputs import read_manifest
 
-DATA = Path(__file__).parent / "data" / "before_layers"
+DATA = ROOT / "tests" / "data" / "before_layers"
 
 
 def test_a_finished_run_keeps_its_key():

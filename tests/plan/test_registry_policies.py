@@ -181,7 +181,7 @@ def toy_rows(policy, n_envs, budget=600):
 def test_recurrent_evaluation_batched_equals_one_by_one(trained):
     """As for every view: the same episodes, seeds and lengths exactly; the floats to the
     rounding of a batched matrix product against a single row's (pandas' rtol 1e-5, as
-    tests/test_training.py compares the MLP views' reevaluation)."""
+    tests/jobs/test_train.py compares the MLP views' reevaluation)."""
     run, model = trained
     rows = {n: toy_rows(greedy_policy(model, None, run), n) for n in (1, 3, 8)}
     assert len(rows[1]) >= 20 and rows[1]["length"].nunique() > 5  # slots are reused unevenly

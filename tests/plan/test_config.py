@@ -123,7 +123,7 @@ def test_misspelled_key(config):
 
 def test_class_that_is_not_a_module_path(config):
     config["algorithms"]["a2c"]["class"] = "__import__('os').system"
-    expect_error(config, "algorithms.a2c.class", "does not match")  # more: tests/test_algorithm_classes.py
+    expect_error(config, "algorithms.a2c.class", "does not match")  # more: tests/protocol/test_algorithm_classes.py
 
 
 def test_bad_enumerations(config):

@@ -2,7 +2,7 @@
 checkpoint inside an epoch, and the run resumed in the next allocations ends with the rows and
 parameters of a run trained in one go; checkpoints inside an epoch change no row; an allocation
 that gets nowhere does not requeue itself for ever. The allocation's end is simulated here (the
-SLURM test, tests/test_slurm.py, runs it through a real partition's time limit)."""
+SLURM test, tests/jobs/test_slurm_cluster.py, runs it through a real partition's time limit)."""
 
 import json
 from dataclasses import dataclass

@@ -1,6 +1,6 @@
-"""drlbench.analysis on hand-made per-seed tables (the columns of metrics.seed_means): which pairs
+"""drlbench.analysis on hand-made per-seed tables (the columns of drlbench.analysis.aggregation.seed_means): which pairs
 are compared and in which Holm family, the epoch windows, normalized scores, their aggregates and
-rankings, each checked against numbers worked out by hand or recomputed with drlbench.statistics
+rankings, each checked against numbers worked out by hand or recomputed with drlbench.stats
 from the raw values."""
 
 import numpy as np

@@ -8,7 +8,7 @@ from pathlib import Path
 import golden  # workflow/golden.py (pyproject.toml's pythonpath)
 import pandas as pd
 import pytest
-from helpers import identity
+from helpers import ROOT, identity
 
 from drlbench.analysis.aggregation import aggregate_study
 from drlbench.jobs import train as train_job
@@ -81,7 +81,7 @@ def test_version_2_changes_every_key(config, monkeypatch):
 
 
 def test_a_manifest_without_a_version_is_version_1():
-    manifest = json.loads((Path(__file__).parent / "data" / "before_layers" / "manifest.json").read_text())
+    manifest = json.loads((ROOT / "tests" / "data" / "before_layers" / "manifest.json").read_text())
     assert "protocol_version" not in manifest
     assert runs.protocol_version_of(manifest) == 1
     assert runs.protocol_version_of({"protocol_version": 2}) == 2

@@ -1,7 +1,7 @@
 """The figures rule's drawing: a study's figures drawn across processes are the same files, byte for
 byte, as drawn in one; each is written atomically as a palette PNG close to matplotlib's rendering;
 a figure that fails fails the job; the theme is seaborn's, without importing it. On the small
-tables of test_plots."""
+tables of test_figure_kinds."""
 
 from pathlib import Path
 
