@@ -4,7 +4,7 @@
 # libraries, 2 seeds; the other studies make their point on one task with fewer algorithms, and
 # share runs with it. The protocol's numbers are scaled down: every value that differs from the
 # thesis's, and what each study leaves out, is listed in the report's scaling table. Learning
-# itself takes longer: config/learn.yaml (about an hour). The thesis's scale: config/thesis.yaml.
+# itself takes longer: config/learn.yaml (minutes, per machine: README). The thesis's scale: config/thesis.yaml.
 #
 # Two parts:
 #   WHAT RUNS, first: the studies (environments x algorithms x variants x seeds, for so many

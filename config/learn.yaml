@@ -23,7 +23,7 @@ studies:
   learning:
     title: See it learn, off-policy (Gym Hopper, the thesis's hyperparameters)
     note: >-
-      Does SAC learn within the hour on a laptop? Gym Hopper, the thesis's hyperparameters and
+      Does SAC learn on a laptop, in minutes? Gym Hopper, the thesis's hyperparameters and
       (400, 300) networks, three seeds, 6 epochs of 4096 steps (24576 steps, 0.75% of the
       thesis's 3276800). It starts learning after the thesis's random warm-up (learning_starts:
       10000 steps), so the curve is flat until then.

@@ -116,7 +116,7 @@ def deviation_markdown(config: Mapping[str, Any]) -> str:
     """Each studied contender's deviation table in Markdown, at the configuration's values (no
     run's models): what docs/studies.md prints for config/thesis.yaml (a test keeps them equal)."""
     parts = []
-    for algo in dict.fromkeys(algo for study in config["studies"].values() for algo in study.get("contenders", [])):
+    for algo in dict.fromkeys(algo for study in config["studies"].values() for algo in study["contenders"]):
         frame = deviation_table(config, algo)
         if frame is None:
             continue

@@ -64,7 +64,7 @@ def miniature_text(config: Mapping[str, Any]) -> str | None:
     where every study is at it: 'Each run trains 512 to 896 steps (the thesis's: 3,276,800 and
     5,734,400), over 2 seeds (25), ...'. A contenders study is left out: its chapter states its
     own seeds and scale (the thesis configuration runs it at 10 seeds)."""
-    sizes = [study_scale(config, name) for name, study in config["studies"].items() if not study.get("contenders")]
+    sizes = [study_scale(config, name) for name, study in config["studies"].items() if not study["contenders"]]
     if all(size["thesis_scale"] for size in sizes):
         return None
 

@@ -44,9 +44,9 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
     for name, study in config["studies"].items():
         files = {f["kind"]: f["file"] for f in inputs.analysis if f["study"] == name and f.get("task") is None}
         scores = inputs.of_study(name, "score_intervals")
-        if not len(scores) or study.get("contenders"):  # a contenders study's aggregates are its own chapter's
+        if not len(scores) or study["contenders"]:  # a contenders study's aggregates are its own chapter's
             continue
-        title = study.get("title", name)
+        title = study["title"]
         sections.append(
             section(
                 title,

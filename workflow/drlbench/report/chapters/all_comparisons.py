@@ -22,11 +22,11 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
             share = f"{int(rows['significant'].sum())} of {len(rows)} tests significant after Holm's correction"
             sections.append(
                 section(
-                    study.get("title", name),
+                    study["title"],
                     table(
                         comparison_table(rows),
                         (
-                            f"{study.get('title', name)}, J and R: every pair of algorithms (kind 'algorithms') and every algorithm's arms "
+                            f"{study['title']}, J and R: every pair of algorithms (kind 'algorithms') and every algorithm's arms "
                             f"(kind 'arms'), at the final epoch and over the last {k} epochs; {share}. Every metric is in "
                             "results/statistics/comparisons.parquet."
                         ),

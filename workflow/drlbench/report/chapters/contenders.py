@@ -102,10 +102,10 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
     config = inputs.config
     sections = []
     for name, study in config["studies"].items():
-        contenders = study.get("contenders")
+        contenders = study["contenders"]
         if not contenders:
             continue
-        title = study.get("title", name)
+        title = study["title"]
         steps = study["epochs"] * epoch_steps_of(config, study)
         caveat = (
             f"{title}: {len(seeds_of(study))} seeds per algorithm and task, {study['epochs']} epochs of {epoch_steps_of(config, study)} "

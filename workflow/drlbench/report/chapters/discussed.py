@@ -56,11 +56,11 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
     config, analysis = inputs.config, inputs.analysis
     sections = []
     for name, study in config["studies"].items():
-        title = study.get("title", name)
+        title = study["title"]
         bias = per_task_figures(analysis, name, title, "bias", "value-estimate bias V − J per algorithm, 95% band over seeds.")
         sections.append(section(f"Value-estimate bias: {title}", bias))
     for name, study in config["studies"].items():
-        title = study.get("title", name)
+        title = study["title"]
         cost = per_task_figures(
             analysis, name, title, "cost", "return R against the cumulative training time, wall-clock (top) and CPU (bottom) hours, mean over seeds."
         )

@@ -62,7 +62,7 @@ def _networks(config: Mapping[str, Any], algo: str, variant: str, models: Sequen
 
 def _unscaled_rows(config: Mapping[str, Any], models_of: Mapping[tuple[str, str], Sequence[Mapping[str, Any]]]) -> list[dict[str, str]]:
     """Each studied algorithm with no scaling overrides, its own or by scale_like: it runs at its entry's values beside scaled ones."""
-    rows, overrides, studied = [], config["scaling"].get("algorithms", {}), {}
+    rows, overrides, studied = [], config["scaling"]["algorithms"], {}
     for study in config["studies"].values():
         for algo in study["algorithms"]:
             studied.setdefault(algo, study["variants"][0])
@@ -139,14 +139,14 @@ def scaling_rows(config: Mapping[str, Any], models_of: Mapping[tuple[str, str], 
                 )
     if config["scaling"]["enabled"]:
         for field, base_of in (("algorithms", lambda n: config["algorithms"][n]), ("variants", lambda n: deep_merge({}, config["variants"][n]))):
-            for name, override in config["scaling"].get(field, {}).items():
+            for name, override in config["scaling"][field].items():
                 for path, value in _leaves(override):
                     thesis = _get(base_of(name), path)
                     if thesis != value:
                         rows.append({"what": f"{name}.{'.'.join(path)}", "thesis": show(thesis), "here": show(value)})
         for name, algorithm in config["algorithms"].items():  # an entry scaled as another (scale_like), set against its own values
             like = algorithm.get("scale_like")
-            for path, value in _leaves(config["scaling"].get("algorithms", {}).get(like, {}) if like else {}):
+            for path, value in _leaves(config["scaling"]["algorithms"].get(like, {}) if like else {}):
                 if _get(algorithm, path) != value:
                     rows.append({"what": f"{name}.{'.'.join(path)} (scale_like: {like})", "thesis": show(_get(algorithm, path)), "here": show(value)})
         rows += _unscaled_rows(config, models_of or {})
@@ -267,7 +267,7 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
     scaled = scaling_rows(config, inputs.models_of)
     manifests = {m["key"]: m for m in inputs.manifests}
     hyperparameters = hyperparameter_table(manifests, inputs.all_index) if manifests else None
-    contenders = {algo: study["variants"][0] for study in config["studies"].values() for algo in study.get("contenders", [])}
+    contenders = {algo: study["variants"][0] for study in config["studies"].values() for algo in study["contenders"]}
     stack = software_versions()  # what is installed, as the versions table reads it
     protocol = macro("protocol", protocol=protocol_used(inputs.manifests), thesis_protocol=THESIS_PROTOCOL, policy_types=policy_type_rows(config))
     differences = macro(

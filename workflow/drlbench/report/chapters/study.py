@@ -138,14 +138,14 @@ def _study_chapter(inputs: Inputs, name: str) -> dict[str, Any]:
         text(
             f"Environments {', '.join(study['environments'])}; algorithms {', '.join(study['algorithms'])}; variants "
             f"{', '.join(study['variants'])}"
-            + (" (others per environment and algorithm: see the figure captions)" if study.get("variants_for") else "")
+            + (" (others per environment and algorithm: see the figure captions)" if study["variants_for"] else "")
             + f"; seeds {', '.join(map(str, seeds_of(study)))}; {study['epochs']} epochs of {epoch_steps} steps "
             f"({study['epochs'] * epoch_steps} training steps per run). {int(index['finished'].sum())} of {len(index)} runs asked "
             f"for have finished; they are {index['run'].nunique()} distinct runs, shared with the other studies where their "
             "configurations agree."
         )
     ]
-    if study.get("note"):
+    if study["note"]:
         intro.append(text(study["note"], note=True))
     completeness = completeness_table(index)
     nonfinite = nonfinite_table(aggregate)
@@ -182,7 +182,7 @@ def _study_chapter(inputs: Inputs, name: str) -> dict[str, Any]:
             )
         )
     arms = comparisons[(comparisons["kind"] == "arms") & (comparisons["window"] == "final")]
-    if study.get("contrast") and len(arms):
+    if study["contrast"] and len(arms):
         first, second = study["contrast"]
         sections.append(
             section(
@@ -220,4 +220,4 @@ def _study_chapter(inputs: Inputs, name: str) -> dict[str, Any]:
     sections.append(section("Which differences are significant", *matrices))
     if len(timing):
         sections.append(section("Compute", table(compute_table(timing), "Compute per run, mean over seeds (seconds).")))
-    return chapter(f"study-{name}", study.get("title", name), intro, sections)
+    return chapter(f"study-{name}", study["title"], intro, sections)

@@ -73,10 +73,10 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
         rankings = inputs.of_study(name, "rankings").drop(columns="study").dropna(axis=1, how="all").round(2)
         sections.append(
             section(
-                study.get("title", name),
+                study["title"],
                 table(
                     best,
-                    f"{study.get('title', name)}: per environment, the arm with the highest mean undiscounted return R at the "
+                    f"{study['title']}: per environment, the arm with the highest mean undiscounted return R at the "
                     "final epoch, its 95% Student-t interval over seeds, and the arms that Welch's test (Holm-corrected within "
                     "the environment's pairs) cannot tell from it at these seeds.",
                 )
