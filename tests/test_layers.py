@@ -90,3 +90,12 @@ def test_layout_md_states_the_contracts_layers_and_every_folder_of_the_package()
     for folder in stated:
         if "mirrors" in page.split(folder, 1)[1].split("\n", 1)[0]:
             assert (ROOT / "workflow" / "drlbench" / folder.removeprefix("tests/")).is_dir(), folder
+
+
+def test_no_two_modules_of_the_package_share_a_name():
+    """A name says what a module is, once: `plan/claims.py` beside `analysis/claims.py` sent a reader
+    to the wrong one."""
+    from collections import Counter
+
+    names = Counter(path.name for path in (ROOT / "workflow" / "drlbench").rglob("*.py") if path.name != "__init__.py")
+    assert [name for name, count in names.items() if count > 1] == []
