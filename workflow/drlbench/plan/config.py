@@ -112,13 +112,16 @@ def _validator() -> jsonschema.protocols.Validator:
     return jsonschema.validators.extend(jsonschema.Draft202012Validator, {"properties": set_defaults})(schema)
 
 
-def _fill_study_titles(config: Mapping[str, Any]) -> None:
-    """The one default that is not the schema's: a study's title is its name."""
+def _filled_errors(config: dict[str, Any]) -> list[jsonschema.ValidationError]:
+    """What the schema refuses of `config`, its defaults filled in place as it validates, and the
+    one default that is not the schema's: a study's title is its name."""
+    errors = list(_validator().iter_errors(config))
     studies = config.get("studies")
     if isinstance(studies, dict):
         for name, study in studies.items():
             if isinstance(study, dict):
                 study.setdefault("title", name)
+    return errors
 
 
 def fill_defaults(config: dict[str, Any]) -> dict[str, Any]:
@@ -130,9 +133,7 @@ def fill_defaults(config: dict[str, Any]) -> dict[str, Any]:
     is wrong. Idempotent. What depends on another key is never filled (an overlay merged after
     loading would not reach it): a study's epoch_steps (epoch_steps_of), an entry's threads,
     scale_like and policy, figures.groups, select_studies."""
-    for _ in _validator().iter_errors(config):
-        pass
-    _fill_study_titles(config)
+    _filled_errors(config)
     return config
 
 
@@ -184,10 +185,8 @@ def _misplaced_errors(config: Mapping[str, Any]) -> list[str]:
 
 def _schema_errors(config: dict[str, Any]) -> list[str]:
     """What the schema refuses, each naming its key; fills the defaults as it validates."""
-    errors = list(_validator().iter_errors(config))
-    _fill_study_titles(config)
     messages = []
-    for error in sorted(errors, key=lambda e: list(map(str, e.absolute_path))):
+    for error in sorted(_filled_errors(config), key=lambda e: list(map(str, e.absolute_path))):
         key = _key(error.absolute_path)
         message = error.message
         if error.validator == "enum":

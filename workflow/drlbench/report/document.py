@@ -7,7 +7,6 @@ thesis only discussed; method, versions and hyperparameters close it. Each chapt
 from __future__ import annotations
 
 import datetime
-from collections.abc import Mapping, Sequence
 from typing import Any
 
 import jinja2
@@ -30,27 +29,15 @@ def render(chapters: list[dict[str, Any]], **context: Any) -> str:
     return env.get_template(TEMPLATE).render(chapters=chapters, images=images, **context)
 
 
-def build_report(
-    config: Mapping[str, Any],
-    environments: str,
-    indexes: Mapping[str, str],
-    aggregates: Mapping[str, str],
-    timings: Mapping[str, str],
-    figures: Sequence[Mapping[str, Any]],
-    manifests: Sequence[str],
-    partial: bool,
-    statistics: Mapping[str, str],
-    analysis: Sequence[Mapping[str, Any]],
-) -> str:
-    """Every argument is a path or data the pipeline produced (Inputs.read); partial: the report
-    of the runs that have finished, which its first screen says."""
-    inputs = Inputs.read(config, environments, indexes, aggregates, timings, figures, manifests, statistics, analysis)
+def build_report(inputs: Inputs, partial: bool) -> str:
+    """The page of what the pipeline produced (Inputs.read); partial: the report of the runs that
+    have finished, which its first screen says."""
     index = inputs.all_index
     return render(
         numbered([c for module in CHAPTERS for c in module.chapters(inputs)]),
         built=f"{datetime.datetime.now(datetime.UTC):%Y-%m-%d %H:%M} UTC",
         partial=partial,
-        miniature=miniature_text(config),
+        miniature=miniature_text(inputs.config),
         runs={
             "asked": len(index),
             "distinct": index["run"].nunique(),
