@@ -221,6 +221,11 @@ def _truncated(path):
         ("final", "truncated"),
     ],
 )
+def tree_state(root):
+    """Every file under `root` with its size and modification time: what a dry run must not change."""
+    return {path: (path.stat().st_size, path.stat().st_mtime_ns) for path in root.rglob("*") if path.is_file()}
+
+
 def test_a_deleted_or_damaged_output_is_rebuilt(workdir, plan, output, damage):
     # Snakemake declares a run's manifest alone; the run's other files are checked against the
     # sizes it records, and a run that no longer matches is set aside (its manifest renamed) and trained.
@@ -233,12 +238,17 @@ def test_a_deleted_or_damaged_output_is_rebuilt(workdir, plan, output, damage):
             shutil.rmtree(paths[output]) if paths[output].is_dir() else paths[output].unlink()
         else:
             _truncated(paths[output])
+        files_before = tree_state(workdir / "results")
         result = snakemake(workdir, "-n", "--quiet", "rules")
-        assert job_counts(result)["train"] == 1
+        assert job_counts(result)["train"] == 1  # listed by the dry run ...
         said = result.stdout + result.stderr
-        assert f"{runs.run_dir(key)}: {runs.OUTPUTS[output]}" in said and "it is trained again" in said
-        assert not paths["manifest"].exists() and paths["manifest"].with_name(runs.DAMAGED_MANIFEST).exists()
-        assert job_counts(snakemake(workdir, "-n", "--quiet", "rules"))["train"] == 1  # still, once set aside
+        assert f"{runs.run_dir(key)}: {runs.OUTPUTS[output]}" in said and "would be set aside" in said
+        assert tree_state(workdir / "results") == files_before  # ... which changes no file
+        if (output, damage) == ("evaluation", "truncated"):  # a real run sets it aside, then trains it alone
+            result = snakemake(workdir, "--cores", "1", targets=[str(paths["manifest"].relative_to(workdir))])
+            said = result.stdout + result.stderr
+            assert f"is now {runs.DAMAGED_MANIFEST}" in said and job_counts(result)["train"] == 1
+            assert runs.damage(key, workdir) is None and not paths["manifest"].with_name(runs.DAMAGED_MANIFEST).exists()
     finally:
         shutil.rmtree(workdir / runs.run_dir(key))
         shutil.copytree(saved, workdir / runs.run_dir(key))

@@ -111,7 +111,7 @@ def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
     return path
 
 
-def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path, monkeypatch):
+def test_a_damaged_checkpoint_is_named_set_aside_and_the_run_starts_over(config, tmp_path, monkeypatch):
     spec = spec_of(config, "gym/hopper", "ppo2")
     directory = tmp_path / "damaged" / "checkpoints"
     path = die_after_the_first_checkpoint(spec, outputs(tmp_path / "damaged"), directory, monkeypatch)
@@ -119,37 +119,50 @@ def test_a_damaged_checkpoint_is_named_and_the_run_starts_over(config, tmp_path,
     size = state.stat().st_size
     state.write_bytes(state.read_bytes()[: size // 2])  # truncated, as by a full disk
 
-    identification = {"run": spec["key"], "spec": runs.spec_digest(spec)}
+    identification = checkpoints.identification(spec)
     with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path}: state.pkl is \d+ bytes, \d+ written"):
         checkpoints.read(path, identification)
-    state.write_bytes(b"\x80garbage" + bytes(size - 8))  # the right size, unreadable
-    with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path} cannot be read"):
+    state.write_bytes(b"\x80garbage" + bytes(size - 8))  # the right size, read whole, not unpickled
+    with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path} cannot be unpickled"):
         checkpoints.read(path, identification)
-    other = dict(identification, spec="0" * 64)
-    with pytest.raises(checkpoints.CheckpointError, match="belongs to another run"):
-        checkpoints.read(path, other)
+    with pytest.raises(checkpoints.CheckpointError, match="belongs to another run or identity"):
+        checkpoints.read(path, dict(identification, identity="0" * 64))
 
     warnings = []
     assert checkpoints.latest(directory, identification, discard=warnings.append) is None
-    assert len(warnings) == 1 and str(path) in warnings[0] and not path.exists()
+    (aside,) = checkpoint_paths.set_aside_dir(directory).iterdir()
+    assert len(warnings) == 1 and str(path) in warnings[0] and "set aside" in warnings[0] and not path.exists()
+    assert aside.name == f"{path.name.partition('-')[2]}-{path.name}" and (aside / "state.pkl").read_bytes()[:8] == b"\x80garbage"
     train.train(spec, outputs(tmp_path / "damaged"), eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
     plain = outputs(tmp_path / "plain")
     train.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert_same_run(spec, plain, outputs(tmp_path / "damaged"))
 
 
-def test_a_checkpoint_that_cannot_be_restored_is_removed_so_the_next_attempt_starts_over(config, tmp_path, monkeypatch):
+def test_a_checkpoint_that_no_longer_fits_the_code_is_left_in_place_and_named(config, tmp_path, monkeypatch):
+    """A restore that fails, or an ImportError unpickling, is a change of code, not damage: the
+    job fails naming it, and the checkpoint stays for the code that can read it."""
     spec = spec_of(config, "gym/hopper", "ppo2")
     out, directory = outputs(tmp_path / "run"), tmp_path / "run" / "checkpoints"
     path = die_after_the_first_checkpoint(spec, out, directory, monkeypatch)
+    boundary = checkpoint_paths.checkpoint_steps(path.name)
 
     def unfit(model, state):
         raise ValueError("a changed network")
 
     monkeypatch.setattr(checkpoints, "restore", unfit)
-    with pytest.raises(checkpoints.CheckpointError, match=rf"checkpoint {path} could not be restored \(ValueError: a changed network\); removed"):
+    with pytest.raises(checkpoints.WrittenByOtherCode, match=rf"checkpoint {path} could not be restored \(ValueError: a changed network\)"):
         train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
-    assert not path.exists() and not out["manifest"].exists()
     monkeypatch.undo()
+
+    def moved(handle):
+        raise ModuleNotFoundError("No module named 'drlbench.old_name'")
+
+    monkeypatch.setattr(checkpoints.cloudpickle, "load", moved)
+    with pytest.raises(checkpoints.WrittenByOtherCode, match=r"written by other code: unpickling it raised ModuleNotFoundError"):
+        train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    monkeypatch.undo()
+    assert checkpoint_paths.finished_checkpoints(directory) == [(boundary, path)] and not out["manifest"].exists()
+    assert not checkpoint_paths.set_aside_dir(directory).exists()
     train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
-    assert read_manifest(out["manifest"])["execution"]["resumed_at"] == []  # started over
+    assert read_manifest(out["manifest"])["execution"]["resumed_at"] == [boundary]

@@ -1,7 +1,9 @@
 """A finished run is one whose files match its manifest: Snakemake declares the manifest alone,
 and a run with a file missing, truncated or rewritten since is set aside and trained again."""
 
+import errno
 import json
+import os
 
 import pytest
 
@@ -71,13 +73,44 @@ def test_a_manifest_from_before_files_were_recorded_is_checked_for_what_it_knows
     assert runs.damage(KEY, root) == "training_episodes.parquet is missing; snapshots/0000000100.pt has 1 bytes, its manifest recorded 100"
 
 
-def test_a_damaged_run_is_set_aside_and_nothing_else_is_touched(run):
+def test_a_damaged_run_is_found_without_a_change_then_set_aside_and_nothing_else_is_touched(run):
     root = run["manifest"].parents[5]
     before = {path: path.read_bytes() for path in run["manifest"].parent.rglob("*") if path.is_file() and path != run["manifest"]}
-    assert runs.set_aside_damaged([KEY], root) == {}
-    assert run["manifest"].exists()
+    assert runs.damaged_runs([KEY], root) == {}
     run["final"].joinpath("model.zip").write_bytes(b"x" * 10)
     before[run["final"] / "model.zip"] = b"x" * 10
-    assert runs.set_aside_damaged([KEY, "Hopper-v4/SAC-0123456789/1"], root) == {KEY: "final/model.zip has 10 bytes, its manifest recorded 100"}
+    found = runs.damaged_runs([KEY, "Hopper-v4/SAC-0123456789/1"], root)
+    assert found == {KEY: "final/model.zip has 10 bytes, its manifest recorded 100"}
+    assert run["manifest"].exists()  # finding changes nothing
+    runs.set_aside(KEY, root)
     assert not run["manifest"].exists() and run["manifest"].with_name(runs.DAMAGED_MANIFEST).exists()
     assert {path: path.read_bytes() for path in run["manifest"].parent.rglob("*") if path.is_file() and path.name != runs.DAMAGED_MANIFEST} == before
+
+
+def test_an_io_error_is_no_damage(run, monkeypatch):
+    """EIO reading the manifest or stating a file (a file server's passing fault) proves nothing:
+    damage raises it, and damaged_runs takes the run as it stands and says so."""
+    root = run["manifest"].parents[5]
+    real_stat = os.stat
+
+    def failing_stat(path, *args, **kwargs):
+        if str(path).endswith("model.zip"):
+            raise OSError(errno.EIO, "Input/output error", str(path))
+        return real_stat(path, *args, **kwargs)
+
+    monkeypatch.setattr(os, "stat", failing_stat)
+    with pytest.raises(OSError, match="Input/output error"):
+        runs.damage(KEY, root)
+    said = []
+    assert runs.damaged_runs([KEY], root, unreadable=lambda key, error: said.append((key, error.errno))) == {}
+    assert said == [(KEY, errno.EIO)] and run["manifest"].exists()
+    monkeypatch.undo()
+    real_open = open
+
+    def failing_open(path, *args, **kwargs):
+        if str(path).endswith("manifest.json"):
+            raise OSError(errno.ESTALE, "Stale file handle", str(path))
+        return real_open(path, *args, **kwargs)
+
+    monkeypatch.setattr("builtins.open", failing_open)
+    assert runs.damaged_runs([KEY], root) == {} and run["manifest"].exists()

@@ -87,17 +87,43 @@ def spec_of(wildcards):
 # A run declares its manifest alone (training writes it last, atomically, with every other file's
 # size): thousands of runs' other files would cost the plan more than the runs' jobs do. A finished
 # run whose files no longer match its manifest (one deleted, truncated or rewritten) is trained
-# again: its manifest is set aside here, before Snakemake plans (in partial mode it only counts
-# as missing).
-if not PARTIAL:
-    for key, problem in runs.set_aside_damaged(list(PLAN.specs)).items():
-        logger.warning(f"{runs.run_dir(key)}: {problem}; it is trained again (its manifest is now {runs.DAMAGED_MANIFEST})")
+# again. Only the workflow's main process looks, once, before it plans (never the Snakemake a
+# cluster job starts on its node, whose file system may show a file late): a dry run lists such a
+# run among the jobs to run and changes no file; a real run sets its manifest aside first. In
+# partial mode a damaged run only counts as missing.
+def look_for_damage(execute):
+    @functools.wraps(execute)
+    def execute_after_looking(*args, **kwargs):
+        unreadable = lambda key, error: logger.warning(f"{runs.run_dir(key)}: its files cannot be read now ({error}); taken as they stand")
+        damaged = runs.damaged_runs(list(PLAN.specs), unreadable=unreadable)
+        plugin = kwargs.get("executor_plugin", args[0] if args else None)
+        dry = plugin is not None and plugin.common_settings.dryrun_exec
+        for key, problem in damaged.items():
+            if not dry:
+                runs.set_aside(key)
+            logger.warning(f"{runs.run_dir(key)}: {problem}; it is trained again (its manifest "
+                           + ("would be set aside)" if dry else f"is now {runs.DAMAGED_MANIFEST})"))
+        if dry and damaged:
+            settings = workflow.dag_settings
+            settings.forcerun = frozenset(settings.forcerun) | {runs.run_outputs(key)["manifest"] for key in damaged}
+        return execute(*args, **kwargs)
+
+    return execute_after_looking
+
+
+if not PARTIAL and workflow.is_main_process:
+    workflow.execute = look_for_damage(workflow.execute)
 
 
 @functools.cache
 def finished(key):
     """A run is finished once its manifest exists and its files match it."""
-    return os.path.exists(runs.run_outputs(key)["manifest"]) and (not PARTIAL or runs.damage(key) is None)
+    if not os.path.exists(runs.run_outputs(key)["manifest"]):
+        return False
+    try:
+        return not PARTIAL or runs.damage(key) is None
+    except OSError:  # cannot be read now: left out of this partial report
+        return False
 
 
 def study_keys(study):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import shutil
+import os
 import socket
 import time
 from collections.abc import Mapping
@@ -96,8 +96,12 @@ class EvaluationCallback(BaseCallback):
     def set_state(self, state: Mapping[str, Any]) -> None:
         for timesteps, size in state["snapshot_bytes"].items():
             path = runs.snapshot_path(self.snapshots, timesteps)
-            if not path.exists() or path.stat().st_size != size:
-                raise checkpoints.CheckpointError(f"the checkpoint's snapshot {path} is missing or damaged")
+            try:
+                found = os.stat(path).st_size
+            except FileNotFoundError:
+                found = None  # an I/O error propagates: it proves nothing
+            if found != size:
+                raise checkpoints.CheckpointError(f"the checkpoint's snapshot {path} is {found} bytes, {size} written (missing or damaged)")
         self.next, self.timing_rows, self.episode_rows = state["next"], list(state["timing_rows"]), list(state["episode_rows"])
         self.snapshot_bytes = dict(state["snapshot_bytes"])
         self.evaluator.frames, self.evaluator.timing = list(state["evaluation_frames"]), list(state["evaluation_timing"])
@@ -143,10 +147,12 @@ class EvaluationCallback(BaseCallback):
             path = self.resume_from["path"]
             try:
                 checkpoints.restore(self.model, self.resume_from)
-            except Exception as error:  # so that the next attempt starts over instead of failing alike
-                shutil.rmtree(path, ignore_errors=True)
-                raise checkpoints.CheckpointError(
-                    f"checkpoint {path} could not be restored ({type(error).__name__}: {error}); removed, so the next attempt starts the run over"
+            except OSError:
+                raise
+            except Exception as error:  # read whole and checked: what no longer fits is the code
+                raise checkpoints.WrittenByOtherCode(
+                    f"checkpoint {path} could not be restored ({type(error).__name__}: {error}): it no longer fits this code. It is "
+                    f"left in place: install the code that wrote it to resume, or move {path} away to start the run over"
                 ) from error
             self.resume_from = None
         self._start_clock()

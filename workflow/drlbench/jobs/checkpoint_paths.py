@@ -7,8 +7,14 @@ results/checkpoints/<run key>/, which no rule declares:
   `step-<timesteps:010d>/`: one taken inside an epoch (every `cluster.checkpoint_every`, and
   before an allocation ends: drlbench.jobs.allocation). Written as `.epoch-<timesteps>.<random>.tmp/`
   (every file fsynced), then renamed; a directory named `epoch-*` or `step-*` is therefore complete.
-  Once it is in place the older ones are removed, so at most one is kept (two for a moment). `meta.json` inside names the run, the digest of its spec (identity
-  and schedule) and each file's size.
+  Once it is in place the older ones are removed (never a newer one), so one is kept (two for a
+  moment). `meta.json` inside names the run, the digest of its identity, its schedule and each
+  file's size.
+- `set-aside/<timesteps:010d>-<name>/`: a checkpoint (or the snapshots it needed) that cannot
+  serve the run, proven damaged or written for another identity or schedule: renamed, never
+  removed, until a checkpoint of at least as many steps is durable (or the run is finished).
+- `writers/<generation:08d>.json`: the run's lease (drlbench.jobs.lease): the process that may
+  write the run's files; no other one writes, moves or deletes any of them.
 - `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
   output is made from it when the run finishes.
 - `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
@@ -21,7 +27,9 @@ results/checkpoints/<run key>/, which no rule declares:
   executor plugin does not see (cancelled, preempted, pending for ever: drlbench.jobs.slurm):
   {"slurm_job_id", "error", "time"}; removed when a training process starts.
 
-The whole directory is removed once the run's outputs are complete (its manifest is written).
+The whole directory is removed once the run's outputs are complete (its manifest is written),
+by the process that holds the lease. Names starting with `.` and ending with `.tmp` are a writer's
+temporary files; the next holder of the lease removes those a killed writer left.
 """
 
 from __future__ import annotations
@@ -66,6 +74,25 @@ def finished_checkpoints(directory: Path) -> list[tuple[int, Path]]:
         return []
     found = [(steps, entry) for entry in entries if (steps := checkpoint_steps(entry.name)) is not None]
     return sorted(found, reverse=True)
+
+
+def set_aside_dir(directory: Path) -> Path:
+    return Path(directory) / "set-aside"
+
+
+def set_aside_steps(name: str) -> int | None:
+    """The timesteps of a set-aside entry's name (`<timesteps:010d>-<name>`), else None."""
+    steps, _, rest = name.partition("-")
+    return int(steps) if len(steps) == 10 and steps.isdigit() and rest else None
+
+
+def writers_dir(directory: Path) -> Path:
+    return Path(directory) / "writers"
+
+
+def is_temporary(name: str) -> bool:
+    """A writer's temporary file or directory (drlbench.store.outputs, checkpoints.save)."""
+    return name.startswith(".") and name.endswith(".tmp")
 
 
 def heartbeat_path(directory: Path) -> Path:

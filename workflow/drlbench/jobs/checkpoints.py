@@ -27,7 +27,8 @@ from stable_baselines3.common.save_util import recursive_getattr, recursive_seta
 from stable_baselines3.common.vec_env import VecEnv
 
 from drlbench.jobs import simulators
-from drlbench.jobs.checkpoint_paths import checkpoint_at, finished_checkpoints
+from drlbench.jobs.checkpoint_paths import checkpoint_at, finished_checkpoints, set_aside_dir, set_aside_steps
+from drlbench.plan import runs
 
 # ---- Writing and reading a checkpoint -------------------------------------------------------
 
@@ -40,7 +41,45 @@ _META = "meta.json"
 
 
 class CheckpointError(RuntimeError):
-    """A checkpoint that cannot be used: it names the directory and why."""
+    """A checkpoint that cannot serve the run, for a proven reason: damaged (a file shorter than
+    recorded, or read whole and not unpickled), or written for another run, identity or schedule.
+    It names the directory and why; `latest` sets it aside. An I/O error is none of these: it
+    propagates as the OSError it is, and the checkpoint stays where it is."""
+
+
+class WrittenByOtherCode(RuntimeError):
+    """A checkpoint whose pickled objects this code cannot rebuild (an ImportError or
+    AttributeError unpickling it, or restoring it): a change of code, not damage. The job fails
+    and leaves it; it names what changed and what to do."""
+
+
+def identification(spec: Mapping[str, Any]) -> dict[str, Any]:
+    """What a checkpoint records of its run and a resume checks (`_mismatch`): the run key, the
+    digest of its identity, and its schedule (a longer one resumes a checkpoint whose evaluation
+    points agree with it up to the checkpoint's step); `spec`, the digest of both, is what
+    checkpoints written before identity and schedule were recorded are checked by."""
+    return {
+        "run": spec["key"],
+        "identity": runs.canonical_digest(spec["identity"]),
+        "schedule": dict(spec["schedule"]),
+        "spec": runs.spec_digest(spec),
+    }
+
+
+def _mismatch(meta: Mapping[str, Any], wanted: Mapping[str, Any]) -> str | None:
+    """Why a checkpoint's meta cannot serve the run `wanted` identifies, or None."""
+    if meta.get("format") != FORMAT:
+        return f"is of format {meta.get('format')}, and this code reads format {FORMAT}"
+    if "identity" in meta and "identity" in wanted:
+        if meta.get("run") != wanted["run"] or meta["identity"] != wanted["identity"]:
+            return "belongs to another run or identity"
+        steps = meta["timesteps"]
+        old, new = (runs.Schedule.from_data(data) for data in (meta["schedule"], wanted["schedule"]))
+        if steps >= new.total_steps or [t for t in old.points() if t <= steps] != [t for t in new.points() if t <= steps]:
+            return f"was written under a schedule whose evaluation points up to its step {steps} differ from this run's"
+        return None
+    differs = [name for name, value in wanted.items() if name not in ("identity", "schedule") and meta.get(name) != value]
+    return f"belongs to another run, schedule or format ({', '.join(differs)} differ)" if differs else None
 
 
 def _plain(value: Any) -> bool:
@@ -186,8 +225,8 @@ def _fsync(path: Path) -> None:
 
 def save(directory: Path, timesteps: int, identification: Mapping[str, Any], model: Any, extra: Any, inside_epoch: bool = False) -> Path:
     """Write the checkpoint of `model` at `timesteps` into the run's checkpoint `directory`
-    atomically, then remove the older ones. `identification`: what a resume must match (the run
-    key and the digest of its spec); `extra`: the caller's own state (picklable); `inside_epoch`:
+    atomically, then remove the older ones (`superseded`). `identification`: what a resume checks
+    (`identification(spec)`); `extra`: the caller's own state (picklable); `inside_epoch`:
     taken between two evaluation points (named `step-*`, not `epoch-*`).
 
     The replay buffer's filled part only is written, one .npy file per array."""
@@ -237,54 +276,95 @@ def save(directory: Path, timesteps: int, identification: Mapping[str, Any], mod
         for path in [*files, tmp / _META]:
             _fsync(path)
         final = checkpoint_at(directory, timesteps, inside_epoch)
-        if final.exists():
-            shutil.rmtree(final)
-        os.replace(tmp, final)
-        _fsync(directory)
+        if not final.exists():  # one of the same step stands: this run's, as a resume reads it
+            os.replace(tmp, final)
+            _fsync(directory)
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-    for older, path in finished_checkpoints(directory):
-        if older != timesteps:
-            shutil.rmtree(path, ignore_errors=True)
+    superseded(directory, timesteps)
     return final
 
 
+def superseded(directory: Path, timesteps: int) -> None:
+    """Once a checkpoint of `timesteps` is durable: remove the older checkpoints and what was set
+    aside at no more steps. A newer checkpoint is never removed."""
+    for older, path in finished_checkpoints(directory):
+        if older < timesteps:
+            shutil.rmtree(path, ignore_errors=True)
+    aside = set_aside_dir(directory)
+    for entry in sorted(aside.iterdir()) if aside.is_dir() else []:
+        steps = set_aside_steps(entry.name)
+        if steps is not None and steps <= timesteps:
+            shutil.rmtree(entry, ignore_errors=True)
+
+
 def read(path: Path, identification: Mapping[str, Any]) -> dict[str, Any]:
-    """Read a checkpoint directory written by `save`, checking that it is whole and belongs to
-    the run; raise CheckpointError naming it otherwise."""
+    """Read a checkpoint directory written by `save`, checking that it is whole and can serve the
+    run `identification` names. Raise CheckpointError for proven damage or another run's or
+    schedule's checkpoint, WrittenByOtherCode where its objects cannot be rebuilt, and let an
+    OSError (EIO, ESTALE: a passing fault) propagate unchanged."""
     path = Path(path)
     try:
-        meta = json.loads((path / _META).read_text())
-    except (OSError, ValueError) as error:
-        raise CheckpointError(f"checkpoint {path} has no readable {_META} ({error})") from error
-    if meta.get("format") != FORMAT or any(meta.get(k) != v for k, v in identification.items()):
-        raise CheckpointError(f"checkpoint {path} belongs to another run, schedule or format")
+        text = (path / _META).read_text()
+    except FileNotFoundError as error:  # renamed into place whole: a checkpoint without it is damaged
+        raise CheckpointError(f"checkpoint {path} has no {_META}") from error
+    try:
+        meta = json.loads(text)
+    except ValueError as error:
+        raise CheckpointError(f"checkpoint {path}: {_META} is not JSON ({error})") from error
+    why = _mismatch(meta, identification)
+    if why is not None:
+        raise CheckpointError(f"checkpoint {path} {why}")
     for name, size in meta["files"].items():
-        actual = (path / name).stat().st_size if (path / name).exists() else None
+        try:
+            actual = os.stat(path / name).st_size
+        except FileNotFoundError:
+            actual = None
         if actual != size:
             raise CheckpointError(f"checkpoint {path}: {name} is {actual} bytes, {size} written (truncated or damaged)")
     try:
         with open(path / _STATE, "rb") as handle:
             state = cloudpickle.load(handle)
         state["torch"] = torch.load(path / _TORCH, weights_only=False)
-    except Exception as error:  # unpickling raises many types for damaged files
-        raise CheckpointError(f"checkpoint {path} cannot be read ({type(error).__name__}: {error})") from error
+    except OSError:
+        raise
+    except (ImportError, AttributeError) as error:
+        raise WrittenByOtherCode(
+            f"checkpoint {path} was written by other code: unpickling it raised {type(error).__name__}: {error}. It is left in "
+            f"place: install the code that wrote it to resume, or move {path} away to start the run over"
+        ) from error
+    except Exception as error:  # unpickling a file read whole raises many types where it is damaged
+        raise CheckpointError(f"checkpoint {path} cannot be unpickled ({type(error).__name__}: {error})") from error
     state["timesteps"] = meta["timesteps"]
     state["path"] = path
     return state
 
 
+def set_aside(path: Path, timesteps: int) -> Path:
+    """Move a checkpoint (or the snapshots it needed) that cannot serve the run into its run's
+    `set-aside/` directory, as `<timesteps>-<name>`; nothing is removed."""
+    path = Path(path)
+    target_dir = set_aside_dir(path.parent)
+    target_dir.mkdir(exist_ok=True)
+    target = target_dir / f"{timesteps:010d}-{path.name}"
+    suffix = 1
+    while target.exists():
+        target, suffix = target_dir / f"{timesteps:010d}-{path.name}.{suffix}", suffix + 1
+    os.replace(path, target)
+    return target
+
+
 def latest(directory: Path, identification: Mapping[str, Any], discard: Callable[[str], None] = log.warning) -> dict[str, Any] | None:
-    """The newest usable checkpoint of a run, or None. One that cannot be used is reported
-    through `discard` and removed, so that a damaged checkpoint never stops a run from starting
-    over; older ones are tried next."""
-    for _, path in finished_checkpoints(directory):
+    """The newest checkpoint of a run that can serve it, or None. One that cannot (CheckpointError)
+    is reported through `discard` and set aside, and older ones are tried next; an I/O error or
+    WrittenByOtherCode propagates, leaving every checkpoint where it is."""
+    for timesteps, path in finished_checkpoints(directory):
         try:
             return read(path, identification)
         except CheckpointError as error:
-            discard(f"{error}; removed, the run goes on from an older checkpoint or from the start")
-            shutil.rmtree(path, ignore_errors=True)
+            moved = set_aside(path, timesteps)
+            discard(f"{error}; set aside as {moved}: the run goes on from an older checkpoint or from the start")
     return None
 
 
@@ -310,7 +390,8 @@ def restore(model: Any, state: Mapping[str, Any]) -> None:
     for name, value in state["torch"].get("excluded", {}).items():  # absent from a checkpoint of code before it
         setattr(model, name, value)
     for name, value in state["model"].items():
-        setattr(model, name, value)
+        if name != "_total_timesteps":  # learn set this schedule's total, which may be longer than the checkpoint's
+            setattr(model, name, value)
     for name, obj in objects.items():
         _set_object_state(obj, state["objects"][name])
     simulators.restore_states(_training_envs(model), state["simulators"], state["path"])

@@ -9,7 +9,7 @@ import os
 import signal
 import socket
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from drlbench.jobs import checkpoint_paths
@@ -43,9 +43,10 @@ def stop_on_signals() -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def heartbeat(directory: Path, key: str) -> Iterator[None]:
-    """Refresh the run's heartbeat file every checkpoint_paths.HEARTBEAT_SECONDS while the block runs:
-    how the status command tells a running run from one that died."""
+def heartbeat(directory: Path, key: str, holds: Callable[[], bool] = lambda: True) -> Iterator[None]:
+    """Refresh the run's heartbeat file every checkpoint_paths.HEARTBEAT_SECONDS while the block
+    runs and this process holds the run (`holds`: its lease's check): how the status command tells
+    a running run from one that died. A process that lost the run stops beating."""
     path = checkpoint_paths.heartbeat_path(directory)
     who = {"run": key, "host": socket.gethostname(), "pid": os.getpid(), "slurm_job_id": os.environ.get("SLURM_JOB_ID")}
     outputs.write_text(json.dumps(who), path)
@@ -54,6 +55,8 @@ def heartbeat(directory: Path, key: str) -> Iterator[None]:
     def beat():
         while not done.wait(checkpoint_paths.HEARTBEAT_SECONDS):
             with contextlib.suppress(OSError):
+                if not holds():
+                    return
                 os.utime(path)
 
     thread = threading.Thread(target=beat, name="heartbeat", daemon=True)
@@ -64,4 +67,5 @@ def heartbeat(directory: Path, key: str) -> Iterator[None]:
         done.set()
         thread.join()
         with contextlib.suppress(OSError):
-            os.utime(path, (0, 0))  # stale at once: this process no longer runs the run
+            if holds():
+                os.utime(path, (0, 0))  # stale at once: this process no longer runs the run

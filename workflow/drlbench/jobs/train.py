@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 import torch
 
-from drlbench.jobs import checkpoint_paths, checkpoints
+from drlbench.jobs import checkpoint_paths, checkpoints, faults, lease
 from drlbench.jobs.allocation import Allocation, AllocationEnds, continue_in_next
 from drlbench.jobs.callback import EvaluationCallback
 from drlbench.jobs.logs import RunLog
@@ -45,32 +45,57 @@ def train(
     they change neither the rows nor the identity. checkpoint_dir: where the run's checkpoints live
     (default checkpoint_paths.checkpoint_dir(key)); it is removed once the outputs are complete.
     allocation: when the job's time runs out and how often to checkpoint inside an epoch (default:
-    never, no end); training raises AllocationEnds at a checkpoint before its end."""
+    never, no end); training raises AllocationEnds at a checkpoint before its end.
+
+    The run's lease comes first (drlbench.jobs.lease): while another live process holds the run,
+    this one waits and touches none of its files; where that process finished the run meanwhile,
+    there is nothing left to do."""
     directory = Path(checkpoint_dir) if checkpoint_dir is not None else checkpoint_paths.checkpoint_dir(spec["key"])
-    directory.mkdir(parents=True, exist_ok=True)
-    checkpoint_paths.failure_path(directory).unlink(missing_ok=True)
-    checkpoint_paths.scheduler_path(directory).unlink(missing_ok=True)
     progress = RunLog(log, {"run": spec["key"]})
-    reached = {"timesteps": None}
+    held = lease.acquire(directory, log=progress.info)
     try:
-        with heartbeat(directory, spec["key"]), stop_on_signals():
-            _train(spec, out, eval_envs, keep_snapshots, directory, progress, reached, allocation)
-    except BaseException as error:
-        failure = {
-            "error": f"{type(error).__name__}: {error}",
-            "signal": getattr(error, "signal_name", None) or ("SIGINT" if isinstance(error, KeyboardInterrupt) else None),
-            "timesteps": reached["timesteps"],
-            "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-            # Stopped for its allocation's end, to go on in the next: not a failure (drlbench.jobs.status).
-            "continues": isinstance(error, AllocationEnds) and error.progressed,
-        }
+        if Path(out["manifest"]).exists() and runs.damage_in(Path(out["manifest"]).parent) is None:
+            progress.info("finished meanwhile by the process this one waited for: nothing to do")
+            held.release()
+            with contextlib.suppress(OSError):  # made for the lease alone
+                directory.rmdir()
+            return
+        _remove_temporary(directory, Path(out["manifest"]).parent)
+        checkpoint_paths.failure_path(directory).unlink(missing_ok=True)
+        checkpoint_paths.scheduler_path(directory).unlink(missing_ok=True)
+        reached = {"timesteps": None}
+        try:
+            with heartbeat(directory, spec["key"], held.holds), stop_on_signals():
+                _train(spec, out, eval_envs, keep_snapshots, directory, progress, reached, allocation, held)
+        except BaseException as error:
+            failure = {
+                "error": f"{type(error).__name__}: {error}",
+                "signal": getattr(error, "signal_name", None) or ("SIGINT" if isinstance(error, KeyboardInterrupt) else None),
+                "timesteps": reached["timesteps"],
+                "time": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                # Stopped for its allocation's end, to go on in the next: not a failure (drlbench.jobs.status).
+                "continues": isinstance(error, AllocationEnds) and error.progressed,
+            }
+            with contextlib.suppress(OSError):
+                if held.holds():
+                    outputs.write_text(json.dumps(failure), checkpoint_paths.failure_path(directory))
+            raise
+        held.check()
+        shutil.rmtree(directory, ignore_errors=True)
+    finally:
         with contextlib.suppress(OSError):
-            outputs.write_text(json.dumps(failure), checkpoint_paths.failure_path(directory))
-        raise
-    shutil.rmtree(directory, ignore_errors=True)
+            held.release()
 
 
-def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict, allocation: Allocation | None) -> None:
+def _remove_temporary(*directories: Path) -> None:
+    """The temporary files and directories a killed writer left (checkpoint_paths.is_temporary)."""
+    for directory in directories:
+        for entry in directory.iterdir() if directory.is_dir() else []:
+            if checkpoint_paths.is_temporary(entry.name):
+                shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
+
+
+def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict, allocation: Allocation | None, held) -> None:
     identity = spec["identity"]
     if runs.protocol_version_of(identity) != runs.PROTOCOL_VERSION:
         # Its rows would be this code's under a key that names another version's.
@@ -84,11 +109,12 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     evaluator = Evaluator(identity, eval_envs)
     schedule = runs.Schedule.from_data(spec["schedule"])
     points, total = schedule.points(), schedule.total_steps
-    identification = {"run": spec["key"], "spec": runs.spec_digest(spec)}
+    identification = checkpoints.identification(spec)
     snapshots = checkpoint_paths.snapshots_dir(directory)
     keep = runs.kept_snapshots(points, keep_snapshots)
 
     def save(timesteps: int, state: Mapping[str, Any], inside_epoch: bool) -> None:
+        held.check()  # fencing: a process that lost the run writes nothing more
         checkpoints.save(directory, timesteps, identification, model, state, inside_epoch)
         reached["timesteps"] = timesteps
 
@@ -100,10 +126,15 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
     if resume_from is not None:
         try:
             callback = callback_from(resume_from)
-        except checkpoints.CheckpointError as error:
-            progress.warning("%s; the run starts over", error)
+        except checkpoints.CheckpointError as error:  # the snapshots it needs are damaged: both set aside
+            moved = checkpoints.set_aside(resume_from["path"], resume_from["timesteps"])
+            checkpoints.set_aside(snapshots, resume_from["timesteps"])
+            progress.warning("%s; the checkpoint and the snapshots are set aside (%s): the run starts over", error, moved.parent)
     if callback is None:
-        shutil.rmtree(snapshots, ignore_errors=True)
+        if snapshots.exists():  # kept with what was set aside, or until the first checkpoint is durable
+            aside = checkpoint_paths.set_aside_dir(directory)
+            steps = [checkpoint_paths.set_aside_steps(entry.name) for entry in aside.iterdir()] if aside.is_dir() else []
+            checkpoints.set_aside(snapshots, max((s for s in steps if s is not None), default=0))
         callback = callback_from(None)
     callback.init_callback(model)
     progress.info("%d training steps, %d evaluation points, %d threads", total, len(points), identity["threads"])
@@ -121,6 +152,7 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         model.learn(total_timesteps=total, callback=callback)
     if callback.next != len(points):
         raise RuntimeError(f"{callback.next} of {len(points)} evaluation points reached")
+    held.check()
     with outputs.atomic_directory(out["snapshots"]) as snapshot_dir:
         for timesteps in callback.snapshot_bytes:
             path = runs.snapshot_path(snapshots, timesteps)
@@ -159,6 +191,7 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         # What runs.damage checks the files against before a run is taken as finished.
         "files": runs.file_sizes(out),
     }
+    held.check()
     outputs.write_manifest(manifest, out["manifest"])  # last: a run with a manifest is finished
     Path(out["manifest"]).with_name(runs.DAMAGED_MANIFEST).unlink(missing_ok=True)
 
@@ -167,6 +200,7 @@ def run_job(spec: Mapping[str, Any], out: Mapping[str, Path], protocol: Mapping[
     """The train rule's job: train in this process's allocation (its SLURM job's, if any) with
     the config's execution settings, and where the allocation ends first, requeue the job to go
     on in the next."""
+    faults.install()  # a test's hook; nothing unless its variable is set
     allocation = Allocation.of_this_job(cluster)
     try:
         train(spec, out, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], allocation=allocation)

@@ -32,7 +32,7 @@ import hashlib
 import json
 import os
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -101,10 +101,15 @@ def digest(identity: Mapping[str, Any]) -> str:
     return hashlib.sha256(canonical_json(without_seed).encode()).hexdigest()[:10]
 
 
+def canonical_digest(value: Any) -> str:
+    """SHA-256 of a value's canonical JSON, in hex."""
+    return hashlib.sha256(canonical_json(value).encode()).hexdigest()
+
+
 def spec_digest(spec: Mapping[str, Any]) -> str:
-    """SHA-256 of what a train job computes (identity and schedule): a checkpoint resumes only
-    the job that wrote it."""
-    return hashlib.sha256(canonical_json({"identity": spec["identity"], "schedule": spec["schedule"]}).encode()).hexdigest()
+    """SHA-256 of what a train job computes (identity and schedule), which checkpoints written
+    before they recorded both were identified by."""
+    return canonical_digest({"identity": spec["identity"], "schedule": spec["schedule"]})
 
 
 def run_key(identity: Mapping[str, Any]) -> str:
@@ -157,17 +162,26 @@ def _recorded(manifest: Mapping[str, Any]) -> dict[str, int | None]:
 
 
 def damage(key: str, root: str | Path = ".") -> str | None:
-    """Why a finished run (one with a manifest) cannot be taken as complete: a file its manifest
-    records is missing or has another size than recorded (truncated, or rewritten). None when it
-    is intact, or has no manifest (unfinished). Stats the files, reads none but the manifest:
-    Snakemake declares the manifest alone, so that planning thousands of runs stays fast."""
-    directory = os.path.join(root, RUNS_DIR, key)  # strings, not Paths: thousands of runs per plan
+    """Why a finished run (one with a manifest) cannot be taken as complete, proven: a file its
+    manifest records is missing or has another size than recorded (truncated, or rewritten), or
+    the manifest, read whole, is not JSON. None when it is intact, or has no manifest
+    (unfinished). An I/O error (EIO, ESTALE: a passing fault) proves nothing and propagates as
+    the OSError it is. Stats the files, reads none but the manifest: Snakemake declares the
+    manifest alone, so that planning thousands of runs stays fast."""
+    return damage_in(os.path.join(root, RUNS_DIR, key))
+
+
+def damage_in(directory: str | Path) -> str | None:
+    """`damage` of the run whose files are in `directory`."""
+    directory = os.fspath(directory)  # strings, not Paths: thousands of runs per plan
     try:
         with open(os.path.join(directory, OUTPUTS["manifest"])) as handle:
-            manifest = json.load(handle)
+            text = handle.read()
     except FileNotFoundError:
         return None
-    except (OSError, ValueError) as error:
+    try:
+        manifest = json.loads(text)
+    except ValueError as error:
         return f"its manifest cannot be read ({type(error).__name__})"
     problems = []
     for name, size in _recorded(manifest).items():
@@ -190,18 +204,28 @@ def damage(key: str, root: str | Path = ".") -> str | None:
     return "; ".join(problems) or None
 
 
-def set_aside_damaged(keys: Sequence[str], root: str | Path = ".") -> dict[str, str]:
-    """Every finished run among `keys` whose files do not match its manifest (damage), its
-    manifest renamed to DAMAGED_MANIFEST so that it counts as unfinished and is trained again;
-    {key: what is wrong}. Nothing else is touched: its files stay until the job rewrites them."""
+def damaged_runs(keys: Sequence[str], root: str | Path = ".", unreadable: Callable[[str, OSError], None] | None = None) -> dict[str, str]:
+    """{key: what is wrong} for every finished run among `keys` that is proven damaged. Changes
+    no file. A run whose files cannot be read now (an OSError) is taken as it stands, reported
+    through `unreadable(key, error)`."""
     damaged = {}
     for key in keys:
-        problem = damage(key, root)
+        try:
+            problem = damage(key, root)
+        except OSError as error:
+            if unreadable is not None:
+                unreadable(key, error)
+            continue
         if problem is not None:
-            directory = Path(root) / run_dir(key)
-            os.replace(directory / OUTPUTS["manifest"], directory / DAMAGED_MANIFEST)
             damaged[key] = problem
     return damaged
+
+
+def set_aside(key: str, root: str | Path = ".") -> None:
+    """Rename a damaged run's manifest to DAMAGED_MANIFEST, so that it counts as unfinished and
+    is trained again. Nothing else is touched: its files stay until the job rewrites them."""
+    directory = Path(root) / run_dir(key)
+    os.replace(directory / OUTPUTS["manifest"], directory / DAMAGED_MANIFEST)
 
 
 @dataclass(frozen=True)
