@@ -3,6 +3,7 @@ study): one train job per distinct run, a report with a chapter per study, exact
 deleted outputs rebuilt, an edited hyperparameter reruns exactly its runs, a partial report
 trains nothing, a bad config stops before any job, lint is clean."""
 
+import base64
 import json
 import re
 import shutil
@@ -210,6 +211,11 @@ def _truncated(path):
     return path
 
 
+def tree_state(root):
+    """Every file under `root` with its size and modification time: what a dry run must not change."""
+    return {path: (path.stat().st_size, path.stat().st_mtime_ns) for path in root.rglob("*") if path.is_file()}
+
+
 @pytest.mark.parametrize(
     "output, damage",
     [
@@ -221,11 +227,6 @@ def _truncated(path):
         ("final", "truncated"),
     ],
 )
-def tree_state(root):
-    """Every file under `root` with its size and modification time: what a dry run must not change."""
-    return {path: (path.stat().st_size, path.stat().st_mtime_ns) for path in root.rglob("*") if path.is_file()}
-
-
 def test_a_deleted_or_damaged_output_is_rebuilt(workdir, plan, output, damage):
     # Snakemake declares a run's manifest alone; the run's other files are checked against the
     # sizes it records, and a run that no longer matches is set aside (its manifest renamed) and trained.
@@ -254,6 +255,22 @@ def test_a_deleted_or_damaged_output_is_rebuilt(workdir, plan, output, damage):
         shutil.copytree(saved, workdir / runs.run_dir(key))
         shutil.rmtree(saved)
     assert "train" not in job_counts(snakemake(workdir, "-n", "--quiet", "rules"))  # restored: nothing to do
+
+
+def test_a_run_finished_while_snakemake_was_gone_stays_finished(workdir, plan):
+    """Snakemake marks a job's output incomplete when it starts the job, and a Snakemake killed
+    meanwhile never clears the mark; rerun-incomplete would delete the manifest of a run its job
+    finished since and train it again. The workflow's main process clears the mark of a finished
+    run's intact manifest before it builds the DAG."""
+    key = key_of(plan, "general", "gym/hopper", "sac", "default")
+    manifest = runs.run_outputs(key)["manifest"]
+    written = (workdir / manifest).stat().st_mtime_ns
+    marker = workdir / ".snakemake" / "incomplete" / base64.urlsafe_b64encode(manifest.encode()).decode()
+    marker.parent.mkdir(parents=True, exist_ok=True)
+    marker.write_text(json.dumps({"external_jobid": None}))  # as Snakemake's FilePersistence marks a started job
+    result = snakemake(workdir, "--cores", "1", targets=[manifest])
+    assert "train" not in job_counts(result), result.stdout[-3000:] + result.stderr[-3000:]
+    assert (workdir / manifest).stat().st_mtime_ns == written and not marker.exists()
 
 
 def test_editing_one_hyperparameter_reruns_exactly_its_runs(workdir, config, tmp_path):

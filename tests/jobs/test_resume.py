@@ -156,7 +156,7 @@ def test_a_checkpoint_that_no_longer_fits_the_code_is_left_in_place_and_named(co
     monkeypatch.undo()
 
     def moved(handle):
-        raise ModuleNotFoundError("No module named 'drlbench.old_name'")
+        raise ModuleNotFoundError("No module named 'my_agents_v1'")
 
     monkeypatch.setattr(checkpoints.cloudpickle, "load", moved)
     with pytest.raises(checkpoints.WrittenByOtherCode, match=r"written by other code: unpickling it raised ModuleNotFoundError"):

@@ -87,32 +87,38 @@ def spec_of(wildcards):
 # A run declares its manifest alone (training writes it last, atomically, with every other file's
 # size): thousands of runs' other files would cost the plan more than the runs' jobs do. A finished
 # run whose files no longer match its manifest (one deleted, truncated or rewritten) is trained
-# again. Only the workflow's main process looks, once, before it plans (never the Snakemake a
-# cluster job starts on its node, whose file system may show a file late): a dry run lists such a
-# run among the jobs to run and changes no file; a real run sets its manifest aside first. In
-# partial mode a damaged run only counts as missing.
-def look_for_damage(execute):
-    @functools.wraps(execute)
-    def execute_after_looking(*args, **kwargs):
+# again. Only the workflow's main process looks, once, as it builds the DAG of an execution (never
+# the Snakemake a cluster job starts on its node, whose file system may show a file late): a dry
+# run lists such a run among the jobs to run and changes no file; a real run sets its manifest
+# aside first. In partial mode a damaged run only counts as missing.
+def look_for_damage(build_dag):
+    @functools.wraps(build_dag)
+    def build_dag_after_looking():
+        if workflow.executor_plugin is None:  # not an execution (a report, a listing): nothing to set aside
+            return build_dag()
         unreadable = lambda key, error: logger.warning(f"{runs.run_dir(key)}: its files cannot be read now ({error}); taken as they stand")
-        damaged = runs.damaged_runs(list(PLAN.specs), unreadable=unreadable)
-        plugin = kwargs.get("executor_plugin", args[0] if args else None)
-        dry = plugin is not None and plugin.common_settings.dryrun_exec
+        keys = list(PLAN.specs)
+        damaged = runs.damaged_runs(keys, unreadable=unreadable)
         for key, problem in damaged.items():
-            if not dry:
+            if not workflow.dryrun:
                 runs.set_aside(key)
             logger.warning(f"{runs.run_dir(key)}: {problem}; it is trained again (its manifest "
-                           + ("would be set aside)" if dry else f"is now {runs.DAMAGED_MANIFEST})"))
-        if dry and damaged:
-            settings = workflow.dag_settings
-            settings.forcerun = frozenset(settings.forcerun) | {runs.run_outputs(key)["manifest"] for key in damaged}
-        return execute(*args, **kwargs)
+                           + ("would be set aside)" if workflow.dryrun else f"is now {runs.DAMAGED_MANIFEST})"))
+        workflow.dag.forcefiles.update(runs.run_outputs(key)["manifest"] for key in damaged)
+        if not workflow.dryrun:
+            # A run its job finished while this workflow's Snakemake was gone (killed, the login node
+            # rebooted) is finished, though Snakemake, which never saw it end, marked it incomplete.
+            finished = [runs.run_outputs(key)["manifest"] for key in keys if key not in damaged]
+            for manifest in workflow.persistence._filter_incomplete_keys(finished):
+                if os.path.exists(manifest):
+                    workflow.persistence._unmark_incomplete(manifest)
+        return build_dag()
 
-    return execute_after_looking
+    return build_dag_after_looking
 
 
 if not PARTIAL and workflow.is_main_process:
-    workflow.execute = look_for_damage(workflow.execute)
+    workflow._build_dag = look_for_damage(workflow._build_dag)
 
 
 @functools.cache

@@ -50,11 +50,17 @@ def train(
     The run's lease comes first (drlbench.jobs.lease): while another live process holds the run,
     this one waits and touches none of its files; where that process finished the run meanwhile,
     there is nothing left to do."""
+    if runs.protocol_version_of(spec["identity"]) != runs.PROTOCOL_VERSION:
+        # Its rows would be this code's under a key that names another version's.
+        raise ValueError(
+            f"run {spec['key']} was planned for protocol version {runs.protocol_version_of(spec['identity'])}, and this code is "
+            f"version {runs.PROTOCOL_VERSION} (drlbench.plan.runs.PROTOCOL_VERSION): plan it again (its key changes with the version)"
+        )
     directory = Path(checkpoint_dir) if checkpoint_dir is not None else checkpoint_paths.checkpoint_dir(spec["key"])
     progress = RunLog(log, {"run": spec["key"]})
     held = lease.acquire(directory, log=progress.info)
     try:
-        if Path(out["manifest"]).exists() and runs.damage_in(Path(out["manifest"]).parent) is None:
+        if _finished_as(spec, Path(out["manifest"])):
             progress.info("finished meanwhile by the process this one waited for: nothing to do")
             held.release()
             with contextlib.suppress(OSError):  # made for the lease alone
@@ -87,6 +93,17 @@ def train(
             held.release()
 
 
+def _finished_as(spec: Mapping[str, Any], manifest: Path) -> bool:
+    """Whether `manifest` is an intact finished run of this spec (identity and schedule): what a
+    process that waited for another writer finds where that writer finished the run."""
+    try:
+        written = json.loads(manifest.read_text())
+    except FileNotFoundError:
+        return False
+    same = written.get("key") == spec["key"] and written.get("identity") == spec["identity"] and written.get("schedule") == spec["schedule"]
+    return same and runs.damage_in(manifest.parent) is None
+
+
 def _remove_temporary(*directories: Path) -> None:
     """The temporary files and directories a killed writer left (checkpoint_paths.is_temporary)."""
     for directory in directories:
@@ -97,12 +114,6 @@ def _remove_temporary(*directories: Path) -> None:
 
 def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict, allocation: Allocation | None, held) -> None:
     identity = spec["identity"]
-    if runs.protocol_version_of(identity) != runs.PROTOCOL_VERSION:
-        # Its rows would be this code's under a key that names another version's.
-        raise ValueError(
-            f"run {spec['key']} was planned for protocol version {runs.protocol_version_of(identity)}, and this code is version "
-            f"{runs.PROTOCOL_VERSION} (drlbench.plan.runs.PROTOCOL_VERSION): plan it again (its key changes with the version)"
-        )
     torch.set_num_threads(identity["threads"])
     env = make_training_env(identity)
     model = build_model(identity, env)
