@@ -175,6 +175,7 @@ cluster:
   max_runtime: 1440       # minutes per allocation: 24 hours, a common partition limit; 48 hours: 2880
   checkpoint_every: 10    # minutes between checkpoints inside an epoch: what a crash can lose at most
   stop_before: 5          # minutes before the allocation's end that training stops, checkpoints and requeues
+  held_checks: 45         # status checks (40 s to 3 min apart) a held SLURM job waits before it is cancelled and retried
   cores: 200              # cores at once, and
   jobs: 200               # jobs at once (as profiles/slurm's `jobs:`): what `snakemake plan`'s makespan assumes
 

@@ -199,6 +199,14 @@ properties:
         description: "minutes before an allocation's end at which training checkpoints and its job requeues itself"
         type: number
         exclusiveMinimum: 0
+      held_checks:
+        description: >-
+          status checks in a row a SLURM job may stay held (JobHeldAdmin, JobHeldUser, JobHoldMaxRequeue, a launch failure's
+          requeue hold) before it is cancelled and retried as a failure (drlbench.jobs.slurm); the plugin checks every 40 s,
+          10 s later each time no job finished, at most every 180 s: 45 checks are 30 minutes while jobs finish, about 2 hours
+          while none do
+        $ref: "#/$defs/positive_int"
+        default: 45
   protocol:
     type: object
     additionalProperties: false
