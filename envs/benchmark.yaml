@@ -30,4 +30,5 @@ dependencies:
       - seaborn==0.13.2
       - pillow==13.0.0
       - pygments==2.21.0
+      - tensorboard==2.22.0
       - -e ..

@@ -4,9 +4,11 @@
 (config.yaml merged with the --configfile overlays, as snakemake --configfile does; every study,
 whatever select_studies says, that can run under that configuration): runs left behind by a change of the configuration, of a run's
 identity, or of the protocol version (drlbench.plan.runs.PROTOCOL_VERSION), which changes every
-key. `--remove` deletes them, and nothing else: only directories three levels under
-results/runs/ (<environment>/<Class>-<digest>/<seed>) that are not planned runs, then the folders
-they leave empty. A plain Python entry point that reads files only, like workflow/status.py."""
+key. Their TensorBoard event files and logs (results/tensorboard/<key>/,
+results/logs/allocations/<key>/) count with them, and so do those of a stale run that never
+finished. `--remove` deletes them, and nothing else: only directories three levels under those
+folders (<environment>/<Class>-<digest>/<seed>) that are not planned runs, then the folders they
+leave empty. A plain Python entry point that reads files only, like workflow/status.py."""
 
 from __future__ import annotations
 
@@ -42,10 +44,14 @@ def readable_config(configfiles: Sequence[str | Path]) -> tuple[dict, list[str]]
     return config, left_out
 
 
-def run_directories(directory: str | Path = ".") -> list[str]:
-    """The keys of the run directories under `directory`/results/runs/: every folder three levels
+#: Where a run has a directory of its own, its key below: its results, its event files, its processes' logs.
+RUN_FOLDERS = (runs.RUNS_DIR, runs.TENSORBOARD_DIR, runs.ALLOCATION_LOGS_DIR)
+
+
+def run_directories(directory: str | Path = ".", folder: str = runs.RUNS_DIR) -> list[str]:
+    """The keys of the run directories under `directory`/`folder`/: every folder three levels
     down (a symbolic link there counts as one)."""
-    base = Path(directory) / runs.RUNS_DIR
+    base = Path(directory) / folder
     if not base.is_dir():
         return []
     found = []
@@ -60,8 +66,21 @@ def run_directories(directory: str | Path = ".") -> list[str]:
 
 
 def stale_runs(planned: Iterable[str], directory: str | Path = ".") -> list[str]:
+    """The keys with a directory under any of RUN_FOLDERS that no planned run has, sorted."""
     planned = set(planned)
-    return [key for key in run_directories(directory) if key not in planned]
+    return sorted({key for folder in RUN_FOLDERS for key in run_directories(directory, folder) if key not in planned})
+
+
+def existing_runs(directory: str | Path = ".") -> dict[str, set[str]]:
+    """{folder of RUN_FOLDERS: the keys of its run directories}."""
+    return {folder: set(run_directories(directory, folder)) for folder in RUN_FOLDERS}
+
+
+def stale_paths(key: str, directory: str | Path = ".", existing: dict[str, set[str]] | None = None) -> list[Path]:
+    """A key's run directories under RUN_FOLDERS (three levels down: run_directories; `existing`:
+    existing_runs, read once for many keys)."""
+    existing = existing_runs(directory) if existing is None else existing
+    return [Path(directory) / folder / key for folder in RUN_FOLDERS if key in existing[folder]]
 
 
 def size(path: Path) -> int:
@@ -71,26 +90,26 @@ def size(path: Path) -> int:
 
 
 def remove(keys: Iterable[str], planned: Iterable[str], directory: str | Path = ".") -> list[Path]:
-    """Delete the run directories of `keys` under `directory`/results/runs/ (a symbolic link is
-    unlinked, never followed), then the folders above them that this leaves empty; return what
-    was removed. Refuses a planned run, and any key that is not a run directory's."""
-    planned, base = set(planned), Path(directory) / runs.RUNS_DIR
-    existing = set(run_directories(directory))
+    """Delete the directories of `keys` under RUN_FOLDERS (a symbolic link is unlinked, never
+    followed), then the folders above them that this leaves empty; return what was removed.
+    Refuses a planned run, and any key that has no such directory."""
+    planned, existing = set(planned), existing_runs(directory)
     removed = []
     for key in keys:
         if key in planned:
             raise ValueError(f"{key} is a planned run: not removed")
-        if key not in existing:
-            raise ValueError(f"{key} is not a run directory under {base}/: not removed")
-        path = base / key
-        if path.is_symlink():
-            path.unlink()
-        else:
-            shutil.rmtree(path)
-        removed.append(path)
-        for parent in (path.parent, path.parent.parent):
-            if parent.is_dir() and not parent.is_symlink() and not any(parent.iterdir()):
-                parent.rmdir()
+        paths = stale_paths(key, directory, existing)
+        if not paths:
+            raise ValueError(f"{key} is not a run directory under {', '.join(f'{Path(directory) / folder}/' for folder in RUN_FOLDERS)}: not removed")
+        for path in paths:
+            if path.is_symlink():
+                path.unlink()
+            else:
+                shutil.rmtree(path)
+            removed.append(path)
+            for parent in (path.parent, path.parent.parent):
+                if parent.is_dir() and not parent.is_symlink() and not any(parent.iterdir()):
+                    parent.rmdir()
     return removed
 
 
@@ -116,11 +135,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not keys:
         print(f"No stale runs under {base}/: every run directory there is read by a study of {sources} ({len(planned)} planned runs).")
         return 0
-    sizes = {key: size(base / key) for key in keys}
+    existing = existing_runs(args.directory)
+    sizes = {key: sum(size(path) for path in stale_paths(key, args.directory, existing)) for key in keys}
     if not args.remove:
-        print(f"{len(keys)} run directories under {base}/ that no study of {sources} reads ({megabytes(sum(sizes.values()))}):")
+        print(f"{len(keys)} runs with directories under {base.parent}/ that no study of {sources} reads ({megabytes(sum(sizes.values()))}):")
         for key in keys:
-            print(f"  {base / key}  ({megabytes(sizes[key])})")
+            print(f"  {'  '.join(str(path) for path in stale_paths(key, args.directory, existing))}  ({megabytes(sizes[key])})")
         print("Remove them with --remove (the planned runs are never touched).")
         return 0
     for path in remove(keys, planned, args.directory):

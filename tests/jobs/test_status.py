@@ -6,11 +6,12 @@ import subprocess
 import sys
 import time
 
+import pandas as pd
 import pytest
 from helpers import ROOT
 
-from drlbench.jobs import checkpoint_paths
-from drlbench.jobs.status import core_hours_left, run_states, status_table, status_text
+from drlbench.jobs import checkpoint_paths, live
+from drlbench.jobs.status import core_hours_left, curve_table, run_states, status_table, status_text
 from drlbench.plan import runs
 from drlbench.plan.config import fill_defaults
 from drlbench.plan.studies import plan_of
@@ -147,3 +148,43 @@ def test_command_reads_only(half_finished, tmp_path):
     # The general study's td3 runs on gym/hopper are the tiny matrix's: the same identity
     assert f"- {key(plan, 'td3', 1)}: newest checkpoint 2/5 (2048 steps): on node1, pid 1, SLURM job 42" in result.stdout
     assert sorted(p for p in tmp_path.rglob("*")) == before  # no lock, no log, nothing written
+
+
+def test_a_running_run_shows_its_last_return_progress_and_expected_end(half_finished, tmp_path):
+    config, plan, _ = half_finished
+    running = key(plan, "td3", 1)
+    now = 1_800_000_000.0
+    curve = {
+        "run": running,
+        "total_steps": 4 * EPOCH,
+        "steps_per_second": 16.0,
+        "time": now,
+        "points": [{"timesteps": 0, "eval/return": 10.0}, {"timesteps": 2 * EPOCH, "eval/return": 123.45, "eval/episodes": 3.0}],
+    }
+    (checkpoint_paths.checkpoint_dir(running, tmp_path) / live.CURVE).write_text(json.dumps(curve))
+    text = status_text(config, plan, run_states(plan, tmp_path), {k: 1.0 for k in plan.specs}, root=tmp_path)
+    end = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(now + 2 * EPOCH / 16.0))  # 2048 steps left at 16 a second
+    assert f"- {running}: newest checkpoint 2/4 ({2 * EPOCH} steps): " in text
+    assert f"return 123.5 at step {2 * EPOCH}, {2 * EPOCH}/{4 * EPOCH} steps (50%), expected end {end}" in text
+    table = curve_table(running, 4 * EPOCH, tmp_path)
+    assert (
+        table.splitlines()[0]
+        == f"# {running}: 2 evaluation points of {4 * EPOCH} steps, from {checkpoint_paths.checkpoint_dir(running, tmp_path) / live.CURVE} ("
+        + text.split("; ")[-1].split("\n")[0]
+        + ")"
+    )
+    assert table.splitlines()[2].split() == ["|", "timesteps", "|", "return", "|", "episodes", "|"] and "|   123.45 |" in table
+
+
+def test_a_finished_runs_curve_is_its_evaluation_rows_means(tiny, tmp_path):
+    config, plan = tiny
+    finished = key(plan, "a2c", 0)
+    path = tmp_path / runs.run_outputs(finished)["evaluation"]
+    path.parent.mkdir(parents=True)
+    rows = pd.DataFrame(
+        {"timesteps": [0, 0, 1024], "return": [1.0, 3.0, 5.0], "discounted_return": [1.0, 1.0, 2.0], "length": [1, 3, 5], "value_estimate": [0.0, 0.0, 1.0]}
+    )
+    rows.assign(entropy=pd.array([None] * 3, dtype="Float64")).to_parquet(path)
+    table = curve_table(finished, 4 * EPOCH, tmp_path)
+    assert "(finished)" in table.splitlines()[0]
+    assert [line.split("|")[1:3] for line in table.splitlines()[4:]] == [["           0 ", "        2 "], ["        1024 ", "        5 "]]

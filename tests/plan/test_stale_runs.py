@@ -35,14 +35,24 @@ def tree(tmp_path, planned):
         Path(tmp_path, runs.run_outputs(key)["manifest"]).write_text(json.dumps({"key": key}))
     Path(tmp_path, runs.RUNS_DIR, "notes.txt").write_text("not a run")
     Path(tmp_path, "results/checkpoints", stale[1]).mkdir(parents=True)
+    Path(tmp_path, runs.TENSORBOARD_DIR, stale[1]).mkdir(parents=True)  # its event files
+    Path(tmp_path, runs.TENSORBOARD_DIR, planned[1]).mkdir(parents=True)
     return tmp_path, stale
+
+
+def test_a_stale_run_that_never_finished_is_found_by_its_event_files(command, tree, planned):
+    directory, stale = tree
+    never_finished = "Hopper-v4/TD3-0123456789/0"
+    Path(directory, runs.TENSORBOARD_DIR, never_finished).mkdir(parents=True)
+    assert command.stale_runs(planned, directory) == sorted([*stale, never_finished])
+    assert command.remove([never_finished], planned, directory) == [Path(directory, runs.TENSORBOARD_DIR, never_finished)]
 
 
 def test_stale_lists_the_runs_no_study_reads(command, tree, capsys):
     directory, stale = tree
     assert command.main(["stale", "--directory", str(directory)]) == 0
     out = capsys.readouterr().out
-    assert f"3 run directories under {directory / runs.RUNS_DIR}/ that no study of config.yaml reads" in out
+    assert f"3 runs with directories under {directory / 'results'}/ that no study of config.yaml reads" in out
     for key in stale:
         assert str(directory / runs.RUNS_DIR / key) in out
     assert all(Path(directory, runs.run_dir(key)).is_dir() for key in stale)  # listing removes nothing
@@ -55,6 +65,7 @@ def test_remove_deletes_the_stale_runs_only(command, tree, planned, capsys):
     for key in stale:
         assert f"removed {directory / runs.RUNS_DIR / key}\n" in out
         assert not Path(directory, runs.run_dir(key)).exists()
+    assert f"removed {directory / runs.TENSORBOARD_DIR / stale[1]}\n" in out and Path(directory, runs.TENSORBOARD_DIR, planned[1]).is_dir()
     assert "Removed 3 stale run directories" in out
     assert command.run_directories(directory) == sorted(planned[:2])
     assert Path(directory, runs.run_outputs(planned[0])["manifest"]).exists()

@@ -14,6 +14,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from drlbench.jobs import checkpoints
 from drlbench.jobs.allocation import Allocation, AllocationEnds
+from drlbench.jobs.live import LiveRecord
 from drlbench.jobs.logs import RunLog
 from drlbench.jobs.snapshots import save_snapshot, snapshot_state
 from drlbench.plan import runs
@@ -50,8 +51,10 @@ class EvaluationCallback(BaseCallback):
         checkpoint: Any = None,
         resume_from: Mapping[str, Any] | None = None,
         allocation: Allocation | None = None,
+        live: LiveRecord | None = None,
     ):
         super().__init__()
+        self.live = live
         self.identity = identity
         self.points = points
         self.evaluator = evaluator
@@ -124,6 +127,10 @@ class EvaluationCallback(BaseCallback):
         self.model.policy.set_training_mode(training)
         self.timing_rows.append({"timesteps": timesteps, "train_wall_s": train_wall, "train_cpu_s": train_cpu})
         previous = self.points[self.next - 1] if self.next else -1
+        if self.live is not None:
+            rate = (timesteps - previous) / train_wall if self.next and train_wall > 0 else None
+            history = [(timing["timesteps"], frame) for timing, frame in zip(self.evaluator.timing, self.evaluator.frames, strict=True)]
+            self.live.point(timesteps, rows, history, rate)
         returns = [row["return"] for row in self.episode_rows if previous < row["timesteps"] <= timesteps]
         elapsed = time.perf_counter() - self.started
         total = self.points[-1]

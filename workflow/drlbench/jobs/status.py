@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from drlbench.jobs import checkpoint_paths
+from drlbench.jobs import checkpoint_paths, live
 from drlbench.plan import runs
 from drlbench.plan.studies import Plan, study_steps
 
@@ -174,9 +174,46 @@ def _point(plan: Plan, state: RunState) -> str:
     return f"{points_done(points, state) - 1}/{len(points) - 1} ({state.timesteps} steps)"
 
 
-def status_text(config: Mapping[str, Any], plan: Plan, states: Mapping[str, RunState], core_hours: Mapping[str, float], limit: int = 20) -> str:
+def progress_of(curve: Mapping[str, Any] | None) -> str | None:
+    """A running run's last evaluation point, its progress and its expected end (from its
+    curve.json: drlbench.jobs.live), or None without one."""
+    if not curve or not curve.get("points"):
+        return None
+    last, total = curve["points"][-1], curve["total_steps"]
+    end = live.expected_end(curve)
+    when = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(end)) if end is not None else "not yet measured"
+    text = (
+        f"return {last.get('eval/return', float('nan')):.1f} at step {last['timesteps']}, {last['timesteps']}/{total} steps ({last['timesteps'] / total:.0%})"
+    )
+    return f"{text}, expected end {when}"
+
+
+def curve_table(key: str, total_steps: int, root: str | Path = ".") -> str:
+    """A run's curve so far as a table, one row per evaluation point with the means of its
+    episodes: a running or stopped run's from its curve.json, a finished one's from its
+    evaluation rows."""
+    import pandas as pd  # here, for start-up speed
+
+    evaluation = Path(root) / runs.run_outputs(key)["evaluation"]
+    if evaluation.exists():
+        rows = pd.read_parquet(evaluation)
+        points = [{"timesteps": steps, **live.point_means(frame)} for steps, frame in rows.groupby("timesteps")]
+        source = f"{evaluation} (finished)"
+    else:
+        curve = live.read_curve(checkpoint_paths.checkpoint_dir(key, root))
+        if curve is None:
+            return f"{key}: no evaluation point yet\n"
+        points, source = curve["points"], f"{checkpoint_paths.checkpoint_dir(key, root) / live.CURVE} ({progress_of(curve)})"
+    table = pd.DataFrame(points).rename(columns=lambda name: name.removeprefix("eval/"))
+    return f"# {key}: {len(points)} evaluation points of {total_steps} steps, from {source}\n\n{table.to_markdown(index=False)}\n"
+
+
+def status_text(
+    config: Mapping[str, Any], plan: Plan, states: Mapping[str, RunState], core_hours: Mapping[str, float], limit: int = 20, root: str | Path = "."
+) -> str:
     """The counts table, then the failed, resumable and running runs (at most `limit` of each)
-    with their newest checkpoint (evaluation point i of n after epoch 0) and error."""
+    with their newest checkpoint (evaluation point i of n after epoch 0) and error; a running one
+    also with its last evaluation point's mean return, its progress and expected end."""
     table = status_table(config, plan, states, core_hours)
     table["core-hours left"] = table["core-hours left"].round(1)
     lines = [
@@ -192,5 +229,7 @@ def status_text(config: Mapping[str, Any], plan: Plan, states: Mapping[str, RunS
             continue
         shown = f", the first {limit}" if len(listed) > limit else ""
         lines += ["", f"## {state.capitalize()} ({len(listed)}{shown})", ""]
-        lines += [f"- {s.key}: newest checkpoint {_point(plan, s)}" + (f": {s.note}" if s.note else "") for s in listed[:limit]]
+        for run in listed[:limit]:
+            progress = progress_of(live.read_curve(checkpoint_paths.checkpoint_dir(run.key, root))) if state == "running" else None
+            lines.append(f"- {run.key}: newest checkpoint {_point(plan, run)}" + (f": {run.note}" if run.note else "") + (f"; {progress}" if progress else ""))
     return "\n".join(lines) + "\n"

@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 import torch
 
-from drlbench.jobs import checkpoint_paths, checkpoints, faults, lease
+from drlbench.jobs import checkpoint_paths, checkpoints, faults, lease, live
 from drlbench.jobs.allocation import Allocation, AllocationEnds, continue_in_next
 from drlbench.jobs.callback import EvaluationCallback
 from drlbench.jobs.logs import RunLog
@@ -37,6 +37,7 @@ def train(
     keep_snapshots: Any,
     checkpoint_dir: Path | None = None,
     allocation: Allocation | None = None,
+    tensorboard_dir: Path | None = None,
 ) -> None:
     """Run the protocol for one run and write its outputs (`out`: runs.OUTPUTS names to paths),
     resuming from the run's latest checkpoint if it has one.
@@ -46,6 +47,8 @@ def train(
     (default checkpoint_paths.checkpoint_dir(key)); it is removed once the outputs are complete.
     allocation: when the job's time runs out and how often to checkpoint inside an epoch (default:
     never, no end); training raises AllocationEnds at a checkpoint before its end.
+    tensorboard_dir: the run's event files (drlbench.jobs.live; default live.tensorboard_dir(key),
+    or `tensorboard/` beside a checkpoint_dir given).
 
     The run's lease comes first (drlbench.jobs.lease): while another live process holds the run,
     this one waits and touches none of its files; where that process finished the run meanwhile,
@@ -57,6 +60,8 @@ def train(
             f"version {runs.PROTOCOL_VERSION} (drlbench.plan.runs.PROTOCOL_VERSION): plan it again (its key changes with the version)"
         )
     directory = Path(checkpoint_dir) if checkpoint_dir is not None else checkpoint_paths.checkpoint_dir(spec["key"])
+    if tensorboard_dir is None:
+        tensorboard_dir = directory.parent / "tensorboard" if checkpoint_dir is not None else live.tensorboard_dir(spec["key"])
     progress = RunLog(log, {"run": spec["key"]})
     held = lease.acquire(directory, log=progress.info)
     try:
@@ -72,7 +77,7 @@ def train(
         reached = {"timesteps": None}
         try:
             with heartbeat(directory, spec["key"], held.holds), stop_on_signals():
-                _train(spec, out, eval_envs, keep_snapshots, directory, progress, reached, allocation, held)
+                _train(spec, out, eval_envs, keep_snapshots, directory, Path(tensorboard_dir), progress, reached, allocation, held)
         except BaseException as error:
             failure = {
                 "error": f"{type(error).__name__}: {error}",
@@ -112,7 +117,7 @@ def _remove_temporary(*directories: Path) -> None:
                 shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
 
 
-def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunLog, reached: dict, allocation: Allocation | None, held) -> None:
+def _train(spec, out, eval_envs, keep_snapshots, directory: Path, tensorboard: Path, progress, reached: dict, allocation: Allocation | None, held) -> None:
     identity = spec["identity"]
     torch.set_num_threads(identity["threads"])
     env = make_training_env(identity)
@@ -153,14 +158,20 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, progress: RunL
         progress.info(
             "SLURM job %s: its allocation ends in %.0f s; training stops %.0f s before", allocation.job_id, allocation.seconds_left(), allocation.stop_before
         )
-    if callback.resume_from is not None:
-        reached["timesteps"] = resume_from["timesteps"]
-        progress.info("resuming from checkpoint at step %d (after evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)
-        checkpoints.prepare(model, resume_from)
-        model.learn(total_timesteps=total - model.num_timesteps, reset_num_timesteps=False, callback=callback)
-    else:
-        callback.evaluate()  # the untrained policy
-        model.learn(total_timesteps=total, callback=callback)
+    # The live record: event files and the curve so far, written beside training, changing none of it.
+    callback.live = live.LiveRecord(spec, tensorboard, directory, 0 if callback.resume_from is None else resume_from["timesteps"], held.check)
+    model.set_logger(callback.live.logger)
+    try:
+        if callback.resume_from is not None:
+            reached["timesteps"] = resume_from["timesteps"]
+            progress.info("resuming from checkpoint at step %d (after evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)
+            checkpoints.prepare(model, resume_from)
+            model.learn(total_timesteps=total - model.num_timesteps, reset_num_timesteps=False, callback=callback)
+        else:
+            callback.evaluate()  # the untrained policy
+            model.learn(total_timesteps=total, callback=callback)
+    finally:
+        callback.live.close()
     if callback.next != len(points):
         raise RuntimeError(f"{callback.next} of {len(points)} evaluation points reached")
     held.check()
@@ -213,7 +224,8 @@ def run_job(spec: Mapping[str, Any], out: Mapping[str, Path], protocol: Mapping[
     on in the next."""
     faults.install()  # a test's hook; nothing unless its variable is set
     allocation = Allocation.of_this_job(cluster)
-    try:
-        train(spec, out, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], allocation=allocation)
-    except AllocationEnds as stopped:
-        continue_in_next(allocation, stopped, RunLog(log, {"run": spec["key"]}))
+    with live.allocation_log(spec["key"]):  # kept whatever Snakemake does with the declared log
+        try:
+            train(spec, out, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], allocation=allocation)
+        except AllocationEnds as stopped:
+            continue_in_next(allocation, stopped, RunLog(log, {"run": spec["key"]}))

@@ -42,6 +42,10 @@ from typing import Any
 
 RUNS_DIR = "results/runs"
 LOGS_DIR = "results/logs/train"
+#: A run's TensorBoard event files (drlbench.jobs.live): an execution output, beside its results.
+TENSORBOARD_DIR = "results/tensorboard"
+#: Each training process's own log of a run (drlbench.jobs.live), which Snakemake's declared one does not keep.
+ALLOCATION_LOGS_DIR = "results/logs/allocations"
 #: The files of a run, by output name. `snapshots` and `final` are directories.
 OUTPUTS = {
     "evaluation": "evaluation.parquet",
