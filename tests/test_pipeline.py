@@ -257,6 +257,24 @@ def test_a_deleted_or_damaged_output_is_rebuilt(workdir, plan, output, damage):
     assert "train" not in job_counts(snakemake(workdir, "-n", "--quiet", "rules"))  # restored: nothing to do
 
 
+def test_every_run_leaves_event_files_that_tensorboard_reads_back_to_its_rows(workdir, plan):
+    """TensorBoard's own reader on each run's event files: the evaluation rows' mean return at
+    each point's step (float32, as add_scalar stores it), and each run's own allocation log."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    from drlbench.jobs import live
+
+    for key, spec in plan.specs.items():
+        accumulator = EventAccumulator(str(live.tensorboard_dir(key, workdir)), size_guidance={"scalars": 0})
+        accumulator.Reload()
+        rows = pd.read_parquet(workdir / runs.run_outputs(key)["evaluation"])
+        means = rows.groupby("timesteps")["return"].mean()
+        found = [(event.step, event.value) for event in accumulator.Scalars("eval/return")]
+        assert [step for step, _ in found] == runs.Schedule.from_data(spec["schedule"]).points(), key
+        assert all(abs(value - means.loc[step]) <= 1e-6 * max(1.0, abs(means.loc[step])) for step, value in found), key
+        assert list(live.allocation_logs_dir(key, workdir).glob("*.log")), key
+
+
 def test_a_run_finished_while_snakemake_was_gone_stays_finished(workdir, plan):
     """Snakemake marks a job's output incomplete when it starts the job, and a Snakemake killed
     meanwhile never clears the mark; rerun-incomplete would delete the manifest of a run its job
