@@ -171,3 +171,32 @@ def test_a_writer_that_lost_the_run_stops_without_writing(spec, tmp_path, monkey
     assert not checkpoint_paths.failure_path(directory).exists()
     assert not any(path.exists() for name, path in outputs(tmp_path).items() if name != "snapshots")
     assert json.loads((checkpoint_paths.writers_dir(directory) / "00000002.json").read_text())["token"] == "taker"
+
+
+def test_a_resume_on_another_kind_of_cpu_is_recorded_warned_and_shown(spec, plain, tmp_path, monkeypatch, caplog):
+    """The kind function made to say another kind at the resume: the manifest's allocations name
+    both, the run's log warns, and the status command shows it while the run trains."""
+    from drlbench.jobs import live
+    from drlbench.jobs.status import kind_change
+    from drlbench.plan import cpu_kind
+
+    out, _ = killed_after_the_first_checkpoint(spec, tmp_path, monkeypatch)
+    here = cpu_kind.this_machine()
+    other = dict(here, name="intel-6-106-6-0badc0de", vendor="GenuineIntel")
+    monkeypatch.setattr(cpu_kind, "this_machine", lambda: other)
+    seen = []
+    point = live.LiveRecord.point
+
+    def look(self, *args, **kwargs):
+        point(self, *args, **kwargs)
+        seen.append(live.read_curve(self.curve_path.parent)["cpu_kinds"])
+
+    monkeypatch.setattr(live.LiveRecord, "point", look)
+    with caplog.at_level("WARNING"):
+        trained(spec, tmp_path)
+    allocations = read_manifest(out["manifest"])["execution"]["allocations"]
+    assert [a["cpu_kind"]["name"] for a in allocations] == [here["name"], other["name"]] and allocations[1]["from_step"] == RESUME_EPOCH
+    assert f"resumed on CPU kind {other['name']}; its checkpoint was written on {here['name']}" in caplog.text
+    assert seen[0] == [here["name"], other["name"]]
+    assert kind_change(seen[0]) == f"; trained on CPU kinds {here['name']}, then {other['name']}"
+    assert_same_run(spec, plain, out)  # the same rows here: the kind is only what this machine was told

@@ -17,7 +17,7 @@ from drlbench.jobs.allocation import Allocation, AllocationEnds
 from drlbench.jobs.live import LiveRecord
 from drlbench.jobs.logs import RunLog
 from drlbench.jobs.snapshots import save_snapshot, snapshot_state
-from drlbench.plan import runs
+from drlbench.plan import cpu_kind, runs
 from drlbench.protocol.evaluation import Evaluator
 from drlbench.protocol.policies import ObservationNormalizer, greedy_policy
 
@@ -80,7 +80,12 @@ class EvaluationCallback(BaseCallback):
         if resume_from is not None:
             self.set_state(resume_from["extra"])
             self.resumed_at.append(resume_from["timesteps"])
-        self.allocations.append({"from_step": self.start_steps, "slurm_job_id": self.allocation.job_id, "host": socket.gethostname()})
+        here = cpu_kind.this_machine()
+        before = cpu_kind.kinds_of({"execution": {"allocations": self.allocations}})[-1] if self.allocations else None
+        if before not in (None, cpu_kind.UNRECORDED, here["name"]):
+            # Its rows from here on come from another kind of CPU: recorded, and said (docs/cluster.md).
+            self.progress.warning("resumed on CPU kind %s; its checkpoint was written on %s: the run's rows now come from two kinds", here["name"], before)
+        self.allocations.append({"from_step": self.start_steps, "slurm_job_id": self.allocation.job_id, "host": socket.gethostname(), "cpu_kind": here})
 
     def state(self) -> dict[str, Any]:
         """What the callback and the evaluator have accumulated: part of a checkpoint."""
@@ -130,7 +135,7 @@ class EvaluationCallback(BaseCallback):
         if self.live is not None:
             rate = (timesteps - previous) / train_wall if self.next and train_wall > 0 else None
             history = [(timing["timesteps"], frame) for timing, frame in zip(self.evaluator.timing, self.evaluator.frames, strict=True)]
-            self.live.point(timesteps, rows, history, rate)
+            self.live.point(timesteps, rows, history, rate, cpu_kind.kinds_of({"execution": {"allocations": self.allocations}}))
         returns = [row["return"] for row in self.episode_rows if previous < row["timesteps"] <= timesteps]
         elapsed = time.perf_counter() - self.started
         total = self.points[-1]

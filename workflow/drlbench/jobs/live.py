@@ -111,15 +111,16 @@ class LiveRecord:
 
         self.logger = Logger(folder=None, output_formats=[Format(self.writer)])
 
-    def point(self, timesteps: int, rows: pd.DataFrame, history: list[tuple[int, pd.DataFrame]], rate: float | None) -> None:
+    def point(self, timesteps: int, rows: pd.DataFrame, history: list[tuple[int, pd.DataFrame]], rate: float | None, kinds: list[str] = ()) -> None:
         """One evaluation point: its scalars at its step, and the curve so far (`history`: every
-        point's (step, rows), this one's included; `rate`: training steps per second, if measured)."""
+        point's (step, rows), this one's included; `rate`: training steps per second, if measured;
+        `kinds`: the CPU kind of each training process so far, drlbench.plan.cpu_kind)."""
         self.fence()
         for tag, value in point_means(rows).items():
             self.writer.add_scalar(tag, value, timesteps)
         self.writer.flush()
         curve = [{"timesteps": int(steps), **point_means(frame)} for steps, frame in history]
-        record = {"run": self.key, "total_steps": self.total, "steps_per_second": rate, "time": time.time(), "points": curve}
+        record = {"run": self.key, "total_steps": self.total, "steps_per_second": rate, "time": time.time(), "cpu_kinds": list(kinds), "points": curve}
         outputs.write_text(json.dumps(record), self.curve_path)
 
     def close(self) -> None:

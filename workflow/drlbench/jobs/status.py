@@ -185,7 +185,14 @@ def progress_of(curve: Mapping[str, Any] | None) -> str | None:
     text = (
         f"return {last.get('eval/return', float('nan')):.1f} at step {last['timesteps']}, {last['timesteps']}/{total} steps ({last['timesteps'] / total:.0%})"
     )
-    return f"{text}, expected end {when}"
+    return f"{text}, expected end {when}" + kind_change(curve.get("cpu_kinds") or [])
+
+
+def kind_change(kinds: list[str]) -> str:
+    """'; trained on CPU kinds a, then b' where a run's training processes ran on more than one
+    kind (drlbench.plan.cpu_kind), else ''."""
+    distinct = list(dict.fromkeys(kinds))
+    return f"; trained on CPU kinds {', then '.join(distinct)}" if len(distinct) > 1 else ""
 
 
 def curve_table(key: str, total_steps: int, root: str | Path = ".") -> str:
@@ -230,6 +237,7 @@ def status_text(
         shown = f", the first {limit}" if len(listed) > limit else ""
         lines += ["", f"## {state.capitalize()} ({len(listed)}{shown})", ""]
         for run in listed[:limit]:
-            progress = progress_of(live.read_curve(checkpoint_paths.checkpoint_dir(run.key, root))) if state == "running" else None
+            curve = live.read_curve(checkpoint_paths.checkpoint_dir(run.key, root)) if state in ("running", "resumable") else None
+            progress = progress_of(curve) if state == "running" else kind_change((curve or {}).get("cpu_kinds") or []).removeprefix("; ") or None
             lines.append(f"- {run.key}: newest checkpoint {_point(plan, run)}" + (f": {run.note}" if run.note else "") + (f"; {progress}" if progress else ""))
     return "\n".join(lines) + "\n"
