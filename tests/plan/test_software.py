@@ -64,7 +64,7 @@ def test_an_edit_of_a_users_class_makes_new_runs_and_leaves_the_old_ones_stale(t
     after = planned(tmp_path, env)
     assert len(after) == 6 and not set(after) & set(before)
     listed = stale(tmp_path, env)
-    assert f"{len(before)} run directories" in listed
+    assert f"{len(before)} runs with directories" in listed
     assert all(str(runs.run_dir(key)) in listed for key in before)
 
 

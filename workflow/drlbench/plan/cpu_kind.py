@@ -16,6 +16,7 @@ import hashlib
 import json
 import os
 import platform
+import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -49,20 +50,20 @@ def _cpuinfo(text: str) -> dict[str, str]:
 
 def _code_paths() -> dict[str, Any]:
     """The code paths this process's libraries take here: torch's CPU capability (ATen's kernels),
-    whether MKL and oneDNN are in use, and numpy's SIMD extensions found."""
-    import numpy as np
-    import torch
-
+    whether MKL and oneDNN are in use, and numpy's SIMD extensions found. Read off the modules
+    this process has loaded (the planner loads neither: a library not loaded takes no path)."""
+    torch, numpy = sys.modules.get("torch"), sys.modules.get("numpy")
     try:
-        features = np._core._multiarray_umath.__cpu_features__
-        numpy_simd = sorted(name for name, found in features.items() if found)
+        features = numpy._core._multiarray_umath.__cpu_features__ if numpy is not None else {}
     except AttributeError:  # another numpy's layout
-        numpy_simd = []
+        features = {}
+    if torch is None:
+        return {"torch_capability": "not loaded", "mkl": None, "onednn": None, "numpy_simd": sorted(n for n, found in features.items() if found)}
     return {
         "torch_capability": torch.backends.cpu.get_cpu_capability(),
         "mkl": torch.backends.mkl.is_available(),
         "onednn": torch.backends.mkldnn.is_available(),
-        "numpy_simd": numpy_simd,
+        "numpy_simd": sorted(name for name, found in features.items() if found),
     }
 
 
@@ -100,7 +101,7 @@ def name_of(kind: Mapping[str, Any]) -> str:
 
 @functools.cache
 def this_machine() -> dict[str, Any]:
-    """record() of this process, read once."""
+    """record() of this process, read once: call it where torch and numpy are loaded (training)."""
     return record()
 
 
