@@ -310,3 +310,24 @@ def user_entry():
         "time_limits": "bootstrap",
         "hyperparameters": {"learning_starts": 50, "train_freq": 1, "buffer_size": 1000, "extra_exploration": 0.1},
     }
+
+
+def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
+    """Train `spec` until its first checkpoint is on disk in `directory`, then stop it there, as a
+    kill would: the checkpoint's path."""
+    import pytest
+
+    from drlbench.jobs import checkpoint_paths, checkpoints, train
+
+    save = checkpoints.save
+
+    def save_then_die(*args, **kwargs):
+        save(*args, **kwargs)
+        raise KeyboardInterrupt("killed after the first checkpoint")
+
+    monkeypatch.setattr(checkpoints, "save", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
+    monkeypatch.setattr(checkpoints, "save", save)
+    ((_, path),) = checkpoint_paths.finished_checkpoints(directory)
+    return path

@@ -14,7 +14,7 @@ import threading
 import time
 
 import pytest
-from helpers import RESUME_EPOCH, RESUME_TOTAL, assert_same_run, outputs, spec_of
+from helpers import RESUME_EPOCH, RESUME_TOTAL, assert_same_run, die_after_the_first_checkpoint, outputs, spec_of
 
 from drlbench.jobs import checkpoint_paths, checkpoints, faults, lease, train
 from drlbench.plan import runs
@@ -35,18 +35,8 @@ def trained(spec, directory):
 
 def killed_after_the_first_checkpoint(spec, directory, monkeypatch):
     """The run stopped right after its first checkpoint (at RESUME_EPOCH): (outputs, checkpoint)."""
-    save = checkpoints.save
-
-    def save_then_die(*args, **kwargs):
-        save(*args, **kwargs)
-        raise KeyboardInterrupt("killed after the first checkpoint")
-
-    monkeypatch.setattr(checkpoints, "save", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        trained(spec, directory)
-    monkeypatch.setattr(checkpoints, "save", save)
-    ((steps, path),) = checkpoint_paths.finished_checkpoints(directory / "checkpoints")
-    assert steps == RESUME_EPOCH
+    path = die_after_the_first_checkpoint(spec, outputs(directory), directory / "checkpoints", monkeypatch)
+    assert checkpoint_paths.checkpoint_steps(path.name) == RESUME_EPOCH
     return outputs(directory), path
 
 

@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 import pytest
-from helpers import assert_same_run, outputs, spec_of
+from helpers import assert_same_run, die_after_the_first_checkpoint, outputs, spec_of
 
 from drlbench.jobs import checkpoint_paths, checkpoints, train
 from drlbench.jobs.resume_check import KILL_DELAY_S, start, wait_for_checkpoint
@@ -94,21 +94,6 @@ def test_sigterm_stops_at_once_and_leaves_a_resumable_checkpoint(config, tmp_pat
     plain = outputs(tmp_path / "plain")
     train.train(spec, plain, eval_envs=2, keep_snapshots="all", checkpoint_dir=tmp_path / "plain" / "checkpoints")
     assert_same_run(spec, plain, outputs(stopped))
-
-
-def die_after_the_first_checkpoint(spec, out, directory, monkeypatch):
-    save = checkpoints.save
-
-    def save_then_die(*args, **kwargs):
-        save(*args, **kwargs)
-        raise KeyboardInterrupt("killed after the first checkpoint")
-
-    monkeypatch.setattr(checkpoints, "save", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        train.train(spec, out, eval_envs=2, keep_snapshots="all", checkpoint_dir=directory)
-    monkeypatch.setattr(checkpoints, "save", save)
-    ((_, path),) = checkpoint_paths.finished_checkpoints(directory)
-    return path
 
 
 def test_a_damaged_checkpoint_is_named_set_aside_and_the_run_starts_over(config, tmp_path, monkeypatch):

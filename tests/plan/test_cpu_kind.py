@@ -4,15 +4,7 @@ path differs; manifests from before read as unrecorded."""
 
 from drlbench.plan import cpu_kind
 
-CPUINFO = """processor\t: 0
-vendor_id\t: AuthenticAMD
-cpu family\t: 25
-model\t\t: 1
-model name\t: AMD EPYC
-stepping\t: 1
-flags\t\t: fpu sse2 avx2 fma
-
-processor\t: 1
+PROCESSOR = """processor\t: {}
 vendor_id\t: AuthenticAMD
 cpu family\t: 25
 model\t\t: 1
@@ -20,6 +12,7 @@ model name\t: AMD EPYC
 stepping\t: 1
 flags\t\t: fpu sse2 avx2 fma
 """
+CPUINFO = PROCESSOR.format(0) + "\n" + PROCESSOR.format(1)
 PATHS = {"torch_capability": "AVX2", "mkl": True, "onednn": True, "numpy_simd": ["AVX2", "FMA3"]}
 
 
@@ -45,4 +38,7 @@ def test_this_machine_has_a_kind_and_old_manifests_are_unrecorded():
     assert here["name"] == cpu_kind.name_of(here) and here["torch_capability"]
     assert cpu_kind.kinds_of({"execution": {"allocations": [{"from_step": 0, "host": "n1", "slurm_job_id": None}]}}) == [cpu_kind.UNRECORDED]
     assert cpu_kind.kinds_of({"key": "written before executions were recorded"}) == [cpu_kind.UNRECORDED]
-    assert cpu_kind.kinds_of({"execution": {"allocations": [{"cpu_kind": here}, {"cpu_kind": {"name": "intel-6-85-7-0badc0de"}}]}}) == [here["name"], "intel-6-85-7-0badc0de"]
+    assert cpu_kind.kinds_of({"execution": {"allocations": [{"cpu_kind": here}, {"cpu_kind": {"name": "intel-6-85-7-0badc0de"}}]}}) == [
+        here["name"],
+        "intel-6-85-7-0badc0de",
+    ]
