@@ -2,11 +2,14 @@
 tiny runs through the real training and evaluation give the rows they gave when the golden rows
 were made, and those were made with this code's protocol version. A change that changes rows must
 move drlbench.plan.runs.PROTOCOL_VERSION (every run key changes with it) and regenerate them:
-`python workflow/golden.py --write`. About a minute in all."""
+`python workflow/golden.py --write`. About a minute in all. On the CPU kind a case was written on
+(golden.json records it per case) its rows must be exactly the same; on another within the
+tolerance: the rows' test prints, once, this machine's kind and how many cases got each check."""
 
 import re
 
 import golden  # workflow/golden.py (pyproject.toml's pythonpath)
+import pandas as pd
 import pytest
 import yaml
 
@@ -19,6 +22,28 @@ from drlbench.plan.registry import policy_type
 @pytest.fixture(scope="module")
 def made():
     return golden.read_golden()
+
+
+def show(config: pytest.Config, line: str) -> None:
+    """Write `line` on its own line of the terminal past pytest's capture (as capsys.disabled()
+    does), so that CI's output shows it, -q or not; returns nothing."""
+    capture = config.pluginmanager.get_plugin("capturemanager")
+    reporter = config.pluginmanager.get_plugin("terminalreporter")
+    if capture is None or reporter is None:  # capture or terminal plugin off: a print reaches the terminal
+        print(line)
+        return
+    with capture.global_and_fixture_disabled():
+        if reporter.verbosity < 0:  # -q writes its dots with no file name, which write_line would end the line after
+            reporter.write("\n")
+        reporter.write_line(line)
+
+
+@pytest.fixture(scope="module")
+def checks(made, pytestconfig):
+    """Per case its check on this machine, with golden.kind_line shown once."""
+    checks = golden.checks_of(made, made["cases"])
+    show(pytestconfig, golden.kind_line(checks))
+    return checks
 
 
 def test_the_golden_rows_are_of_this_protocol_version(made):
@@ -111,7 +136,7 @@ def test_each_switch_moves_the_rows_far_beyond_the_tolerance(switch):
 
 
 @pytest.mark.parametrize("name", [case.name for case in golden.CASES])
-def test_rows_are_the_golden_rows(made, name, tmp_path):
+def test_rows_are_the_golden_rows(made, checks, name, tmp_path):
     if problem := golden.version_problem(made):
         pytest.fail(problem, pytrace=False)
     result = golden.check_case(name, made, tmp_path)
@@ -139,3 +164,58 @@ def test_the_comparison_is_exact_on_discrete_columns_and_tolerant_on_floats(made
     assert golden.compare(rows, fewer).problems[0] == f"{len(rows) - 1} rows, golden {len(rows)}"
     entropy = rows.assign(entropy=rows["entropy"].mask(rows.index == 0))
     assert "entropy: 1 of" in golden.compare(rows, entropy).problems[0]
+
+
+def test_every_case_records_the_kind_its_rows_were_written_on(made):
+    """A kind by name (cpu_kind.this_machine() when written), or UNRECORDED with the machine in words."""
+    for name, entry in made["cases"].items():
+        kind = entry["cpu_kind"]
+        assert kind["name"], name
+        if kind["name"] == golden.cpu_kind.UNRECORDED:
+            assert kind["written_on"], f"{name}: an unrecorded kind names the machine and date it was written on"
+
+
+def test_a_case_written_here_records_this_machines_kind():
+    case = golden.BY_NAME["sac-gym"]
+    entry = golden.entry_of(case, {"key": "k"}, golden.read_tables(case.name))
+    assert entry["cpu_kind"] == golden.cpu_kind.this_machine()
+    assert golden.check_of(entry["cpu_kind"], golden.cpu_kind.this_machine()) == golden.SAME_KIND
+
+
+HERE = {"name": "amd-25-1-1-0000aaaa", "torch_capability": "AVX2", "overrides": {}}
+OTHER = {"name": "intel-6-85-7-0000bbbb"}
+UNRECORDED = {"name": "unrecorded", "written_on": "a 2-core Intel Xeon, 17 December 2026"}
+
+
+@pytest.mark.parametrize("written, check", [(HERE, golden.SAME_KIND), (OTHER, golden.OTHER_KIND), (UNRECORDED, golden.OTHER_KIND), ({}, golden.OTHER_KIND)])
+def test_rows_are_checked_exactly_on_the_kind_they_were_written_on_only(written, check):
+    assert golden.check_of(written, HERE) == check
+    assert golden.tolerance_of(check) == ((0.0, 0.0) if check == golden.SAME_KIND else (golden.RTOL, golden.ATOL))
+
+
+def _frames(value: float) -> dict[str, pd.DataFrame]:
+    """Both golden tables, one row each, the float `value` in each."""
+    return {table: pd.DataFrame({"timesteps": [128], "return": [value]}) for table in golden.TABLES}
+
+
+@pytest.mark.parametrize("written, fails", [(HERE, True), (OTHER, False), (UNRECORDED, False)])
+def test_a_difference_within_the_tolerance_fails_on_the_same_kind_only(monkeypatch, written, fails):
+    """check_case's decision on rows (no training): a tenth of the tolerance off the golden rows."""
+    nudged = 100.0 * (1 + golden.RTOL / 10)
+    monkeypatch.setattr(golden, "read_tables", lambda name: _frames(100.0))
+    monkeypatch.setattr(golden, "run", lambda spec, directory=None: _frames(nudged))
+    made = {"cases": {"tiny": {"spec": {}, "cpu_kind": written}}}
+    result = golden.check_case("tiny", made, here=HERE)
+    assert bool(result.problems) == fails
+    if fails:
+        assert "return: 1 of 1 rows differ beyond exact equality" in result.problems[0]
+    assert result.of_tolerance == pytest.approx(0.1, rel=0.05)  # in units of the golden tolerance either way
+
+
+def test_the_kind_line_names_the_kind_its_overrides_and_both_counts():
+    checks = {"a": golden.SAME_KIND, "b": golden.OTHER_KIND, "c": golden.OTHER_KIND}
+    line = golden.kind_line(checks, HERE)
+    assert line.startswith("golden rows on CPU kind amd-25-1-1-0000aaaa (torch AVX2; no code path overridden): ")
+    assert "exact on 1 of 3 cases (written on this kind), within tolerance on 2 (another or unrecorded kind;" in line
+    overridden = HERE | {"torch_capability": "DEFAULT", "overrides": {"ATEN_CPU_CAPABILITY": "default"}}
+    assert "(torch DEFAULT; code paths overridden: ATEN_CPU_CAPABILITY=default)" in golden.kind_line(checks, overridden)

@@ -22,6 +22,9 @@ tests/golden/golden.json records the protocol version the rows were made with
 (drlbench.plan.runs.PROTOCOL_VERSION), the package versions, and per case what it is, its run key
 and its spec (identity and schedule): the test reruns the stored spec, so that editing
 config.yaml does not touch the golden rows; only the code that turns an identity into rows does.
+Per case it records too the CPU kind its rows were written on (drlbench.plan.cpu_kind; rows
+written before kinds were recorded name UNRECORDED and the machine and date in words): on that
+kind the check expects the rows exactly, on another (or an unrecorded one) within the tolerance.
 A developer's command beside workflow/check_resume.py, not part of the drlbench package; the
 tests import it as `golden` (pyproject.toml's pythonpath holds workflow/).
 """
@@ -43,7 +46,7 @@ import pandas as pd
 import yaml
 
 from drlbench.jobs import train
-from drlbench.plan import runs
+from drlbench.plan import cpu_kind, runs
 from drlbench.plan.config import check_config, deep_merge, load_config
 from drlbench.plan.software import versions
 from drlbench.plan.studies import Label, identity_of
@@ -72,6 +75,9 @@ RTOL = 5e-4
 ATOL = 1e-5
 #: How many tolerances a switch must move the rows by at least (tests/test_golden.py).
 SWITCH_MARGIN = 10
+#: The two checks of a case's rows: exact equality on the CPU kind they were written on (two
+#: machines of one kind give identical rows), within RTOL and ATOL on another or an unrecorded one.
+SAME_KIND, OTHER_KIND = "exact", "within tolerance"
 
 
 @dataclass(frozen=True)
@@ -199,6 +205,13 @@ def version_problem(golden: Mapping[str, Any]) -> str | None:
     )
 
 
+def entry_of(case: Case, spec: Mapping[str, Any], tables: Mapping[str, pd.DataFrame], here: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """golden.json's entry of a case written here: what the table states of it, its key, row
+    counts and spec, and `here`, the CPU kind it was written on (this machine's by default)."""
+    rows = {table: len(frame) for table, frame in tables.items()}
+    return recorded(case) | {"key": spec["key"], "rows": rows, "spec": spec, "cpu_kind": dict(here or cpu_kind.this_machine())}
+
+
 def write(names: Sequence[str] | None = None, log=print) -> dict[str, Any]:
     """Regenerate the golden rows of `names` (default all) and golden.json. Regenerating some
     only is refused when golden.json is of another protocol version: then all are regenerated."""
@@ -215,7 +228,7 @@ def write(names: Sequence[str] | None = None, log=print) -> dict[str, Any]:
         tables = run(spec)
         for table, frame in tables.items():
             outputs.write_table(frame, table_path(case.name, table))
-        golden["cases"][case.name] = recorded(case) | {"key": spec["key"], "rows": {table: len(frame) for table, frame in tables.items()}, "spec": spec}
+        golden["cases"][case.name] = entry_of(case, spec, tables)
         log(
             f"{case.name}: {len(tables['evaluation'])} evaluation rows, {len(tables['training_episodes'])} training episodes, {time.perf_counter() - started:.1f} s"
         )
@@ -238,7 +251,7 @@ def golden_text(golden: Mapping[str, Any]) -> str:
 class Comparison:
     """Rows against golden rows: what differs (empty when they agree), and the largest float
     difference, relative (|a - g| / max(|g|, ATOL / RTOL)) and in units of the tolerance
-    (|a - g| / (ATOL + RTOL |g|): above 1 fails)."""
+    (|a - g| / (ATOL + RTOL |g|): above 1 fails; on the kind the rows were written on, above 0)."""
 
     problems: list[str] = field(default_factory=list)
     relative: float = 0.0
@@ -255,7 +268,8 @@ def _floats(column: pd.Series) -> np.ndarray:
 
 def compare(expected: pd.DataFrame, actual: pd.DataFrame, rtol: float = RTOL, atol: float = ATOL, limit: int = 4) -> Comparison:
     """Columns, dtypes and row counts must agree; the EXACT columns and every integer (or other
-    non-float) column exactly; nulls where they are; floats within rtol and atol."""
+    non-float) column exactly; nulls where they are; floats within rtol and atol (exactly
+    when both are 0). The largest differences are measured in RTOL and ATOL whatever the check."""
     result = Comparison()
     if list(expected.columns) != list(actual.columns):
         result.problems.append(f"columns {list(actual.columns)}, golden {list(expected.columns)}")
@@ -276,29 +290,66 @@ def compare(expected: pd.DataFrame, actual: pd.DataFrame, rtol: float = RTOL, at
             both = np.isfinite(g) & np.isfinite(a)
             difference = np.abs(a[both] - g[both])
             if both.any():
-                result.relative = max(result.relative, float(np.max(difference / np.maximum(np.abs(g[both]), atol / rtol))))
-                result.of_tolerance = max(result.of_tolerance, float(np.max(difference / (atol + rtol * np.abs(g[both])))))
+                result.relative = max(result.relative, float(np.max(difference / np.maximum(np.abs(g[both]), ATOL / RTOL))))
+                result.of_tolerance = max(result.of_tolerance, float(np.max(difference / (ATOL + RTOL * np.abs(g[both])))))
             bad = ~(np.isclose(a, g, rtol=rtol, atol=atol) | (np.isnan(g) & np.isnan(a)) | (g == a))
         if bad.any():
             where = np.flatnonzero(bad)
             shown = ", ".join(
                 f"row {i}: {value} (golden {was})" for i, value, was in zip(where, new.iloc[where[:limit]].tolist(), golden.iloc[where[:limit]].tolist())
             )
-            beyond = "" if exact else f" beyond rtol {rtol:g}, atol {atol:g}"
+            bound = f"rtol {rtol:g}, atol {atol:g}" if rtol or atol else "exact equality (written on this CPU kind)"
+            beyond = "" if exact else f" beyond {bound}"
             result.problems.append(f"{column}: {len(where)} of {rows} rows differ{beyond}; {shown}")
     return result
 
 
-def compare_tables(expected: Mapping[str, pd.DataFrame], actual: Mapping[str, pd.DataFrame], name: str) -> Comparison:
+def compare_tables(expected: Mapping[str, pd.DataFrame], actual: Mapping[str, pd.DataFrame], name: str, check: str = OTHER_KIND) -> Comparison:
+    """The TABLES of `actual` against `expected`'s by `check` (SAME_KIND or OTHER_KIND)."""
+    rtol, atol = tolerance_of(check)
     result = Comparison()
     for table in TABLES:
-        result.add(compare(expected[table], actual[table]), f"{name} {table}: ")
+        result.add(compare(expected[table], actual[table], rtol, atol), f"{name} {table}: ")
     return result
 
 
-def check_case(name: str, golden: Mapping[str, Any], directory: str | Path | None = None) -> Comparison:
-    """Rerun a case's stored spec and compare its rows with its golden rows."""
-    return compare_tables(read_tables(name), run(golden["cases"][name]["spec"], directory), name)
+def check_of(written: Mapping[str, Any], here: Mapping[str, Any]) -> str:
+    """SAME_KIND when `here` (a cpu_kind record) is the kind a case's rows were `written` on (its
+    golden.json `cpu_kind`), else OTHER_KIND: an unrecorded kind may have been any."""
+    name = written.get("name", cpu_kind.UNRECORDED)
+    return SAME_KIND if name != cpu_kind.UNRECORDED and name == here["name"] else OTHER_KIND
+
+
+def tolerance_of(check: str) -> tuple[float, float]:
+    """The (rtol, atol) of a check: none on the same kind, the golden tolerance on another."""
+    return (0.0, 0.0) if check == SAME_KIND else (RTOL, ATOL)
+
+
+def checks_of(golden: Mapping[str, Any], names: Iterable[str], here: Mapping[str, Any] | None = None) -> dict[str, str]:
+    """Per case of `names`, the check its rows get on `here` (this machine by default)."""
+    here = here or cpu_kind.this_machine()
+    return {name: check_of(golden["cases"][name].get("cpu_kind", {}), here) for name in names}  # none: an older golden.json
+
+
+def kind_line(checks: Mapping[str, str], here: Mapping[str, Any] | None = None) -> str:
+    """The line the check prints once: this machine's kind, whether an environment variable
+    overrides a code path of it, and how many cases get each check."""
+    here = here or cpu_kind.this_machine()
+    overrides = ", ".join(f"{name}={value}" for name, value in here["overrides"].items())
+    paths = f"code paths overridden: {overrides}" if overrides else "no code path overridden"
+    exact = sum(check == SAME_KIND for check in checks.values())
+    return (
+        f"golden rows on CPU kind {here['name']} (torch {here['torch_capability']}; {paths}): "
+        f"exact on {exact} of {len(checks)} cases (written on this kind), within tolerance on {len(checks) - exact} "
+        f"(another or unrecorded kind; rtol {RTOL:g}, atol {ATOL:g})"
+    )
+
+
+def check_case(name: str, golden: Mapping[str, Any], directory: str | Path | None = None, here: Mapping[str, Any] | None = None) -> Comparison:
+    """Rerun a case's stored spec and compare its rows with its golden rows, exactly when it was
+    written on `here`'s kind (this machine's by default), else within the tolerance."""
+    check = checks_of(golden, [name], here)[name]
+    return compare_tables(read_tables(name), run(golden["cases"][name]["spec"], directory), name, check)
 
 
 def switch_differences() -> dict[str, tuple[str, str, Comparison]]:
@@ -321,7 +372,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     action = parser.add_mutually_exclusive_group(required=True)
     action.add_argument("--write", action="store_true", help="regenerate the golden rows (all, or --case) and golden.json")
-    action.add_argument("--check", action="store_true", help="rerun the cases and compare, printing the largest relative difference")
+    action.add_argument("--check", action="store_true", help="rerun the cases and compare (exactly on the CPU kind a case was written on)")
     action.add_argument("--list", action="store_true", help="list the cases")
     parser.add_argument("--case", action="append", choices=list(BY_NAME), help="only this case (repeatable)")
     args = parser.parse_args(argv)
@@ -332,17 +383,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     started = time.perf_counter()
     if args.write:
         write(args.case)
-        print(f"wrote {GOLDEN_JSON.relative_to(ROOT)} (protocol version {runs.PROTOCOL_VERSION}) in {time.perf_counter() - started:.0f} s")
+        where = f"CPU kind {cpu_kind.this_machine()['name']}"
+        print(f"wrote {GOLDEN_JSON.relative_to(ROOT)} (protocol version {runs.PROTOCOL_VERSION}, {where}) in {time.perf_counter() - started:.0f} s")
         return 0
     golden = read_golden()
     if problem := version_problem(golden):
         print(problem)
         return 1
+    checks = checks_of(golden, args.case or list(golden["cases"]))
+    print(kind_line(checks))
     total = Comparison()
-    for name in args.case or list(golden["cases"]):
+    for name, check in checks.items():
         result = check_case(name, golden)
         print(
-            f"{name}: {'DIFFERS' if result.problems else 'same'}; largest float difference {result.relative:.2g} relative, {result.of_tolerance:.2g} of the tolerance"
+            f"{name}: {'DIFFERS' if result.problems else 'same'} ({check}); "
+            f"largest float difference {result.relative:.2g} relative, {result.of_tolerance:.2g} of the tolerance"
         )
         total.add(result)
     print(
