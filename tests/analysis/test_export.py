@@ -1,7 +1,8 @@
 """The data package (drlbench.analysis.export) from a tiny plan written by hand: two studies on one
 task sharing TD3's two runs, the second with SAC's as well. Its descriptor carries each study as
-configured, its scores pool R0 per study, and, in the slow tier, it validates with frictionless in
-a fresh environment holding only what docs/statistics.md says to install."""
+configured and the kinds of CPU behind each study's runs, its runs table each run's kinds, its
+scores pool R0 per study, and, in the slow tier, it validates with frictionless in a fresh
+environment holding only what docs/statistics.md says to install."""
 
 import copy
 import json
@@ -32,6 +33,14 @@ RETURNS = {
     "Hopper-v4/TD3-0123456789/1": (11.0, 110.0),
     "Hopper-v4/SAC-0123456789/0": (30.0, 200.0),
     "Hopper-v4/SAC-0123456789/1": (31.0, 220.0),
+}
+AMD, INTEL = "amd-26-17-0-0a1b2c3d", "intel-6-85-7-4e5f6a7b"
+#: The kinds each run's training processes ran on (None: a manifest written before kinds were).
+KINDS = {
+    "Hopper-v4/TD3-0123456789/0": [AMD],
+    "Hopper-v4/TD3-0123456789/1": [AMD, INTEL],  # resumed on another kind
+    "Hopper-v4/SAC-0123456789/0": [INTEL],
+    "Hopper-v4/SAC-0123456789/1": None,
 }
 STUDIES = {
     "alone": {"environments": ["gym/hopper"], "algorithms": ["td3"], "variants": ["default"], "seeds": 2, "epochs": 1, "epoch_steps": EPOCH},
@@ -64,6 +73,8 @@ def write_run(key):
     outputs.write_table(outputs.with_run_columns(timing, {"key": key}), paths["training"])
     identity = {"environment": "Hopper-v4", "algorithm": algo_of(key)}
     manifest = {"key": key, "identity": identity, "protocol_version": runs.PROTOCOL_VERSION, "versions": {"python": "3.11"}}
+    if KINDS[key] is not None:
+        manifest["execution"] = {"allocations": [{"from_step": 0, "slurm_job_id": None, "host": "h", "cpu_kind": {"name": kind}} for kind in KINDS[key]]}
     outputs.write_manifest(manifest, runs.run_outputs(key)["manifest"])
 
 
@@ -101,6 +112,24 @@ def test_the_descriptor_carries_each_study_as_configured(package):
     studies = read_package(descriptor).descriptor["drlbench"]["studies"]
     assert studies == {name: {key: value for key, value in spec.items() if key != "title"} for name, spec in config["studies"].items()}
     assert studies["paired"]["variants_for"] == {"gym/walker": {"td3": ["normalized"]}} and studies["paired"]["contenders"] == ["sac"]
+
+
+def test_the_kinds_of_cpu_are_read_back_per_run_and_per_study(package):
+    _, descriptor = package
+    exported = read_package(descriptor)
+    kinds = exported.tables["runs"].set_index("run")[["cpu_kinds", "spans_kinds"]]
+    assert kinds.to_dict("index") == {
+        "Hopper-v4/TD3-0123456789/0": {"cpu_kinds": AMD, "spans_kinds": False},
+        "Hopper-v4/TD3-0123456789/1": {"cpu_kinds": f"{AMD}, {INTEL}", "spans_kinds": True},
+        "Hopper-v4/SAC-0123456789/0": {"cpu_kinds": INTEL, "spans_kinds": False},
+        "Hopper-v4/SAC-0123456789/1": {"cpu_kinds": "unrecorded", "spans_kinds": False},
+    }
+    # Runs per kind, a run of two kinds counted under each; of the package and of each study.
+    assert exported.cpu_kinds() == {AMD: 2, INTEL: 2, "unrecorded": 1}
+    assert exported.cpu_kinds("alone") == {AMD: 2, INTEL: 1} and exported.cpu_kinds("paired") == {AMD: 2, INTEL: 2, "unrecorded": 1}
+    assert exported.descriptor["drlbench"]["cpu_kinds"]["spanning"] == ["Hopper-v4/TD3-0123456789/1"]
+    fields = next(resource["schema"]["fields"] for resource in exported.descriptor["resources"] if resource["name"] == "runs")
+    assert {field["name"]: field["type"] for field in fields}.items() >= {"cpu_kinds": "string", "spans_kinds": "boolean"}.items()
 
 
 def test_a_study_without_its_own_epoch_gets_the_protocols(tmp_path, monkeypatch, default_config):

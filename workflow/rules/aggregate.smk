@@ -15,19 +15,21 @@ rule environments:
 
 rule aggregate:
     """A study's index (labels to runs), the per-seed means of its runs' episodes at its epoch
-    boundaries, and the 95% Student-t interval of the per-seed means of each metric; it fails on
-    runs of two protocol versions (their manifests say which)."""
+    boundaries, the 95% Student-t interval of the per-seed means of each metric, and the kinds of
+    CPU its runs ran on (their manifests'); it fails on runs of two protocol versions (their
+    manifests say which)."""
     localrule: True
     input:
         # A run's manifest, written last, stands for its files (evaluation.parquet and
-        # training.parquet are read beside it) and records its protocol version: runs of two
-        # versions are never put in one table.
+        # training.parquet are read beside it) and records its protocol version, so that runs of
+        # two versions are never put in one table, and the kinds of CPU it ran on.
         manifests=lambda w: study_files(w.study, "manifest"),
     output:
         index=f"{OUT}/{{study}}/index.parquet",
         seeds=f"{OUT}/{{study}}/seeds.parquet",
         aggregate=f"{OUT}/{{study}}/aggregate.parquet",
         timing=f"{OUT}/{{study}}/timing.parquet",
+        cpu_kinds=f"{OUT}/{{study}}/cpu_kinds.parquet",
     params:
         index=lambda w: PLAN.index(w.study),
         steps=lambda w: study_steps(config, w.study),

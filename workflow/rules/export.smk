@@ -1,8 +1,8 @@
 rule export:
     """The results as a versioned Frictionless data package (drlbench.analysis.export): the runs'
-    own per-episode rows, the studies' per-seed tables and labels, every run's identity and
-    software versions, and the normalized scores, in Parquet with their Table Schemas, the
-    protocol in the descriptor. `snakemake export`; read back with
+    own per-episode rows, the studies' per-seed tables and labels, every run's identity, software
+    versions and kinds of CPU, and the normalized scores, in Parquet with their Table Schemas, the
+    protocol and the kinds' run counts in the descriptor. `snakemake export`; read back with
     drlbench.analysis.export.read_package."""
     localrule: True
     input:

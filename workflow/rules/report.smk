@@ -11,6 +11,7 @@ rule report:
         index=list(study_tables("index").values()),
         aggregate=list(study_tables("aggregate").values()),
         timing=list(study_tables("timing").values()),
+        cpu_kinds=list(study_tables("cpu_kinds").values()),
         # The figures rule writes a study's figures as directories: the files are listed in params.
         figures=[f"{OUT}/{study}/{kind}" for study in config["studies"] for kind in ("figures", "analysis/bias", "analysis/cost")],
         # The hyperparameter table needs one run per configuration (seeds differ only in the seed).
@@ -28,6 +29,7 @@ rule report:
         indexes=study_tables("index"),
         aggregates=study_tables("aggregate"),
         timings=study_tables("timing"),
+        cpu_kinds=study_tables("cpu_kinds"),
         figures=[figure.__dict__ | {"file": f"{OUT}/{figure.path}"} for study in config["studies"] for figure in study_figures(study)],
         partial=PARTIAL,
         statistics={name: f"{OUT}/statistics/{name}.parquet" for name in STATISTICS_TABLES},

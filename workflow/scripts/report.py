@@ -16,6 +16,7 @@ with job_log(snakemake.log[0]):
         manifests=list(inputs.manifests),
         statistics=params.statistics,
         analysis=params.analysis,
+        cpu_kinds=params.cpu_kinds,
     )
     html = build_report(read, partial=params.partial)
     outputs.write_text(html, snakemake.output[0])

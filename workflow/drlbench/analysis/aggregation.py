@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from drlbench.analysis.cpu_kinds import kinds_table
 from drlbench.plan import runs
 from drlbench.plan.config import LABELS, METRICS, spans
 from drlbench.stats.intervals import t_intervals
@@ -183,9 +184,14 @@ def epochs_done(index: pd.DataFrame, episodes: pd.DataFrame, epochs: int, partia
     )
 
 
-def protocol_versions(manifests: Sequence[str | Path]) -> dict[str, int]:
-    """Run key -> the protocol version its manifest records (1 where it records none)."""
-    return {runs.key_of_output(path): runs.protocol_version_of(outputs.read_manifest(path)) for path in manifests}
+def read_manifests(manifests: Sequence[str | Path]) -> dict[str, dict[str, Any]]:
+    """Run key -> its manifest, read once (CorruptOutput naming one that cannot be read)."""
+    return {runs.key_of_output(path): outputs.read_manifest(path) for path in manifests}
+
+
+def protocol_versions(manifests: Mapping[str, Mapping[str, Any]]) -> dict[str, int]:
+    """Run key -> the protocol version its manifest (read_manifests') records (1 where it records none)."""
+    return {key: runs.protocol_version_of(manifest) for key, manifest in manifests.items()}
 
 
 def check_protocol_versions(versions: Mapping[str, int], shown: int = 5) -> None:
@@ -221,16 +227,18 @@ def aggregate_study(
     """A study's tables from its runs' evaluation files (all of them, or with partial the finished
     ones) and the timing tables their jobs wrote beside them: its index with `epochs_done` (of the
     study's epochs 0..epochs, those its run has rows at) and `finished` (all of them) per label,
-    the per-seed means of its episodes (seed_means), their aggregate, and the timing per epoch.
-    Unless partial, a run lacking any of the study's epochs fails it (epochs_done); with partial,
-    its rows count at the epochs it has.
+    the per-seed means of its episodes (seed_means), their aggregate, the timing per epoch, and
+    the kinds of CPU its runs ran on (cpu_kinds.kinds_table, from their manifests). Unless
+    partial, a run lacking any of the study's epochs fails it (epochs_done); with partial, its
+    rows count at the epochs it has.
 
     manifests: the runs' manifests (the aggregate rule's input). Runs of more than one protocol
     version fail it (check_protocol_versions) before any rows are read. Without them, the
     manifests beside the evaluation files are read where they exist."""
     if manifests is None:
         manifests = [path for path in (runs.run_outputs(runs.key_of_output(file))["manifest"] for file in evaluation) if Path(path).exists()]
-    check_protocol_versions(protocol_versions(manifests))
+    read = read_manifests(manifests)
+    check_protocol_versions(protocol_versions(read))
     index = pd.DataFrame(index_records, columns=[*LABELS, "run"]).astype({"seed": "int64"})
     points = run_point_sums(evaluation, epoch_steps, epochs, partial)
     points["epoch"] = points["timesteps"] // epoch_steps
@@ -243,6 +251,7 @@ def aggregate_study(
         "seeds": decategorized(seeds),
         "aggregate": decategorized(aggregate_seeds(seeds)),
         "timing": study_timing(index[[*LABELS, "run"]], read_timing(training), epoch_steps, epochs),
+        "cpu_kinds": kinds_table(index, read),
     }
 
 

@@ -1,10 +1,11 @@
 """The results as a versioned Frictionless data package (https://datapackage.org): the runs' own
 per-episode rows, the studies' per-seed tables, the labels that map studies onto runs, every
-run's identity and software versions, and the report's normalized scores, each a Parquet file
-with its Table Schema, and the protocol in the descriptor.
+run's identity, software versions and kinds of CPU, and the report's normalized scores, each a
+Parquet file with its Table Schema, and the protocol and the kinds' run counts in the descriptor.
 
     package = read_package("results/export/datapackage.json")
     package.tables["episodes"]          # one row per counted evaluation episode of every run
+    package.cpu_kinds("general")        # {kind of CPU: runs of the study that ran on it}
     matrices, tasks = score_matrices(package, "general")   # {algorithm: (runs, tasks) array} for rliable, and the tasks in column order
 
 `snakemake export` writes it; `frictionless validate results/export/datapackage.json` checks it,
@@ -22,13 +23,17 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 
+from drlbench.analysis.cpu_kinds import SEPARATOR, kind_counts, run_columns, spanning_runs
 from drlbench.plan import runs
 from drlbench.plan.config import LABELS, METRICS
+from drlbench.plan.cpu_kind import UNRECORDED
 from drlbench.store import outputs
 
-#: The package's own format: its major part changes when a table's columns or meaning do, its
-#: minor part when the descriptor gains a field (1.1: the studies' variants_for, contenders, contrast).
-FORMAT_VERSION = "1.1.0"
+#: The package's own format: its major part changes when a table's columns are renamed or removed
+#: or their meaning changes, its minor part when the descriptor gains a field or a table a column
+#: (1.1: the studies' variants_for, contenders, contrast; 1.2: the runs' cpu_kinds and spans_kinds,
+#: the descriptor's cpu_kinds).
+FORMAT_VERSION = "1.2.0"
 DESCRIPTOR = "datapackage.json"
 
 #: Each resource: its file and what one row is.
@@ -36,7 +41,10 @@ RESOURCES = {
     "episodes": "one row per counted evaluation episode of every run, from the runs' own evaluation files (Section 3.1's five metrics)",
     "seeds": "per study label and epoch: the means over a run's counted episodes at that evaluation point (results/<study>/seeds.parquet)",
     "labels": "every study's index: which run computes each (study, library, task, algo, variant, seed), and whether it has finished",
-    "runs": "one row per run: its identity (the resolved configuration that changes its rows, canonical JSON), protocol version and software versions",
+    "runs": (
+        "one row per run: its identity (the resolved configuration that changes its rows, canonical JSON), protocol version, software "
+        "versions and the kinds of CPU it ran on"
+    ),
     "scores": "per study and run at the study's final epoch on its environment: the normalized score (R - R0) / (R1 - R0) the report aggregates across tasks",
 }
 #: What a column holds, where its name does not say it (Table Schema `description`).
@@ -54,6 +62,11 @@ COLUMNS = {
     "identity": "the run's identity as canonical JSON (sorted keys); its SHA-256 without the seed gives the key's digest",
     "versions": "the Python and package versions the run was trained with, as JSON",
     "protocol_version": "the protocol version of the code that made the run (drlbench.plan.runs.PROTOCOL_VERSION)",
+    "cpu_kinds": (
+        f"the kinds of CPU the run's training processes ran on (drlbench.plan.cpu_kind), in the order it first ran on each, joined by "
+        f"'{SEPARATOR}'; '{UNRECORDED}' where its manifest predates the record. An execution record, not part of its identity"
+    ),
+    "spans_kinds": "whether the run ran on more than one kind: its rows come from both",
     "r0": (
         "the normalization's 0: the mean return at epoch 0 of the study's runs on the environment (their untrained policies), pooled per "
         "study, so that a study's scores depend on its runs alone: a run in two studies has one r0 and one score in each"
@@ -116,9 +129,25 @@ def _runs_table(manifests: Sequence[str]) -> pd.DataFrame:
                 "identity": runs.canonical_json(identity),
                 "protocol_version": runs.protocol_version_of(manifest),
                 "versions": runs.canonical_json(manifest.get("versions", {})),
+                **run_columns(manifest),
             }
         )
-    return pd.DataFrame(rows, columns=["run", "identity", "protocol_version", "versions"]).astype({"run": "string", "identity": "string", "versions": "string"})
+    columns = ["run", "identity", "protocol_version", "versions", "cpu_kinds", "spans_kinds"]
+    return pd.DataFrame(rows, columns=columns).astype(
+        {"run": "string", "identity": "string", "versions": "string", "cpu_kinds": "string", "spans_kinds": "bool"}
+    )
+
+
+def kinds_provenance(labels: pd.DataFrame, runs_table: pd.DataFrame) -> dict[str, Any]:
+    """The descriptor's `cpu_kinds`: `runs`, kind -> how many of the exported runs ran on it (a
+    run of two kinds counted under each: cpu_kinds.kind_counts), `studies`, the same per study
+    of its finished labels' runs, and `spanning`, the runs that ran on more than one kind."""
+    finished = labels.loc[labels["finished"], ["study", "run"]].merge(runs_table[["run", "cpu_kinds", "spans_kinds"]], on="run")
+    return {
+        "runs": kind_counts(runs_table),
+        "studies": {str(study): kind_counts(rows) for study, rows in finished.groupby("study", sort=False)},
+        "spanning": spanning_runs(runs_table),
+    }
 
 
 def write_package(
@@ -138,7 +167,8 @@ def write_package(
     _episodes(files["episodes"], directory / "episodes.parquet")
     outputs.write_table(pd.concat([outputs.read_table(path) for path in seeds.values()], ignore_index=True), directory / "seeds.parquet")
     outputs.write_table(labels, directory / "labels.parquet")
-    outputs.write_table(_runs_table(files["manifests"]), directory / "runs.parquet")
+    runs_table = _runs_table(files["manifests"])
+    outputs.write_table(runs_table, directory / "runs.parquet")
     outputs.write_table(outputs.read_table(scores), directory / "scores.parquet")
     resources = [
         {
@@ -173,6 +203,7 @@ def write_package(
             },
             "reference_scores": config["statistics"]["reference_scores"],
             "runs": len(finished),
+            "cpu_kinds": kinds_provenance(labels, runs_table),
         },
     }
     outputs.write_text(json.dumps(descriptor, indent=1, sort_keys=True, default=str) + "\n", directory / DESCRIPTOR)
@@ -185,6 +216,12 @@ class Package:
 
     tables: dict[str, pd.DataFrame]
     descriptor: dict[str, Any]
+
+    def cpu_kinds(self, study: str | None = None) -> dict[str, int]:
+        """Kind of CPU -> how many runs ran on it, of one study or of the package (its
+        descriptor's cpu_kinds; {} in a package older than 1.2, which has none)."""
+        kinds = self.descriptor["drlbench"].get("cpu_kinds", {})
+        return dict(kinds.get("runs", {}) if study is None else kinds.get("studies", {}).get(study, {}))
 
 
 def read_package(path: str | Path) -> Package:

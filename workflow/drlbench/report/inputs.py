@@ -15,7 +15,8 @@ from drlbench.store import outputs
 
 @dataclass(frozen=True)
 class Inputs:
-    """config: the config the report reads. index, aggregate, timing: {study: its table}. stats:
+    """config: the config the report reads. index, aggregate, timing, cpu_kinds: {study: its
+    table} (cpu_kinds: the kinds of CPU its runs ran on, drlbench.analysis.cpu_kinds). stats:
     the statistics rule's tables by name. figures: the studies' figures (products.Figure data
     with their `file`). analysis: the analysis figures as {study, task (None across tasks), kind,
     file}. manifests: the manifests of one run per configuration. environments: the measured
@@ -25,6 +26,7 @@ class Inputs:
     index: Mapping[str, pd.DataFrame] = field(default_factory=dict)
     aggregate: Mapping[str, pd.DataFrame] = field(default_factory=dict)
     timing: Mapping[str, pd.DataFrame] = field(default_factory=dict)
+    cpu_kinds: Mapping[str, pd.DataFrame] = field(default_factory=dict)
     stats: Mapping[str, pd.DataFrame] = field(default_factory=dict)
     figures: Sequence[Mapping[str, Any]] = ()
     analysis: Sequence[Mapping[str, Any]] = ()
@@ -43,15 +45,18 @@ class Inputs:
         manifests: Sequence[str],
         statistics: Mapping[str, str],
         analysis: Sequence[Mapping[str, Any]],
+        cpu_kinds: Mapping[str, str],
     ) -> Inputs:
-        """From the pipeline's paths: indexes, aggregates, timings: {study: path}; statistics:
-        table name -> path; manifests: paths; figures and analysis as the fields take them."""
+        """From the pipeline's paths: indexes, aggregates, timings, cpu_kinds: {study: path};
+        statistics: table name -> path; manifests: paths; figures and analysis as the fields take
+        them."""
         studies = list(config["studies"])
         return cls(
             config=config,
             index={name: outputs.read_table(indexes[name]) for name in studies},
             aggregate={name: outputs.read_table(aggregates[name]) for name in studies},
             timing={name: outputs.read_table(timings[name]) for name in studies},
+            cpu_kinds={name: outputs.read_table(cpu_kinds[name]) for name in studies},
             stats={name: outputs.read_table(path) for name, path in statistics.items()},
             figures=figures,
             analysis=analysis,

@@ -1,6 +1,7 @@
-"""Method and setup: the software, the environments as measured, the protocol, what is scaled
-down, the mapping of Table 3.1 and the differences between the libraries, the contenders'
-values against their papers', and every hyperparameter the models ran with."""
+"""Method and setup: the software, the environments as measured, the protocol, the kinds of CPU
+behind each study's runs, what is scaled down, the mapping of Table 3.1 and the differences
+between the libraries, the contenders' values against their papers', and every hyperparameter
+the models ran with."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from drlbench.plan.registry import POLICY_TYPES, policy_type, policy_type_name
 from drlbench.plan.software import versions as software_versions
 from drlbench.plan.thesis import THESIS_ALGORITHMS, THESIS_PROTOCOL, THESIS_STUDIES, THESIS_VERSIONS
 from drlbench.protocol.algorithm_classes import hyperparameter
+from drlbench.report import cpu_kind_text
 from drlbench.report.blocks import chapter, macro, section, table, text
 from drlbench.report.deviations import deviation_blocks, entry_path, lookup, signature_default
 from drlbench.report.format import show
@@ -261,6 +263,23 @@ def policy_type_rows(config: Mapping[str, Any]) -> list[tuple[str, str, Any]]:
     return [(name, ", ".join(by_type[name]), entry) for name, entry in POLICY_TYPES.items() if name in by_type]
 
 
+def kinds_section(tables: Mapping[str, pd.DataFrame]) -> dict[str, Any]:
+    """The section on the kinds of CPU behind each study's runs (tables: {study: its cpu_kinds
+    table}): per study and kind the runs, then the runs that ran on more than one kind, if any."""
+    per_study = cpu_kind_text.kinds_per_study(tables)
+    spanning = cpu_kind_text.spanning_table(tables)
+    return section(
+        "The kinds of CPU behind the runs",
+        text(cpu_kind_text.INTRO),
+        table(per_study, "Per study, the kinds of CPU its finished runs ran on: the runs of each, a run of two kinds counted under both.")
+        if len(per_study)
+        else text("No run has finished yet."),
+        table(spanning, "The runs that ran on more than one kind of CPU (resumed elsewhere): their rows come from each, in this order.")
+        if len(spanning)
+        else None,
+    )
+
+
 def chapters(inputs: Inputs) -> list[dict[str, Any]]:
     config, environments = inputs.config, inputs.environments
     differing = environments[(environments["obs_dim"] != environments["thesis_obs_dim"]) | (environments["act_dim"] != environments["thesis_act_dim"])]
@@ -294,6 +313,7 @@ def chapters(inputs: Inputs) -> list[dict[str, Any]]:
             ],
         ),
         section("Protocol (Section 3.1)", protocol),
+        kinds_section(inputs.cpu_kinds),
         section(
             "What is scaled down, and what a miniature can show",
             macro("scaled_intro"),

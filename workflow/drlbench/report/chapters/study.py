@@ -1,5 +1,6 @@
-"""A chapter per study: what ran and what is missing, its figures per task (folded), its
-contrast, the final-epoch summaries, which differences are significant, and the compute."""
+"""A chapter per study: what ran and what is missing (and, where its runs came from more than one
+kind of CPU, a sentence saying so), its figures per task (folded), its contrast, the final-epoch
+summaries, which differences are significant, and the compute."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import pandas as pd
 from drlbench.analysis.comparisons import arm_names
 from drlbench.plan.config import METRICS, epoch_steps_of, seeds_of, spans
 from drlbench.report.blocks import chapter, figure, fold, section, table, text
+from drlbench.report.cpu_kind_text import mixed_sentence
 from drlbench.report.format import cell, comparison_table
 from drlbench.report.inputs import Inputs
 from drlbench.report.labels import METRIC_LABELS
@@ -147,6 +149,8 @@ def _study_chapter(inputs: Inputs, name: str) -> dict[str, Any]:
     ]
     if study["note"]:
         intro.append(text(study["note"], note=True))
+    if mixed := mixed_sentence(inputs.cpu_kinds.get(name)):
+        intro.append(text(mixed, note=True))
     completeness = completeness_table(index)
     nonfinite = nonfinite_table(aggregate)
     sections = [
