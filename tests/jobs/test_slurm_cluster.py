@@ -10,7 +10,19 @@
   its rows and parameters are those of the same run trained in one go; no job asks for more than
   the partition allows, and a limit above the partition's is refused before anything is submitted;
 - the states the plugin misses (cancelled, preempted, pending for a reason that cannot change),
-  recognized from the real squeue's and sacct's words.
+  recognized from the real squeue's and sacct's words;
+- the workflow's Snakemake killed (SIGKILL) while a run trains, unlocked and started again: it
+  adopts the live job (one job in all, no retry, no two jobs of the run at once) and the rows are
+  those of the run trained in one go;
+- a read error injected on a checkpoint's state file (drlbench.jobs.faults) after a kill: that
+  job fails, the checkpoint stays, the next retry resumes from it, and the rows are the same;
+- a held job (JobHeldAdmin) ended as a failure after cluster.held_checks status checks and named
+  by workflow/status.py, while a job pending on the drained node beside it waits and runs once
+  the node is resumed;
+- an association's MaxWall (the account's, then the user's) below cluster.max_runtime refused
+  before anything is submitted.
+
+tests/slurm/recorded/ holds what squeue and sacct print on this cluster for such cases.
 
 Runs only with DRLBENCH_SLURM_TEST=1 (it installs SLURM with apt-get and needs root); .ci/run
 sets it where the machine allows. DRLBENCH_SLURM_VENV names a virtual environment that already
@@ -359,3 +371,351 @@ def test_the_states_the_plugin_misses_are_recognized_on_a_real_cluster(cluster):
         assert "cancelled" in endings[cancelled].reason and not endings[cancelled].cancel
     finally:
         subprocess.run(["scancel", "-n", name])
+
+
+# ---- A restarted workflow, an injected read error, a held job, a drained node, an association's limit ----
+# (tests/slurm/recorded/ holds what squeue and sacct print for these cases on this cluster.)
+
+#: The single a2c run of tests/slurm/one_run.yaml; the tests below add an overlay of their own.
+ONE_RUN = ["config.yaml", ".test/config.yaml", "tests/slurm/one_run.yaml"]
+#: The status checks a held job is given before it is ended as a failure (cluster.held_checks).
+#: (snakemake-executor-plugin-slurm 2.8.0 spaces them 2 s, 12 s, 22 s, ... apart while no job of its ends.)
+HELD_CHECKS = 2
+#: Upper bounds on a Snakemake run refused before it submits anything, and on one whose held job is ended.
+REFUSAL_SECONDS = 300
+HELD_SECONDS = 180
+
+
+def copy_repo(destination):
+    """The working tree's files that git tracks or would track (not those it ignores), copied."""
+    names = sh("git", "ls-files", "-z", "--cached", "--others", "--exclude-standard", cwd=ROOT).split("\0")
+    for name in names:
+        if name and (ROOT / name).is_file():
+            (destination / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(ROOT / name, destination / name)
+    return destination
+
+
+@pytest.fixture
+def fresh_repo(tmp_path):
+    """A copy of the repository of this test's own: its results/ and .snakemake/ start empty."""
+    return copy_repo(tmp_path / "repo")
+
+
+@pytest.fixture(scope="module")
+def rate(tmp_path_factory):
+    """This machine's training steps per second for tests/slurm/one_run.yaml's run."""
+    *_, spec = planned(ROOT, ONE_RUN)
+    return steps_per_second(spec, tmp_path_factory.mktemp("rate"))
+
+
+def planned(repo, configs):
+    """(config, plan, key, spec) of the configs' single run."""
+    config = load_config(*(Path(repo) / name for name in configs))
+    config["studies"] = selected_studies(config)
+    plan = plan_of(config)
+    ((key, spec),) = plan.specs.items()
+    return config, plan, key, spec
+
+
+def epoch_steps_for(rate, seconds):
+    """Epochs of about `seconds` of training here, in whole rollouts of a2c's (32 steps, as above)."""
+    return max(1, round(rate * seconds / 32)) * 32
+
+
+#: Job ids probed past the newest listed: sacct lists no job cancelled before it started except by
+#: its id (tests/slurm/recorded/drained-two-jobs-held-cancelled.txt).
+PROBED_JOBS = 200
+
+
+def accounted(first, fields):
+    """sacct's rows (fields) of the jobs first, first + 1, ... first + PROBED_JOBS - 1, by id."""
+    ids = ",".join(str(job) for job in range(first, first + PROBED_JOBS))
+    return [line.split("|") for line in sh("sacct", "-X", "-P", "-n", "-j", ids, "-o", fields).splitlines()]
+
+
+def newest_job():
+    """The highest job id the controller or the accounting knows (0 for none): jobs after it are a
+    test's own."""
+    listed = sh("sacct", "-X", "-P", "-n", "-a", "-S", "2000-01-01", "-o", "JobIdRaw").split() + sh("squeue", "-h", "--states=all", "-o", "%i").split()
+    newest = max((int(job) for job in listed), default=0)
+    return max([newest, *(int(row[0]) for row in accounted(newest + 1, "JobIdRaw"))])
+
+
+def jobs_of(key, after):
+    """[(job id, start, end, state)] of the jobs after job `after` whose comment names the run
+    `key`, oldest first. sacct fills a job's Comment only once it ends
+    (tests/slurm/recorded/sacct-comment-while-running.txt): squeue's until then."""
+    wildcards = key.replace("/", "_")  # the plugin's comment: rule_train_wildcards_Hopper-v4_A2C-<digest>_<seed>
+    live = dict(line.split("|", 1) for line in sh("squeue", "-h", "--states=all", "-o", "%i|%k").splitlines())
+    found = []
+    for job, comment, start, end, state in accounted(after + 1, "JobIdRaw,Comment,Start,End,State"):
+        if (comment or live.get(job, "")).endswith(wildcards):
+            found.append((job, start, end, state))
+    return sorted(found, key=lambda row: int(row[0]))
+
+
+def stop_test_jobs(process, after):
+    """A test's cleanup: its Snakemake killed if it still runs, and every job after job `after` cancelled."""
+    if process is not None and process.poll() is None:
+        process.kill()
+        process.wait()
+    mine = [job for job in sh("squeue", "-h", "-o", "%i").split() if int(job) > after]
+    if mine:
+        subprocess.run(["scancel", *mine])
+
+
+def assert_no_overlap(jobs):
+    """No two of the jobs ran at the same time (sacct's Start and End, whole seconds; a job that
+    never started has Start None or Unknown, one still running End Unknown)."""
+    from datetime import datetime
+
+    def moment(text):
+        try:
+            return datetime.fromisoformat(text)
+        except ValueError:
+            return None
+
+    spans = sorted((moment(start), moment(end) or datetime.max) for _, start, end, _ in jobs if moment(start))
+    for (_, end), (start, _) in zip(spans, spans[1:]):
+        assert end <= start, f"two jobs of the run overlap: {jobs}"
+
+
+def queued(job):
+    """(state, reason) of a job in squeue, or None where it no longer lists it."""
+    line = sh("squeue", "-h", "--states=all", "-j", job, "-o", "%T|%r").strip()
+    return tuple(line.split("|", 1)) if line else None
+
+
+def start_snakemake(python, cluster, repo, configs, out, *extra, env=None):
+    """Snakemake through the cluster, its output to `out`: the Popen (killed by the caller if need be)."""
+    command, environment = snakemake_slurm(python, cluster["PARTITION"], cluster["ACCOUNT"], configs, *extra)
+    with open(out, "w") as handle:
+        return subprocess.Popen(command, cwd=repo, env=environment | (env or {}), stdout=handle, stderr=subprocess.STDOUT), command, environment
+
+
+def finish(process, out, seconds=SNAKEMAKE_SECONDS):
+    """Wait for a Snakemake started by start_snakemake (killed past `seconds`): its output."""
+    try:
+        process.wait(timeout=seconds)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    return Path(out).read_text()
+
+
+ONE_GO_WITH = """
+import json, sys
+from pathlib import Path
+from drlbench.jobs.train import train
+spec, out, protocol = json.loads(Path(sys.argv[1]).read_text()), json.loads(sys.argv[2]), json.loads(sys.argv[3])
+train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], checkpoint_dir=Path(sys.argv[4]))
+"""
+
+
+def one_go(config, spec, directory):
+    """The same run trained in one go beside the cluster (this machine's other core): (Popen, its outputs)."""
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / "spec.json").write_text(json.dumps(spec))
+    out = {name: directory / file for name, file in runs.OUTPUTS.items()}
+    protocol = {"eval_envs": config["protocol"]["eval_envs"], "snapshots": config["protocol"]["snapshots"]}
+    arguments = [str(directory / "spec.json"), json.dumps({k: str(v) for k, v in out.items()}), json.dumps(protocol), str(directory / "checkpoints")]
+    return subprocess.Popen([sys.executable, "-c", ONE_GO_WITH, *arguments], stderr=subprocess.PIPE, text=True), out
+
+
+def job_texts(repo, *outputs):
+    """Snakemake's outputs, the runs' logs and the SLURM jobs' logs, together."""
+    texts = list(outputs)
+    for pattern in (f"{runs.LOGS_DIR}/**/*.log", ".snakemake/slurm_logs/**/*.log"):
+        texts += [path.read_text(errors="replace") for path in sorted(Path(repo).glob(pattern))]
+    return "\n".join(texts)
+
+
+def test_a_restarted_workflow_adopts_the_live_job_of_its_killed_predecessor(cluster, python, fresh_repo, tmp_path, rate):
+    """The workflow's Snakemake killed (SIGKILL) while a run trains, unlocked, started again with
+    the same arguments: the live job is adopted, not submitted again: one job in all, no retry,
+    no two jobs of the run at once, and the run's rows those of the same run trained in one go."""
+    began = time.monotonic()
+    epoch_steps = epoch_steps_for(rate, 4)  # ten epochs of about 4 s: the restart (about 20 s) comes well before the end
+    (fresh_repo / "adopt.yaml").write_text(f"studies: {{general: {{epochs: 10, epoch_steps: {epoch_steps}}}}}\n")
+    configs = [*ONE_RUN, "adopt.yaml"]
+    config, plan, key, spec = planned(fresh_repo, configs)
+    directory = checkpoint_paths.checkpoint_dir(key, fresh_repo)
+    before = newest_job()
+    reference, reference_out = one_go(config, spec, tmp_path / "one_go")
+
+    first = again = None
+    try:
+        first, command, env = start_snakemake(python, cluster, fresh_repo, configs, fresh_repo / "first.out", "--until", "train")
+        wait_until(lambda: first.poll() is not None or checkpoint_paths.finished_checkpoints(directory), KILL_WAIT_SECONDS)
+        assert first.poll() is None, (fresh_repo / "first.out").read_text()[-6000:]
+        (job, _, _, _), *others = jobs_of(key, before)
+        assert not others and queued(job) and queued(job)[0] == "RUNNING", (job, others, queued(job))
+        os.kill(first.pid, signal.SIGKILL)  # the workflow's process alone: its job goes on
+        first.wait(timeout=60)
+        killed_at = time.monotonic()
+
+        unlocked = subprocess.run(["timeout", "-s", "KILL", "300", *command, "--unlock"], cwd=fresh_repo, env=env, capture_output=True, text=True)
+        assert unlocked.returncode == 0, (unlocked.stdout + unlocked.stderr)[-3000:]
+        still = queued(job)
+        again, _, _ = start_snakemake(python, cluster, fresh_repo, configs, fresh_repo / "again.out", "--until", "train")
+        output = finish(again, fresh_repo / "again.out")
+    finally:
+        stop_test_jobs(first, before)
+        stop_test_jobs(again, before)
+    assert still and still[0] == "RUNNING", f"job {job} had ended ({still}) before the restart: the run is too short to show adoption"
+    assert again.returncode == 0, output[-6000:]
+
+    jobs = jobs_of(key, before)
+    print(f"adoption: {time.monotonic() - began:.0f} s in all, {time.monotonic() - killed_at:.0f} s from the kill; jobs {jobs}")
+    assert [row[0] for row in jobs] == [job], jobs  # adopted: never submitted again
+    assert jobs[0][3] == "COMPLETED", jobs
+    assert_no_overlap(jobs)
+    assert "Trying to restart" not in output, output[-6000:]  # no retry spent
+    assert reference.wait(timeout=SNAKEMAKE_SECONDS) == 0, reference.stderr.read()[-3000:]
+    out = {name: fresh_repo / runs.run_outputs(key)[name] for name in runs.OUTPUTS}
+    manifest = read_manifest(out["manifest"])
+    assert {a["slurm_job_id"] for a in manifest["execution"]["allocations"]} == {job}, manifest["execution"]
+    assert_same_run(spec, reference_out, out)
+    assert {state.state for state in run_states(plan, fresh_repo).values()} == {"finished"}
+
+
+def test_a_read_error_on_a_checkpoint_fails_its_job_and_the_retry_resumes_from_it(cluster, python, fresh_repo, tmp_path, rate):
+    """The training process killed after its first checkpoint; the retry's first read of the
+    checkpoint's state file fails with EIO (drlbench.jobs.faults, armed only then through its
+    marker file): that job fails and leaves the checkpoint, the next retry resumes from it, and
+    the rows are those of the same run trained in one go."""
+    from drlbench.jobs import checkpoints, faults
+
+    began = time.monotonic()
+    state_file = getattr(checkpoints, "_STATE", "state.pkl")
+    epoch_steps = epoch_steps_for(rate, 2)
+    (fresh_repo / "eio.yaml").write_text(f"studies: {{general: {{epochs: 4, epoch_steps: {epoch_steps}}}}}\n")
+    configs = [*ONE_RUN, "eio.yaml"]
+    config, plan, key, spec = planned(fresh_repo, configs)
+    directory = checkpoint_paths.checkpoint_dir(key, fresh_repo)
+    marker = tmp_path / "eio-injected"
+    marker.touch()  # disarmed: the first training process (which writes state files) fails nothing
+    before = newest_job()
+    reference, reference_out = one_go(config, spec, tmp_path / "one_go")
+
+    process = killed = kept = None
+    try:
+        process, _, _ = start_snakemake(
+            python, cluster, fresh_repo, configs, fresh_repo / "snakemake.out", "--until", "train", env={faults.VARIABLE: f"{state_file}@{marker}"}
+        )
+        deadline = time.monotonic() + KILL_WAIT_SECONDS
+        while process.poll() is None and time.monotonic() < deadline and kept is None:
+            if not killed and checkpoint_paths.finished_checkpoints(directory):
+                running = [row[0] for row in jobs_of(key, before) if row[3] == "RUNNING"]
+                marker.unlink(missing_ok=True)  # armed for the next training process: the retry's
+                if running and kill_training(running[-1]):
+                    killed = running[-1]
+                else:
+                    marker.touch()
+            if killed and marker.exists():  # the retry's read failed: what it leaves
+                kept = [steps for steps, _ in checkpoint_paths.finished_checkpoints(directory)]
+            time.sleep(0.1)
+        output = finish(process, fresh_repo / "snakemake.out")
+    finally:
+        stop_test_jobs(process, before)
+    texts = job_texts(fresh_repo, output)
+    jobs = jobs_of(key, before)
+    print(f"read error: {time.monotonic() - began:.0f} s, the training of job {killed} killed, checkpoints {kept} when the read failed; jobs {jobs}")
+    assert killed, f"never caught {key} after its first checkpoint:\n{output[-6000:]}"
+    assert kept, f"the injected read error never happened, or left no checkpoint:\n{output[-6000:]}"
+    assert process.returncode == 0, output[-6000:]
+    assert f"injected by {faults.VARIABLE}" in texts, texts[-6000:]
+    assert [row[3] for row in jobs] == ["FAILED", "FAILED", "COMPLETED"] and jobs[0][0] == killed, jobs  # the kill, the read error, the retry
+    assert_no_overlap(jobs)
+    execution = read_manifest(fresh_repo / runs.run_outputs(key)["manifest"])["execution"]
+    assert execution["resumed_at"] == [max(kept)], (execution, kept)  # from the checkpoint the failed read left
+    assert [(a["slurm_job_id"], a["from_step"]) for a in execution["allocations"]] == [(killed, 0), (jobs[2][0], max(kept))], execution
+    assert reference.wait(timeout=SNAKEMAKE_SECONDS) == 0, reference.stderr.read()[-3000:]
+    assert_same_run(spec, reference_out, {name: fresh_repo / runs.run_outputs(key)[name] for name in runs.OUTPUTS})
+
+
+def test_a_held_job_ends_as_a_failure_while_a_job_on_a_drained_node_waits_and_then_runs(cluster, python, fresh_repo):
+    """Two runs' jobs pending on the only node, drained (`Nodes required for job are DOWN, DRAINED
+    ...`); one of them held (`scontrol hold`: JobHeldAdmin). After cluster.held_checks status
+    checks the held one ends as a failure (no retry here: --retries 0), cancelled, and
+    workflow/status.py names its job; the other, seen by the same checks, is not ended: once the
+    node is resumed it runs, as its run's one job, and its run finishes."""
+    began = time.monotonic()
+    (fresh_repo / "held.yaml").write_text(f"cluster: {{held_checks: {HELD_CHECKS}}}\nstudies: {{general: {{seeds: 2}}}}\n")
+    configs = [*ONE_RUN, "held.yaml"]
+    config = load_config(*(fresh_repo / name for name in configs))
+    config["studies"] = selected_studies(config)
+    plan = plan_of(config)
+    held_key, drained_key = sorted(plan.specs)
+    node = sh("hostname", "-s").strip()
+    before = newest_job()
+    process = None
+    sh("scontrol", "update", f"nodename={node}", "state=drain", "reason=drlbench-test")
+    try:
+        process, _, _ = start_snakemake(python, cluster, fresh_repo, configs, fresh_repo / "snakemake.out", "--until", "train", "--retries", "0")
+
+        def both_pending():  # the first for the drained node; the other, behind it, for Priority at first
+            jobs = {key: [row[0] for row in jobs_of(key, before)] for key in (held_key, drained_key)}
+            if process.poll() is not None:
+                return True
+            if all(len(found) == 1 for found in jobs.values()):
+                reasons = [queued(job) or ("", "") for (job,) in jobs.values()]
+                if all(state == "PENDING" for state, _ in reasons) and any("DRAINED" in reason for _, reason in reasons):
+                    return jobs[held_key][0], jobs[drained_key][0]
+            return None
+
+        found = wait_until(both_pending, KILL_WAIT_SECONDS)
+        assert process.poll() is None, (fresh_repo / "snakemake.out").read_text()[-6000:]
+        held, drained = found
+        sh("scontrol", "hold", held)
+        assert queued(held) == ("PENDING", "JobHeldAdmin"), queued(held)
+        reason = wait_until(lambda: (r := (queued(drained) or ("", ""))[1]) and "DRAINED" in r and r)
+        held_at = time.monotonic()
+        wait_until(lambda: process.poll() is not None or (queued(held) or ("gone",))[0] != "PENDING", HELD_SECONDS)
+        ended_after = time.monotonic() - held_at
+        waiting, alive = queued(drained), process.poll() is None  # seen by as many status checks as the held one
+        sh("scontrol", "update", f"nodename={node}", "state=resume")
+        resumed_at = time.monotonic()
+        output = finish(process, fresh_repo / "snakemake.out")
+    finally:
+        subprocess.run(["scontrol", "update", f"nodename={node}", "state=resume"], capture_output=True)
+        stop_test_jobs(process, before)
+    status = sh(python, "workflow/status.py", "--configfile", *configs[1:], cwd=fresh_repo)
+    jobs = {key: jobs_of(key, before) for key in (held_key, drained_key)}
+    print(
+        f"held job and drained node: {time.monotonic() - began:.0f} s in all; job {held} held, ended {ended_after:.0f} s later; "
+        f"job {drained} pending for {reason!r}, done {time.monotonic() - resumed_at:.0f} s after the resume; jobs {jobs}"
+    )
+    assert alive and waiting and waiting[0] == "PENDING", (waiting, output[-6000:])  # not ended for the drained node
+    assert process.returncode != 0, output[-6000:]  # the held run failed
+    assert f"SLURM job {held}" in output and "held" in output.lower(), output[-6000:]
+    assert [(row[0], row[3]) for row in jobs[held_key]] == [(held, "CANCELLED by 0")], jobs  # cancelled, not retried
+    assert [(row[0], row[3]) for row in jobs[drained_key]] == [(drained, "COMPLETED")], jobs  # waited, then ran once
+    assert "Trying to restart" not in output, output[-6000:]
+    states = run_states(plan, fresh_repo)
+    assert (states[held_key].state, states[drained_key].state) == ("failed", "finished"), states
+    assert "## Failed" in status and f"SLURM job {held}" in status.split("## Failed", 1)[1], status
+
+
+def test_an_association_limit_below_max_runtime_is_refused_before_anything_is_submitted(cluster, python, fresh_repo):
+    """A MaxWall of the account's association (inherited by the user's), then of the user's own,
+    below cluster.max_runtime: refused before the first submission (sacct shows no new job), the
+    message naming the association."""
+    began = time.monotonic()
+    (fresh_repo / "over.yaml").write_text("cluster: {max_runtime: 5}\n")
+    configs = [*ONE_RUN, "over.yaml"]
+    before = newest_job()
+    for entity in (["account", cluster["ACCOUNT"]], ["user", "root"]):
+        sh("sacctmgr", "-i", "modify", *entity, "set", "MaxWall=1")
+        try:
+            command, env = snakemake_slurm(python, cluster["PARTITION"], cluster["ACCOUNT"], configs, "--until", "train")
+            refused = subprocess.run(["timeout", "-s", "KILL", str(REFUSAL_SECONDS), *command], cwd=fresh_repo, env=env, capture_output=True, text=True)
+        finally:
+            sh("sacctmgr", "-i", "modify", *entity, "set", "MaxWall=-1")
+            stop_test_jobs(None, before)
+        output = refused.stdout + refused.stderr
+        assert refused.returncode != 0, output[-6000:]
+        assert "cluster.max_runtime" in output and "association" in output.lower(), (entity, output[-6000:])
+        assert newest_job() == before, accounted(before + 1, "JobIdRaw,Comment,State")
+    print(f"association limit: {time.monotonic() - began:.0f} s for both refusals")

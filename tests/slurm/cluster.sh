@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A single-node SLURM cluster on this machine, for tests/test_slurm.py (root, Debian 12, no systemd):
+# A single-node SLURM cluster on this machine, for tests/jobs/test_slurm_cluster.py (root, Debian 12, no systemd):
 #   tests/slurm/cluster.sh start DIR   # install, start munged, mariadbd, slurmdbd, slurmctld, slurmd
 #   tests/slurm/cluster.sh stop DIR    # stop each daemon by its own pid, newest first
 # DIR holds the state, logs and pid files. Accounting runs on a local MariaDB: without it the
@@ -96,7 +96,9 @@ CONF
   # KillWait, so that a cancelled job's processes are killed 2 s after its SIGTERM. A requeued job
 # waits cred_expire + 1 s before it may start again (SLURM's default: 120 s). Partitions: debug
 # (no limit), short (MaxTime 1 minute: a run trained over several allocations) and urgent,
-# whose jobs preempt (cancel) the others'.
+# whose jobs preempt (cancel) the others'. Association and QOS limits are enforced (as on a site's
+# cluster; a MaxWall set with sacctmgr applies at once, but AccountingStorageEnforce itself only on
+# slurmctld's start), and jobs' comments, which name their runs, are kept in the accounting.
   cat >"$ETC/slurm.conf" <<CONF
 ClusterName=drlbench
 SlurmctldHost=$host(127.0.0.1)
@@ -122,6 +124,8 @@ PreemptType=preempt/partition_prio
 PreemptMode=CANCEL
 AccountingStorageType=accounting_storage/slurmdbd
 AccountingStorageHost=localhost
+AccountingStorageEnforce=associations,limits,qos
+AccountingStoreFlags=job_comment
 JobAcctGatherType=jobacct_gather/linux
 $(slurmd -C | head -1) NodeAddr=127.0.0.1 State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE PriorityTier=1 State=UP
