@@ -176,6 +176,7 @@ cluster:
   checkpoint_every: 10    # minutes between checkpoints inside an epoch: what a crash can lose at most
   stop_before: 5          # minutes before the allocation's end that training stops, checkpoints and requeues
   held_checks: 45         # status checks (40 s to 3 min apart) a held SLURM job waits before it is cancelled and retried
+  cpu_kind_features: []   # SLURM node features naming a CPU kind (e.g. [icelake, zen3]): a run stays on its first node's kind
   cores: 200              # cores at once, and
   jobs: 200               # jobs at once (as profiles/slurm's `jobs:`): what `snakemake plan`'s makespan assumes
 

@@ -7,6 +7,7 @@ from pathlib import Path
 from snakemake.common import get_function_params, overwrite_function_params
 from snakemake.logging import logger
 
+from drlbench.jobs.slurm import constraint_of
 from drlbench.plan import runs
 from drlbench.plan.thesis_claims import CLAIMS_PATH, check_claims, load_claims
 from drlbench.plan.config import check_config, selected_studies
@@ -174,6 +175,15 @@ def train_threads(wildcards):
 def train_runtime(wildcards, attempt):
     """Minutes; a retry (after a time limit or a preemption) asks for `attempt` times as long."""
     return JOB_RESOURCES.runtime(wildcards.run, attempt)
+
+
+@per_job
+def train_constraint(wildcards, attempt):
+    """The node features a train job asks for (`--constraint`): those of the CPU kind its run first
+    ran on (cluster.cpu_kind_features; drlbench.jobs.slurm, follow_kinds). None, no constraint,
+    where the setting is off or the run has not run yet: Snakemake then drops the resource, so the
+    plugin sends no `-C` (an empty string would send `-C ''`). Every attempt reads it again."""
+    return constraint_of(wildcards.run, config["cluster"]["cpu_kind_features"])
 
 
 @per_job

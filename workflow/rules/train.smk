@@ -15,6 +15,8 @@ rule train:
     resources:
         runtime=train_runtime,
         mem_mb=train_mem_mb,
+        # The CPU kind the run started on, on SLURM where cluster.cpu_kind_features is set (docs/cluster.md).
+        constraint=train_constraint,
     log:
         f"{runs.LOGS_DIR}/{{run}}.log",
     conda:

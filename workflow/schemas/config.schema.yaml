@@ -207,6 +207,17 @@ properties:
           while none do
         $ref: "#/$defs/positive_int"
         default: 45
+      cpu_kind_features:
+        description: >-
+          SLURM node features (AvailableFeatures) that describe a CPU kind at this site, e.g. [icelake, zen3]: a run's later
+          allocations and retries ask for those of the node it first ran on (--constraint, joined with '&'), so that every
+          allocation of a run trains on one kind (drlbench.jobs.slurm, docs/cluster.md); a long run then requeues itself
+          held for the status hook to set the constraint, which adds one status check (40 s to 3 min) to each requeue's
+          wait. [] (the default): runs go to any node of their partition
+        type: array
+        items: {type: string, pattern: "^[A-Za-z0-9_.:+-]+$"}
+        uniqueItems: true
+        default: []
   protocol:
     type: object
     additionalProperties: false

@@ -8,7 +8,9 @@ less than `stop_before` plus twice the longest stretch between two rollout start
 checkpoints where it is, even inside an epoch, and stops with AllocationEnds. The job then
 requeues itself (`scontrol requeue`): SLURM runs the same job again, under the same job id, and
 Snakemake, which sees it pending and then running, waits on it as on any running job, so a long
-run spends none of the retries meant for failures. Without SLURM there is no end, and training
+run spends none of the retries meant for failures. Where `cluster.cpu_kind_features` is set, it
+requeues itself held (`scontrol requeuehold`) instead: the workflow's status hook gives the held
+job its run's CPU-kind constraint and releases it (drlbench.jobs.slurm, follow_kinds). Without SLURM there is no end, and training
 only checkpoints inside long epochs, every `checkpoint_every`.
 """
 
@@ -68,6 +70,8 @@ class Allocation:
     checkpoint_every: float = math.inf
     stop_before: float = 0.0
     job_id: str | None = None
+    #: Requeue held, for the status hook to set the run's constraint and release (cluster.cpu_kind_features set).
+    hold_on_requeue: bool = False
     clock: Callable[[], float] = field(default=time.time, repr=False)
 
     @classmethod
@@ -79,6 +83,7 @@ class Allocation:
             checkpoint_every=60.0 * cluster["checkpoint_every"],
             stop_before=60.0 * cluster["stop_before"],
             job_id=job_id,
+            hold_on_requeue=bool(cluster.get("cpu_kind_features")),
         )
 
     def seconds_left(self) -> float:
@@ -90,20 +95,23 @@ class Allocation:
 
     def requeue(self, run: Callable[..., object] | None = None) -> None:
         """Put this SLURM job back into the queue (`scontrol requeue`): SLURM stops it and starts it
-        again in a new allocation. Needs a requeueable job (the profile submits with --requeue)."""
+        again in a new allocation; held (`scontrol requeuehold`) where hold_on_requeue, since a
+        running job cannot set its next allocation's constraint, and only a pending one can be
+        updated. Needs a requeueable job (the profile submits with --requeue)."""
         if self.job_id is None:
             raise RequeueFailed("not a SLURM job: nothing to requeue; the next snakemake run resumes from the checkpoint")
         run = run or functools.partial(command_output, timeout=120)
+        verb = "requeuehold" if self.hold_on_requeue else "requeue"
         try:
-            run("scontrol", "requeue", self.job_id)
+            run("scontrol", verb, self.job_id)
         except subprocess.CalledProcessError as error:
             raise RequeueFailed(
-                f"scontrol requeue {self.job_id} failed ({error.stderr.strip() or error.returncode}): the run resumes from its "
+                f"scontrol {verb} {self.job_id} failed ({error.stderr.strip() or error.returncode}): the run resumes from its "
                 "checkpoint on Snakemake's next attempt; allow requeueing (sbatch --requeue, which profiles/slurm sets) to "
                 "spend no attempt on it"
             ) from error
         except (OSError, subprocess.SubprocessError) as error:
-            raise RequeueFailed(f"scontrol requeue {self.job_id} could not run ({error})") from error
+            raise RequeueFailed(f"scontrol {verb} {self.job_id} could not run ({error})") from error
 
 
 def continue_in_next(allocation: Allocation, stopped: AllocationEnds, log) -> None:
@@ -115,6 +123,7 @@ def continue_in_next(allocation: Allocation, stopped: AllocationEnds, log) -> No
             f"{stopped}, and this allocation trained nothing past the checkpoint it resumed from: raise cluster.max_runtime or lower cluster.stop_before"
         )
     allocation.requeue()
-    log.info("SLURM job %s requeued: it continues from step %d in its next allocation", allocation.job_id, stopped.timesteps)
+    held = " held, for the workflow to set its CPU-kind constraint and release it" if allocation.hold_on_requeue else ""
+    log.info("SLURM job %s requeued%s: it continues from step %d in its next allocation", allocation.job_id, held, stopped.timesteps)
     time.sleep(REQUEUE_WAIT_SECONDS)  # SLURM's SIGTERM ends this process first
     raise RuntimeError(f"SLURM job {allocation.job_id} was requeued but not stopped within {REQUEUE_WAIT_SECONDS} s")

@@ -20,6 +20,10 @@ What the plugin (2.8.0) waits on for ever, and what ends it here (`check_active_
 - a job requeued and then cancelled before it ran again: its last accounting record stays
   `REQUEUED`.
 
+Where `cluster.cpu_kind_features` is set, the hook also keeps each run on the CPU kind it started
+on (follow_kinds): it records the kind features of the node a run's job first runs on, and gives a
+job that requeued itself held the run's constraint and releases it (a hold of the workflow's own).
+
 Every other state of a job the plugin submitted is the plugin's to judge, through its own
 `check_active_jobs`; an adopted job, which the plugin cannot see (it queries its own run's job
 name only), is judged here by its id. Whatever goes wrong in this module's own logic there is
@@ -512,6 +516,8 @@ class Hooks:
     held: dict[str, int] = field(default_factory=dict)
     #: {run key: the live job of an earlier invocation its train job adopts}, consumed by run_job.
     adoptable: dict[str, QueuedJob] = field(default_factory=dict)
+    #: cluster.cpu_kind_features: node features that describe a CPU kind (empty: runs go to any node).
+    kind_features: tuple[str, ...] = ()
 
 
 def ended_jobs(name: str, job_ids: Iterable[str], run: Run = command_output, hooks: Hooks | None = None, adopted: Collection[str] = ()) -> dict[str, Ending]:
@@ -663,9 +669,145 @@ def adopted_job_info(job_info_class: Any, job: Any, adopted: QueuedJob, logdir: 
     return job_info_class(job, external_jobid=adopted.job_id, aux={**aux, "drlbench_adopted": True})
 
 
+def train_keys(active_jobs: Iterable[Any]) -> dict[str, str]:
+    """{job id: run key} of the train jobs among the executor's active ones."""
+    return {job.external_jobid: job.job.wildcards["run"] for job in active_jobs if job.job.name == "train" and not job.job.is_group()}
+
+
 def adopted_ids(active_jobs: Iterable[Any]) -> set[str]:
     """The ids of the adopted jobs among the executor's active ones (their aux says so)."""
     return {job.external_jobid for job in active_jobs if isinstance(getattr(job, "aux", None), dict) and job.aux.get("drlbench_adopted")}
+
+
+# ----------------------------------------------------------------------------------------------
+# CPU kinds: a run's later allocations and retries on the kind of node it started on
+# ----------------------------------------------------------------------------------------------
+
+#: The description squeue prints as the reason of a job requeued with `scontrol requeuehold` (job_mgr.c, _job_requeue_op).
+REQUEUE_HELD = "job requeued in held state"
+
+
+def constraint_path(key: str, root: str | Path = ".") -> Path:
+    """Where a run's CPU-kind features are kept: results/checkpoints/<key>/constraint.json,
+    written by the Snakemake process alone (as scheduler.json)."""
+    return checkpoint_paths.checkpoint_dir(key, root) / "constraint.json"
+
+
+def node_features(node: str, run: Run = command_output) -> list[str] | None:
+    """A node's AvailableFeatures (`scontrol show node <node> -o`); [] where it has none, None
+    where scontrol cannot say (asked again at the next check, not recorded as none)."""
+    try:
+        text = run("scontrol", "show", "node", node, "-o")
+    except (OSError, subprocess.SubprocessError):
+        return None
+    fields = dict(item.split("=", 1) for item in text.split() if "=" in item)
+    value = fields.get("AvailableFeatures", "")
+    return [] if value in ("", "(null)") else [feature for feature in value.split(",") if feature]
+
+
+def kind_features(available: Iterable[str], wanted: Iterable[str]) -> list[str]:
+    """Of a node's features, those the site names as describing a CPU kind (cluster.cpu_kind_features), in the site's order."""
+    available = set(available)
+    return [feature for feature in wanted if feature in available]
+
+
+def read_constraint(key: str, root: str | Path = ".") -> dict[str, Any] | None:
+    """A run's record {"features", "node", "slurm_job_id"}, or None where there is none (or it cannot be read)."""
+    try:
+        record = json.loads(constraint_path(key, root).read_text())
+    except (OSError, ValueError):
+        return None
+    return record if isinstance(record, dict) and isinstance(record.get("features"), list) else None
+
+
+def constraint_of(key: str, wanted: Iterable[str], root: str | Path = ".") -> str | None:
+    """The `--constraint` a run's jobs ask for: its first node's CPU-kind features still named in
+    `wanted`, joined with '&'; None (no constraint: Snakemake then drops the resource, and the
+    plugin sends no `-C`) where the setting is off or the run has no record yet."""
+    wanted = list(wanted)
+    record = read_constraint(key, root) if wanted else None  # off: no file read for each of thousands of jobs
+    features = kind_features(record["features"], wanted) if record else []
+    return "&".join(features) or None
+
+
+def write_constraint(key: str, job_id: str, node: str, features: list[str], root: str | Path = ".") -> None:
+    """Record the CPU-kind features of the node a run first ran on ([] too: it was looked at), in
+    the run's checkpoint directory, which must exist; returns nothing, OSError where it cannot."""
+    from drlbench.store import outputs  # here: it imports pandas, which only a record needs
+
+    path = constraint_path(key, root)
+    outputs.write_text(json.dumps({"features": features, "node": node, "slurm_job_id": job_id}), path)
+
+
+def first_node(nodes: str) -> str:
+    """The first node of squeue's %N (a train job has one; a hostlist like 'c[1-2]' gives 'c1')."""
+    head = re.match(r"([^,\[]*)(?:\[(\d+))?", nodes.strip())
+    return head.group(1) + (head.group(2) or "") if head else ""
+
+
+def job_nodes(job_ids: Iterable[str], run: Run = command_output) -> dict[str, tuple[str, str, str]]:
+    """{job id: (state, reason, nodes)} from squeue for `job_ids`; {} where squeue cannot say."""
+    job_ids = list(job_ids)
+    if not job_ids:
+        return {}
+    try:
+        text = run("squeue", "-h", "--states=all", "-j", ",".join(job_ids), "-o", "%i|%T|%r|%N")
+    except (OSError, subprocess.SubprocessError):
+        return {}
+    rows = (line.strip().split("|", 3) for line in text.splitlines() if line.count("|") >= 3)
+    return {row[0]: (row[1], row[2], row[3]) for row in rows}
+
+
+def release_with_constraint(job_id: str, constraint: str | None, run: Run = command_output) -> bool:
+    """Give a job held by its own requeue the run's constraint (`scontrol update`, which SLURM
+    22.05 lets a job's owner do while it pends) and release it. Returns whether both succeeded."""
+    try:
+        if constraint:
+            run("scontrol", "update", f"jobid={job_id}", f"Features={constraint}")
+        run("scontrol", "release", job_id)
+    except (OSError, subprocess.SubprocessError) as error:
+        stderr = getattr(error, "stderr", None)
+        log.warning(
+            f"SLURM job {job_id}, requeued held, could not be given its constraint and released ({(stderr or '').strip() or error}): tried again next check"
+        )
+        return False
+    return True
+
+
+def follow_kinds(hooks: Hooks, train_jobs: Mapping[str, str], run: Run = command_output, root: str | Path = ".") -> None:
+    """One status check's part in keeping runs on their CPU kind (cluster.cpu_kind_features;
+    nothing where unset). train_jobs: {job id: run key}. A run's job seen running for the first
+    time, its training begun, leaves its node's kind features in constraint.json; a job requeued held (its own
+    requeue, drlbench.jobs.allocation) is given them and released, as the workflow's own hold:
+    in Hooks.own_holds while it waits, counted like any hold where its release fails."""
+    if not hooks.kind_features or not train_jobs:
+        return
+    for job_id, (state, reason, nodes) in job_nodes(train_jobs, run).items():
+        key = train_jobs.get(job_id)
+        if key is None:
+            continue
+        # Only into the directory training made (its lease's): never after the run finished and removed it.
+        training = checkpoint_paths.checkpoint_dir(key, root).is_dir()
+        if state == "RUNNING" and nodes and training and read_constraint(key, root) is None:
+            node = first_node(nodes)
+            available = node_features(node, run)
+            if available is None:
+                continue
+            features = kind_features(available, hooks.kind_features)
+            try:
+                write_constraint(key, job_id, node, features, root)
+            except OSError:  # the run finished meanwhile (its directory removed): nothing left to keep
+                continue
+            log.info(
+                f"run {key} started on node {node}: its later allocations and retries ask for {' & '.join(features) or 'any node (none of cluster.cpu_kind_features)'}"
+            )
+        elif state in ("PENDING", "REQUEUE_HOLD") and reason == REQUEUE_HELD:
+            constraint = constraint_of(key, hooks.kind_features, root)
+            hooks.own_holds.add(job_id)
+            if not release_with_constraint(job_id, constraint, run):
+                hooks.own_holds.discard(job_id)  # its hold counts from here: no failure waits for ever
+        else:
+            hooks.own_holds.discard(job_id)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -699,6 +841,11 @@ def install(executor_class: Any, run: Run = command_output, hooks: Hooks | None 
 
     async def check_active_jobs(self, active_jobs):
         adopted = adopted_ids(active_jobs)
+        try:  # before the endings: a hold released here is not counted
+            if self._drlbench_hooks.kind_features:
+                follow_kinds(self._drlbench_hooks, train_keys(active_jobs), run)
+        except Exception as error:  # a run that loses its kind is warned, never stopped
+            self.logger.warning(f"drlbench.jobs.slurm could not keep runs on their CPU kind this check ({error!r})")
         try:
             endings = ended_jobs(self.run_uuid, [job.external_jobid for job in active_jobs], run, self._drlbench_hooks, adopted)
         except Exception as error:  # never stop Snakemake with jobs running: the plugin checks its own, adopted ones wait
@@ -761,7 +908,7 @@ def on_start(workflow: Any, config: Mapping[str, Any], train_jobs: list[Any], ru
     user = user_name()
     for partition, account, qos in sorted(requests):
         check_time_limit(config["cluster"]["max_runtime"], partition or None, qos or None, run, account or None, user)
-    hooks = Hooks(held_checks=config["cluster"]["held_checks"])
+    hooks = Hooks(held_checks=config["cluster"]["held_checks"], kind_features=tuple(config["cluster"].get("cpu_kind_features", ())))
     try:
         prepare_adoption(hooks, [job.wildcards["run"] for job in train_jobs], workflow.workdir_init, run)
     except Exception as error:  # adoption saves work; without it each run is submitted, as the plugin would

@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 import torch
 
-from drlbench.jobs import checkpoint_paths, checkpoints, faults, lease, live
+from drlbench.jobs import checkpoint_paths, checkpoints, faults, lease, live, tracking
 from drlbench.jobs.allocation import Allocation, AllocationEnds, continue_in_next
 from drlbench.jobs.callback import EvaluationCallback
 from drlbench.jobs.logs import RunLog
@@ -38,6 +38,7 @@ def train(
     checkpoint_dir: Path | None = None,
     allocation: Allocation | None = None,
     tensorboard_dir: Path | None = None,
+    wandb_group: str | None = None,
 ) -> None:
     """Run the protocol for one run and write its outputs (`out`: runs.OUTPUTS names to paths),
     resuming from the run's latest checkpoint if it has one.
@@ -48,7 +49,8 @@ def train(
     allocation: when the job's time runs out and how often to checkpoint inside an epoch (default:
     never, no end); training raises AllocationEnds at a checkpoint before its end.
     tensorboard_dir: the run's event files (drlbench.jobs.live; default live.tensorboard_dir(key),
-    or `tensorboard/` beside a checkpoint_dir given).
+    or `tensorboard/` beside a checkpoint_dir given). wandb_group: the run's W&B group where
+    tracking is on (drlbench.jobs.tracking).
 
     The run's lease comes first (drlbench.jobs.lease): while another live process holds the run,
     this one waits and touches none of its files; where that process finished the run meanwhile,
@@ -77,7 +79,7 @@ def train(
         reached = {"timesteps": None}
         try:
             with heartbeat(directory, spec["key"], held.holds), stop_on_signals():
-                _train(spec, out, eval_envs, keep_snapshots, directory, Path(tensorboard_dir), progress, reached, allocation, held)
+                _train(spec, out, eval_envs, keep_snapshots, directory, Path(tensorboard_dir), progress, reached, allocation, held, wandb_group)
         except BaseException as error:
             failure = {
                 "error": f"{type(error).__name__}: {error}",
@@ -117,7 +119,9 @@ def _remove_temporary(*directories: Path) -> None:
                 shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
 
 
-def _train(spec, out, eval_envs, keep_snapshots, directory: Path, tensorboard: Path, progress, reached: dict, allocation: Allocation | None, held) -> None:
+def _train(
+    spec, out, eval_envs, keep_snapshots, directory: Path, tensorboard: Path, progress, reached: dict, allocation: Allocation | None, held, group
+) -> None:
     identity = spec["identity"]
     torch.set_num_threads(identity["threads"])
     env = make_training_env(identity)
@@ -158,20 +162,24 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, tensorboard: P
         progress.info(
             "SLURM job %s: its allocation ends in %.0f s; training stops %.0f s before", allocation.job_id, allocation.seconds_left(), allocation.stop_before
         )
-    # The live record: event files and the curve so far, written beside training, changing none of it.
-    callback.live = live.LiveRecord(spec, tensorboard, directory, 0 if callback.resume_from is None else resume_from["timesteps"], held.check)
-    model.set_logger(callback.live.logger)
-    try:
-        if callback.resume_from is not None:
-            reached["timesteps"] = resume_from["timesteps"]
-            progress.info("resuming from checkpoint at step %d (after evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1)
-            checkpoints.prepare(model, resume_from)
-            model.learn(total_timesteps=total - model.num_timesteps, reset_num_timesteps=False, callback=callback)
-        else:
-            callback.evaluate()  # the untrained policy
-            model.learn(total_timesteps=total, callback=callback)
-    finally:
-        callback.live.close()
+    # The live record: event files and the curve so far, written beside training, changing none of it;
+    # synced to W&B where DRLBENCH_WANDB_PROJECT is set (drlbench.jobs.tracking), which must come first.
+    with tracking.tracked(spec, tensorboard, group):
+        callback.live = live.LiveRecord(spec, tensorboard, directory, 0 if callback.resume_from is None else resume_from["timesteps"], held.check)
+        model.set_logger(callback.live.logger)
+        try:
+            if callback.resume_from is not None:
+                reached["timesteps"] = resume_from["timesteps"]
+                progress.info(
+                    "resuming from checkpoint at step %d (after evaluation point %d of %d)", resume_from["timesteps"], callback.next - 1, len(points) - 1
+                )
+                checkpoints.prepare(model, resume_from)
+                model.learn(total_timesteps=total - model.num_timesteps, reset_num_timesteps=False, callback=callback)
+            else:
+                callback.evaluate()  # the untrained policy
+                model.learn(total_timesteps=total, callback=callback)
+        finally:
+            callback.live.close()
     if callback.next != len(points):
         raise RuntimeError(f"{callback.next} of {len(points)} evaluation points reached")
     held.check()
@@ -218,14 +226,15 @@ def _train(spec, out, eval_envs, keep_snapshots, directory: Path, tensorboard: P
     Path(out["manifest"]).with_name(runs.DAMAGED_MANIFEST).unlink(missing_ok=True)
 
 
-def run_job(spec: Mapping[str, Any], out: Mapping[str, Path], protocol: Mapping[str, Any], cluster: Mapping[str, Any]) -> None:
+def run_job(spec: Mapping[str, Any], out: Mapping[str, Path], protocol: Mapping[str, Any], cluster: Mapping[str, Any], group: str | None = None) -> None:
     """The train rule's job: train in this process's allocation (its SLURM job's, if any) with
     the config's execution settings, and where the allocation ends first, requeue the job to go
-    on in the next."""
+    on in the next. group: the run's W&B group where tracking is on (tracking.study_group), an
+    execution setting too."""
     faults.install()  # a test's hook; nothing unless its variable is set
     allocation = Allocation.of_this_job(cluster)
     with live.allocation_log(spec["key"]):  # kept whatever Snakemake does with the declared log
         try:
-            train(spec, out, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], allocation=allocation)
+            train(spec, out, eval_envs=protocol["eval_envs"], keep_snapshots=protocol["snapshots"], allocation=allocation, wandb_group=group)
         except AllocationEnds as stopped:
             continue_in_next(allocation, stopped, RunLog(log, {"run": spec["key"]}))
