@@ -15,6 +15,10 @@ results/checkpoints/<run key>/, which no rule declares:
   removed, until a checkpoint of at least as many steps is durable (or the run is finished).
 - `writers/<generation:08d>.json`: the run's lease (drlbench.jobs.lease): the process that may
   write the run's files; no other one writes, moves or deletes any of them.
+- `constraint.json`: where `cluster.cpu_kind_features` is set, the features of the node the run
+  first ran on, written by the Snakemake process's status hook (drlbench.jobs.slurm): its
+  retries' and requeued allocations' constraint.
+- `curve.json`: the evaluation points so far, for the status command (drlbench.jobs.live).
 - `snapshots/`: the snapshots of the evaluation points passed so far; training's `snapshots`
   output is made from it when the run finishes.
 - `heartbeat`: a small JSON file (host, pid, SLURM job id) whose modification time a training
