@@ -62,9 +62,9 @@ def allocation_logs_dir(key: str, root: str | Path = ".") -> Path:
 
 def point_means(rows: pd.DataFrame) -> dict[str, float]:
     """{tag: value} of one evaluation point's rows (its episodes): the mean of each column of
-    EVALUATION_SCALARS, leaving out one with no value (entropy, for a deterministic policy), and
-    the episode count."""
-    means = {tag: float(pd.to_numeric(rows[column], errors="coerce").astype("float64").mean()) for tag, column in EVALUATION_SCALARS.items()}
+    EVALUATION_SCALARS, leaving out one with no value (entropy, for a deterministic policy) or
+    absent (a test's stand-in evaluator), and the episode count."""
+    means = {tag: float(pd.to_numeric(rows[column], errors="coerce").astype("float64").mean()) for tag, column in EVALUATION_SCALARS.items() if column in rows}
     means = {tag: value for tag, value in means.items() if not math.isnan(value)}
     return means | {EPISODES_TAG: float(len(rows))}
 
