@@ -1,6 +1,7 @@
 """A local workflow killed while it trains, unlocked and started again, as a user whose terminal
-died would: the training process the killed Snakemake left running keeps its run, the new job
-waits for it touching nothing, and the run is trained once, by one process.
+died would: the training process the killed Snakemake left running keeps its run (stopped with
+SIGSTOP until the new job is seen waiting, so that it cannot finish first), the new job waits for
+it touching nothing, and the run is trained once, by one process.
 tests/jobs/test_slurm_cluster.py does the same through SLURM."""
 
 import os
@@ -12,7 +13,7 @@ import time
 import pytest
 from helpers import ROOT, assert_same_run, outputs
 
-from drlbench.jobs import checkpoint_paths
+from drlbench.jobs import checkpoint_paths, live
 from drlbench.plan import runs
 from drlbench.plan.config import load_config, selected_studies
 from drlbench.plan.studies import plan_of
@@ -59,13 +60,23 @@ def test_a_killed_workflow_started_again_trains_each_run_once(tmp_path):
     first.send_signal(signal.SIGKILL)  # Snakemake alone: its training process goes on, orphaned
     first.wait()
     holder = read_manifest(checkpoint_paths.writers_dir(directory) / "00000001.json")["pid"]
-    os.kill(holder, 0)  # still training
-
-    subprocess.run(snakemake(workdir, overlay, "--unlock"), cwd=workdir, check=True, capture_output=True)
-    again = subprocess.run(snakemake(workdir, overlay, "--cores", "1", manifest), cwd=workdir, capture_output=True, text=True, timeout=1200)
-    assert again.returncode == 0, again.stdout[-3000:] + again.stderr[-3000:]
-    log = (workdir / runs.LOGS_DIR / f"{key}.log").read_text()
-    assert f"the run is held by pid {holder}" in log and "finished meanwhile by the process this one waited for" in log, log[-3000:]
+    os.kill(holder, signal.SIGSTOP)  # alive, and held still until the new job is seen waiting for it
+    try:
+        subprocess.run(snakemake(workdir, overlay, "--unlock"), cwd=workdir, check=True, capture_output=True)
+        again = subprocess.Popen(
+            snakemake(workdir, overlay, "--cores", "1", manifest), cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+        )
+        logs = workdir / live.allocation_logs_dir(key)
+        deadline = time.monotonic() + 600
+        while not any(f"the run is held by pid {holder}" in log.read_text() for log in logs.glob("*.log")):
+            assert again.poll() is None and time.monotonic() < deadline, "the new job never waited for the live writer"
+            time.sleep(0.2)
+    finally:
+        os.kill(holder, signal.SIGCONT)
+    output, _ = again.communicate(timeout=1200)
+    assert again.returncode == 0, output[-3000:]
+    (waited,) = [log.read_text() for log in logs.glob("*.log") if "held by" in log.read_text()]
+    assert "finished meanwhile by the process this one waited for" in waited and "resuming" not in waited, waited[-3000:]
     execution = read_manifest(workdir / manifest)["execution"]
     assert execution["resumed_at"] == [] and len(execution["allocations"]) == 1  # one process trained it, from step 0
 
