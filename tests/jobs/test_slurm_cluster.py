@@ -29,8 +29,6 @@ sets it where the machine allows. DRLBENCH_SLURM_VENV names a virtual environmen
 has envs/requirements.txt and envs/slurm-requirements.txt; otherwise one is made (about a minute),
 unless this interpreter's has the plugin already."""
 
-import copy
-import importlib.util
 import json
 import os
 import shutil
@@ -40,9 +38,27 @@ import sys
 import time
 from pathlib import Path
 
-import pandas as pd
 import pytest
 from helpers import ROOT, assert_same_run
+from slurm_cluster import (
+    MARKS,
+    ONE_RUN,
+    SNAKEMAKE_SECONDS,
+    TRAINED_PER_ALLOCATION_S,
+    accounted,
+    epoch_steps_for,
+    finish,
+    newest_job,
+    planned,
+    queued,
+    sbatch,
+    sh,
+    snakemake_slurm,
+    start_snakemake,
+    steps_per_second,
+    stop_test_jobs,
+    wait_until,
+)
 
 from drlbench.jobs import checkpoint_paths, slurm
 from drlbench.jobs.status import run_states
@@ -51,67 +67,13 @@ from drlbench.plan.config import load_config, selected_studies
 from drlbench.plan.studies import plan_of
 from drlbench.store.outputs import read_manifest
 
-pytestmark = [
-    pytest.mark.cluster,
-    pytest.mark.slow,
-    pytest.mark.skipif(
-        os.environ.get("DRLBENCH_SLURM_TEST") != "1",
-        reason="the SLURM test installs and starts a cluster as root: set DRLBENCH_SLURM_TEST=1 to run it",
-    ),
-]
+pytestmark = MARKS
+
 
 CONFIGS = ["config.yaml", ".test/config.yaml", "tests/slurm/config.yaml"]
-#: Upper bounds only, so that nothing can hang: the whole run takes about two minutes.
-SNAKEMAKE_SECONDS = 1200
+
+
 KILL_WAIT_SECONDS = 600
-
-
-def sh(*command, **kwargs):
-    return subprocess.run(command, check=True, capture_output=True, text=True, **kwargs).stdout
-
-
-@pytest.fixture(scope="module")
-def cluster(tmp_path_factory):
-    state = tmp_path_factory.mktemp("slurm")
-    script = ROOT / "tests" / "slurm" / "cluster.sh"
-    try:
-        out = subprocess.run(["timeout", "-s", "KILL", "600", "bash", str(script), "start", str(state)], capture_output=True, text=True)
-        if out.returncode != 0:
-            logs = "\n".join(f"--- {p.name}\n{p.read_text()[-2000:]}" for p in sorted((state / "log").glob("*.log")))
-            raise AssertionError(f"cluster.sh start failed ({out.returncode}):\n{out.stdout}\n{out.stderr}\n{logs}")
-        settings = dict(item.split("=", 1) for item in out.stdout.strip().splitlines()[-1].split())
-        yield settings
-    finally:
-        subprocess.run(["timeout", "-s", "KILL", "120", "bash", str(script), "stop", str(state)])
-
-
-@pytest.fixture(scope="module")
-def python(tmp_path_factory):
-    """An interpreter with the pinned stack and the SLURM plugin."""
-    given = os.environ.get("DRLBENCH_SLURM_VENV")
-    if given:
-        return str(Path(given) / "bin" / "python")
-    if importlib.util.find_spec("snakemake_executor_plugin_slurm"):
-        return sys.executable
-    venv = tmp_path_factory.mktemp("venv")
-    subprocess.run(["timeout", "-s", "KILL", "1200", sys.executable, "-m", "venv", str(venv)], check=True)
-    subprocess.run(
-        [
-            "timeout",
-            "-s",
-            "KILL",
-            "1200",
-            str(venv / "bin" / "pip"),
-            "install",
-            "-q",
-            "-r",
-            str(ROOT / "envs" / "requirements.txt"),
-            "-r",
-            str(ROOT / "envs" / "slurm-requirements.txt"),
-        ],
-        check=True,
-    )
-    return str(venv / "bin" / "python")
 
 
 @pytest.fixture(scope="module")
@@ -238,29 +200,8 @@ def test_slurm_run_survives_a_killed_job(cluster, python, repo):
     assert "Read in" in sh(python, "workflow/status.py", "--configfile", *CONFIGS[1:], cwd=repo)  # the command, on the same files
 
 
-def snakemake_slurm(python, partition, account, configs, *extra):
-    env = os.environ | {"SBATCH_ACCOUNT": account, "SBATCH_PARTITION": partition}
-    command = [python, "-m", "snakemake", "--executor", "slurm", "--workflow-profile", "profiles/slurm", "--jobs", "2"]
-    command += ["--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2", "--configfile", *configs, *extra]
-    return command, env
-
-
-def steps_per_second(spec, tmp_path):
-    """This machine's training speed for the run's algorithm and task, from a short run's timing rows."""
-    from drlbench.jobs.train import train
-
-    short = copy.deepcopy(spec)
-    short["schedule"] = runs.Schedule.of([(8192, 8192)]).as_data()
-    out = {name: tmp_path / "calibration" / file for name, file in runs.OUTPUTS.items()}
-    train(short, out, eval_envs=2, keep_snapshots="final", checkpoint_dir=tmp_path / "calibration" / "checkpoints")
-    return 8192 / pd.read_parquet(out["training"])["train_wall_s"].iloc[1]
-
-
 #: Training the long run is to take about this many allocations of tests/slurm/long.yaml's one minute.
 ALLOCATIONS = 4
-#: What an allocation of one minute trains: less its start (the job's Snakemake, imports, the checkpoint's restore)
-#: and cluster.stop_before; measured: 37 s on the 2-core AMD EPYC (22 December 2026).
-TRAINED_PER_ALLOCATION_S = 35
 
 
 def test_a_run_longer_than_the_partition_allows_is_trained_over_allocations_exactly(cluster, python, repo, tmp_path):
@@ -338,20 +279,6 @@ train(spec, {k: Path(v) for k, v in out.items()}, eval_envs=2, keep_snapshots="a
 """
 
 
-def sbatch(*arguments):
-    return sh("sbatch", "--parsable", "--output", "/dev/null", *arguments).strip().split(";")[0]
-
-
-def wait_until(condition, seconds=120):
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(0.5)
-    raise AssertionError(f"not within {seconds} s")
-
-
 def test_the_states_the_plugin_misses_are_recognized_on_a_real_cluster(cluster):
     """squeue's and sacct's own words for a cancelled job, a preempted one and one whose request
     exceeds its partition's MaxTime, through drlbench.jobs.slurm.ended_jobs (the executor hook's
@@ -376,70 +303,17 @@ def test_the_states_the_plugin_misses_are_recognized_on_a_real_cluster(cluster):
 # ---- A restarted workflow, an injected read error, a held job, a drained node, an association's limit ----
 # (tests/slurm/recorded/ holds what squeue and sacct print for these cases on this cluster.)
 
-#: The single a2c run of tests/slurm/one_run.yaml; the tests below add an overlay of their own.
-ONE_RUN = ["config.yaml", ".test/config.yaml", "tests/slurm/one_run.yaml"]
+
 #: The status checks a held job is given before it is ended as a failure (cluster.held_checks).
 #: (snakemake-executor-plugin-slurm 2.8.0 spaces them 2 s, 12 s, 22 s, ... apart while no job of its ends.)
 HELD_CHECKS = 2
+
+
 #: Upper bounds on a Snakemake run refused before it submits anything, and on one whose held job is ended.
 REFUSAL_SECONDS = 300
+
+
 HELD_SECONDS = 180
-
-
-def copy_repo(destination):
-    """The working tree's files that git tracks or would track (not those it ignores), copied."""
-    names = sh("git", "ls-files", "-z", "--cached", "--others", "--exclude-standard", cwd=ROOT).split("\0")
-    for name in names:
-        if name and (ROOT / name).is_file():
-            (destination / name).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(ROOT / name, destination / name)
-    return destination
-
-
-@pytest.fixture
-def fresh_repo(tmp_path):
-    """A copy of the repository of this test's own: its results/ and .snakemake/ start empty."""
-    return copy_repo(tmp_path / "repo")
-
-
-@pytest.fixture(scope="module")
-def rate(tmp_path_factory):
-    """This machine's training steps per second for tests/slurm/one_run.yaml's run."""
-    *_, spec = planned(ROOT, ONE_RUN)
-    return steps_per_second(spec, tmp_path_factory.mktemp("rate"))
-
-
-def planned(repo, configs):
-    """(config, plan, key, spec) of the configs' single run."""
-    config = load_config(*(Path(repo) / name for name in configs))
-    config["studies"] = selected_studies(config)
-    plan = plan_of(config)
-    ((key, spec),) = plan.specs.items()
-    return config, plan, key, spec
-
-
-def epoch_steps_for(rate, seconds):
-    """Epochs of about `seconds` of training here, in whole rollouts of a2c's (32 steps, as above)."""
-    return max(1, round(rate * seconds / 32)) * 32
-
-
-#: Job ids probed past the newest listed: sacct lists no job cancelled before it started except by
-#: its id (tests/slurm/recorded/drained-two-jobs-held-cancelled.txt).
-PROBED_JOBS = 200
-
-
-def accounted(first, fields):
-    """sacct's rows (fields) of the jobs first, first + 1, ... first + PROBED_JOBS - 1, by id."""
-    ids = ",".join(str(job) for job in range(first, first + PROBED_JOBS))
-    return [line.split("|") for line in sh("sacct", "-X", "-P", "-n", "-j", ids, "-o", fields).splitlines()]
-
-
-def newest_job():
-    """The highest job id the controller or the accounting knows (0 for none): jobs after it are a
-    test's own."""
-    listed = sh("sacct", "-X", "-P", "-n", "-a", "-S", "2000-01-01", "-o", "JobIdRaw").split() + sh("squeue", "-h", "--states=all", "-o", "%i").split()
-    newest = max((int(job) for job in listed), default=0)
-    return max([newest, *(int(row[0]) for row in accounted(newest + 1, "JobIdRaw"))])
 
 
 def jobs_of(key, after):
@@ -453,16 +327,6 @@ def jobs_of(key, after):
         if (comment or live.get(job, "")).endswith(wildcards):
             found.append((job, start, end, state))
     return sorted(found, key=lambda row: int(row[0]))
-
-
-def stop_test_jobs(process, after):
-    """A test's cleanup: its Snakemake killed if it still runs, and every job after job `after` cancelled."""
-    if process is not None and process.poll() is None:
-        process.kill()
-        process.wait()
-    mine = [job for job in sh("squeue", "-h", "-o", "%i").split() if int(job) > after]
-    if mine:
-        subprocess.run(["scancel", *mine])
 
 
 def assert_no_overlap(jobs):
@@ -479,29 +343,6 @@ def assert_no_overlap(jobs):
     spans = sorted((moment(start), moment(end) or datetime.max) for _, start, end, _ in jobs if moment(start))
     for (_, end), (start, _) in zip(spans, spans[1:]):
         assert end <= start, f"two jobs of the run overlap: {jobs}"
-
-
-def queued(job):
-    """(state, reason) of a job in squeue, or None where it no longer lists it."""
-    line = sh("squeue", "-h", "--states=all", "-j", job, "-o", "%T|%r").strip()
-    return tuple(line.split("|", 1)) if line else None
-
-
-def start_snakemake(python, cluster, repo, configs, out, *extra, env=None):
-    """Snakemake through the cluster, its output to `out`: the Popen (killed by the caller if need be)."""
-    command, environment = snakemake_slurm(python, cluster["PARTITION"], cluster["ACCOUNT"], configs, *extra)
-    with open(out, "w") as handle:
-        return subprocess.Popen(command, cwd=repo, env=environment | (env or {}), stdout=handle, stderr=subprocess.STDOUT), command, environment
-
-
-def finish(process, out, seconds=SNAKEMAKE_SECONDS):
-    """Wait for a Snakemake started by start_snakemake (killed past `seconds`): its output."""
-    try:
-        process.wait(timeout=seconds)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
-    return Path(out).read_text()
 
 
 ONE_GO_WITH = """

@@ -13,9 +13,8 @@ cluster, one node on this machine (tests/slurm/cluster.sh), the node given the f
   too (the train rule's `constraint` resource) and runs the run to its end.
 
 Needs DRLBENCH_SLURM_TEST=1 (as tests/jobs/test_slurm_cluster.py, whose fixtures and helpers it
-shares); about four minutes."""
+shares: tests/jobs/slurm_cluster.py); about four minutes."""
 
-import os
 import re
 import stat
 import subprocess
@@ -23,17 +22,14 @@ import time
 from pathlib import Path
 
 import pytest
-from test_slurm_cluster import (  # noqa: F401 (cluster, python, fresh_repo, rate: fixtures)
+from slurm_cluster import (
+    MARKS,
     TRAINED_PER_ALLOCATION_S,
-    cluster,
     epoch_steps_for,
     finish,
-    fresh_repo,
     newest_job,
     planned,
-    python,
     queued,
-    rate,
     sbatch,
     sh,
     start_snakemake,
@@ -44,14 +40,7 @@ from test_slurm_cluster import (  # noqa: F401 (cluster, python, fresh_repo, rat
 from drlbench.jobs import slurm
 from drlbench.jobs.status import run_states
 
-pytestmark = [
-    pytest.mark.cluster,
-    pytest.mark.slow,
-    pytest.mark.skipif(
-        os.environ.get("DRLBENCH_SLURM_TEST") != "1",
-        reason="the SLURM test installs and starts a cluster as root: set DRLBENCH_SLURM_TEST=1 to run it",
-    ),
-]
+pytestmark = MARKS
 
 #: The run of tests/slurm/long.yaml, in the `short` partition, with the kinds set (an overlay of the test's).
 CONFIGS = ["config.yaml", "tests/slurm/long.yaml", "kinds.yaml"]
@@ -85,7 +74,7 @@ def add_user(account: str) -> None:
 
 
 @pytest.fixture(scope="module")
-def node(cluster):  # noqa: F811
+def node(cluster):
     """The cluster's node, given the feature kindA (and drained nowhere at the end)."""
     name = sh("sinfo", "-h", "-N", "-o", "%N").split()[0]
     sh("scontrol", "update", f"nodename={name}", "AvailableFeatures=kindA", "ActiveFeatures=kindA")
@@ -99,7 +88,7 @@ def job_fields_node(name: str) -> dict[str, str]:
     return dict(re.findall(r"(\w+)=(\S*)", sh("scontrol", "show", "node", name, "-o")))
 
 
-def test_a_constrained_job_on_drained_nodes_waits_and_a_user_may_constrain_their_held_job(cluster, node):  # noqa: F811
+def test_a_constrained_job_on_drained_nodes_waits_and_a_user_may_constrain_their_held_job(cluster, node):
     after = newest_job()
     account = ["-A", cluster["ACCOUNT"], "-p", cluster["PARTITION"]]
     try:
@@ -135,7 +124,7 @@ def test_a_constrained_job_on_drained_nodes_waits_and_a_user_may_constrain_their
         stop_test_jobs(None, after)
 
 
-def test_a_requeued_and_a_retried_job_ask_for_the_runs_cpu_kind(cluster, python, fresh_repo, rate, node):  # noqa: F811
+def test_a_requeued_and_a_retried_job_ask_for_the_runs_cpu_kind(cluster, python, fresh_repo, rate, node):
     # Training of about one and a half allocations: one self-requeue, then the cancelled allocation's retry finishes it.
     steps = epoch_steps_for(rate, 0.75 * TRAINED_PER_ALLOCATION_S)
     (fresh_repo / "kinds.yaml").write_text(f"cluster: {{cpu_kind_features: [kindA, kindB]}}\nstudies: {{general: {{epochs: 2, epoch_steps: {steps}}}}}\n")
