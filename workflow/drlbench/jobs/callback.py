@@ -81,7 +81,7 @@ class EvaluationCallback(BaseCallback):
             self.set_state(resume_from["extra"])
             self.resumed_at.append(resume_from["timesteps"])
         here = cpu_kind.this_machine()
-        before = cpu_kind.kinds_of({"execution": {"allocations": self.allocations}})[-1] if self.allocations else None
+        before = cpu_kind.names_of(self.allocations)[-1] if self.allocations else None
         if before not in (None, cpu_kind.UNRECORDED, here["name"]):
             # Its rows from here on come from another kind of CPU: recorded, and said (docs/cluster.md).
             self.progress.warning("resumed on CPU kind %s; its checkpoint was written on %s: the run's rows now come from two kinds", here["name"], before)
@@ -135,7 +135,7 @@ class EvaluationCallback(BaseCallback):
         if self.live is not None:
             rate = (timesteps - previous) / train_wall if self.next and train_wall > 0 else None
             history = [(timing["timesteps"], frame) for timing, frame in zip(self.evaluator.timing, self.evaluator.frames, strict=True)]
-            self.live.point(timesteps, rows, history, rate, cpu_kind.kinds_of({"execution": {"allocations": self.allocations}}))
+            self.live.point(timesteps, rows, history, rate, cpu_kind.names_of(self.allocations))
         returns = [row["return"] for row in self.episode_rows if previous < row["timesteps"] <= timesteps]
         elapsed = time.perf_counter() - self.started
         total = self.points[-1]

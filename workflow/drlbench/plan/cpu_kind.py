@@ -108,5 +108,10 @@ def this_machine() -> dict[str, Any]:
 def kinds_of(manifest: Mapping[str, Any]) -> list[str]:
     """The names of the kinds a finished run's allocations ran on, in order, one per allocation
     (UNRECORDED for one whose manifest predates the record)."""
-    allocations = manifest.get("execution", {}).get("allocations") or [{}]
+    return names_of(manifest.get("execution", {}).get("allocations") or [{}])
+
+
+def names_of(allocations: list[Mapping[str, Any]]) -> list[str]:
+    """The kind's name of each allocation record (execution.allocations' entries), UNRECORDED where
+    it has none."""
     return [allocation.get("cpu_kind", {}).get("name", UNRECORDED) for allocation in allocations]
